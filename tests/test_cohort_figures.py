@@ -9,7 +9,7 @@ import pytest
 from matplotlib.patches import Ellipse
 from test_cohort_stats import make_synthetic_cohort
 
-from rtsa.cohort_stats import cohort_statistics
+from rtsa.cohort.statistics import cohort_statistics
 from rtsa.figures import cohort as figs
 
 

@@ -1,4 +1,4 @@
-"""Cohort statistics (rtsa.cohort_stats) on a synthetic cohort table with the contract's columns
+"""Cohort statistics (rtsa.cohort.statistics) on a synthetic cohort table with the contract's columns
 (the real results/geometry/cohort.tsv is the geometry stage's output)."""
 
 from __future__ import annotations
@@ -10,7 +10,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from rtsa.cohort_stats import STAT_COLUMNS, cohort_statistics
+from rtsa.cohort.statistics import STAT_COLUMNS, cohort_statistics
 from rtsa.errors import InputDataError
 from rtsa.stats.groups import welch_comparison
 

@@ -13,7 +13,7 @@ from rtsa.geometry.implant import intersect, midline, offset_inferior
 from rtsa.geometry.overlap import Moving, Target, check_contour, fit_overlap, polygon_moments
 from rtsa.geometry.projection import project, view_angles, view_hulls
 from rtsa.geometry.sphere import fit_sphere, humerus_axis
-from rtsa.magnification import Line
+from rtsa.lines import Line
 
 
 def sphere_points(centre, r, n, rng, cap_deg=180.0):

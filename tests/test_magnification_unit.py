@@ -11,18 +11,11 @@ import pydicom
 import pytest
 
 from rtsa.errors import InputDataError, MissingTagError
-from rtsa.io.annotations import read_edge_annotation, write_edge_annotation
+from rtsa.magnification.annotations import read_edge_annotation, write_edge_annotation
 from rtsa.io.dicom import read_radiograph, write_radiograph
 from rtsa.io.sheets import read_radiograph_sheet
-from rtsa.magnification import (
-    angle_between_deg,
-    cohort_table,
-    edge_diameter,
-    fit_line,
-    magnification_pct,
-    measure_study,
-    pixels_to_mm,
-)
+from rtsa.lines import angle_between_deg, fit_line
+from rtsa.magnification.measure import cohort_table, edge_diameter, magnification_pct, measure_study, pixels_to_mm
 
 
 def test_fit_line_vertical_and_tilted():
@@ -131,7 +124,7 @@ def test_annotation_roundtrip_and_bad_annotations(tmp_path):
     text = tmp_path / "R4" / "main.csv"
     text.parent.mkdir()
     text.write_text(" ,X,Y,Counter\n1,a,3,0\n")
-    with pytest.raises(InputDataError, match="non-numeric coordinate"):
+    with pytest.raises(InputDataError, match="non-numeric coordinate or counter"):
         read_edge_annotation(text)
 
 

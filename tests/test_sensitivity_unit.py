@@ -10,7 +10,7 @@ from test_verification_synthetic import cheap_settings, synthetic_case, syntheti
 
 from rtsa.figures.sensitivity import sensitivity_figure
 from rtsa.geometry.fitting import magnification_values
-from rtsa.sensitivity import (
+from rtsa.verification.sensitivity import (
     LONG_COLUMNS,
     ShoulderInputs,
     aggregate,

@@ -17,7 +17,7 @@ pytestmark = pytest.mark.skipif(not MODEL.is_file() or not TRIAL.is_file(),
 
 
 def _geometry(edits, state_apply=None):
-    from rtsa.msk import rtsa_edits  # noqa: F401 - registers the edits
+    import rtsa.surgery.edits  # noqa: F401 - registers the edits
     from rtsa.msk.geometry import Poser, export_trial
     from rtsa.msk.states import ModelState
 
@@ -38,7 +38,7 @@ DELTOIDS = ["DeltoideusClavicle_A", "DeltoideusScapula_M", "DeltoideusScapula_P"
 
 
 def test_zero_displacement_reproduces_the_anatomical_geometry_exactly(anatomical):
-    from rtsa.msk.rtsa_edits import rtsa_edits
+    from rtsa.surgery.edits import rtsa_edits
 
     geo, _ = _geometry(rtsa_edits(0.0, 0.0, 0.0, 0.0, remove=()))
     assert geo.muscles == anatomical.muscles
@@ -66,7 +66,7 @@ def test_displacement_equals_moving_the_humerus_relative_to_its_joint_centre(ana
     """Translating every humerus-fixed item by d (the edit) is the same model as translating
     the humerus frame by d relative to the GH child frame - if the edit missed a point, a wrap
     surface, the elbow or a centre of mass, lengths, moment arms or gravity would differ."""
-    from rtsa.msk import rtsa_edits as re
+    from rtsa.surgery import edits as re
 
     d_ax, d_lat = 12.0, -7.0
     geo, poser = _geometry([{"type": "displace_humerus", "axial_mm": d_ax, "lateral_mm": d_lat}])
@@ -84,7 +84,7 @@ def test_displacement_equals_moving_the_humerus_relative_to_its_joint_centre(ana
 
 
 def test_displace_humerus_moves_every_kind_of_humerus_fixed_item():
-    from rtsa.msk import rtsa_edits as re
+    from rtsa.surgery import edits as re
     from rtsa.msk.osim import load_model
 
     report = {}
@@ -101,7 +101,7 @@ def test_displace_humerus_moves_every_kind_of_humerus_fixed_item():
 def test_cor_shift_moves_the_joint_centre_in_the_scapula_frame(anatomical):
     import opensim as osim
 
-    from rtsa.msk.rtsa_edits import rtsa_edits
+    from rtsa.surgery.edits import rtsa_edits
 
     med, inf = 19.9, 6.2
     geo, poser = _geometry(rtsa_edits(med, inf, 0.0, 0.0, remove=()))
@@ -118,7 +118,7 @@ def test_cor_shift_moves_the_joint_centre_in_the_scapula_frame(anatomical):
 
 
 def test_remove_muscles_leaves_the_other_paths_alone(anatomical):
-    from rtsa.msk.rtsa_edits import RC_MUSCLES
+    from rtsa.surgery.edits import RC_MUSCLES
 
     geo, _ = _geometry([{"type": "remove_muscles", "muscles": list(RC_MUSCLES)}])
     assert set(anatomical.muscles) - set(geo.muscles) == set(RC_MUSCLES)
@@ -133,7 +133,7 @@ def test_remove_muscles_leaves_the_other_paths_alone(anatomical):
 def test_export_at_angles_clamps_within_tolerance_only():
     from rtsa.errors import InputDataError
     from rtsa.msk.states import ModelState
-    from rtsa.surgery import export_at_angles
+    from rtsa.surgery.loads import export_at_angles
 
     flx = MSK / "kinematics" / "flx01_IK.mot"
     geo = export_at_angles(MODEL, ModelState("anatomical", []), flx, x_axis="shoulder_elv", angles=[90, 30],
@@ -149,7 +149,7 @@ def test_export_at_angles_clamps_within_tolerance_only():
 def test_rtsa_medialisation_raises_the_middle_deltoid_elevation_moment_arm(anatomical):
     """The Grammont principle: medialising and lowering the COR lengthens the deltoid's lever
     for elevation (thesis numbers: 19.9 mm medial, 6.2 mm inferior, 15.2 / 11.8 mm humerus)."""
-    from rtsa.msk.rtsa_edits import rtsa_edits
+    from rtsa.surgery.edits import rtsa_edits
 
     geo, _ = _geometry(rtsa_edits(19.9, 6.2, 15.2, 11.8, remove=()))
     k = anatomical.coordinates.index("shoulder_elv")

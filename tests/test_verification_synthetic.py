@@ -20,16 +20,13 @@ import trimesh
 from skimage.measure import marching_cubes
 
 from rtsa.geometry.shoulder import GeometrySettings, RadiographInput, measure_shoulder
-from rtsa.verification import (
-    choose_shoulders,
-    geometry_run,
-    patient_labels,
-    read_json,
+from rtsa.io.tables import read_json, write_json
+from rtsa.verification.selection import choose_shoulders, geometry_run, patient_labels
+from rtsa.verification.virtual_surgery import (
     shoulder_job,
     virtual_settings,
     virtual_surgery_record,
     virtual_surgery_table,
-    write_json,
 )
 
 SPACING = 0.136
@@ -231,7 +228,7 @@ def test_the_same_shoulder_with_a_real_displacement_is_not_a_zero(mesh):
 
 def test_shoulder_job_reads_the_sheet_files_and_round_trips_json(tmp_path):
     sheet = write_case_files(tmp_path / "data", 2)
-    from rtsa.verification import select_job
+    from rtsa.verification.selection import select_job
     from rtsa.io.tables import write_tsv
 
     sel = select_job(sheet, 1, 7)
@@ -262,7 +259,7 @@ def test_virtual_settings_only_switch_the_virtual_surgery_on():
 
 
 def test_a_virtual_surgery_the_method_cannot_run_is_a_flagged_row(tmp_path):
-    from rtsa.verification import run_virtual_surgery
+    from rtsa.verification.virtual_surgery import run_virtual_surgery
 
     sheet = write_case_files(tmp_path / "data", 1)
     row = pd.read_csv(sheet, sep="\t").iloc[0].to_dict()

@@ -9,7 +9,7 @@ from conftest import run_snakemake
 from test_verification_synthetic import write_case_files
 
 from rtsa.io.tables import read_tsv
-from rtsa.verification import read_json
+from rtsa.io.tables import read_json
 
 GRIDS = {"rotation": [6, 12], "magnification": [89], "ratio": [100], "sphere_area": [20, 25], "nodes": [5000, 2000]}
 FIGS = ["fig51_sensitivity_rotation", "fig53_sensitivity_ratio"]

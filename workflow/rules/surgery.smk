@@ -1,8 +1,8 @@
 # Stage 6: virtual RTSA and the safe zone of humerus prolongation (thesis 4.6, 5.5-5.6).
-# See docs/surgery.md. Model states are edit lists of rtsa.msk.rtsa_edits, written with their
+# See docs/surgery.md. Model states are edit lists of rtsa.surgery.edits, written with their
 # parameters (and the source of the RTSA numbers) to results/surgery/states.tsv; geometry and
 # joint load come from the msk stage's library (export_state_trial, solve_load).
-from rtsa import surgery as surgery_lib
+from rtsa.surgery import targets as surgery_lib
 
 SURG = surgery_lib.SURGERY
 SURG_CFG = config["surgery"]

@@ -3,7 +3,7 @@
 # Both run the geometry stage's library (rtsa.geometry) with config[geometry] on a seeded draw of
 # the included shoulders of the geometry sheet: one job per shoulder (virtual surgery) and one
 # per shoulder x analysis (sensitivity), so that Snakemake runs them in parallel.
-from rtsa.verification import drawn_ids, sheet_files
+from rtsa.verification.selection import drawn_ids, sheet_files
 
 VER = "results/verification"
 SENS = "results/sensitivity"

@@ -1,4 +1,4 @@
-from rtsa.cohort_stats import cohort_statistics
+from rtsa.cohort.statistics import cohort_statistics
 from rtsa.io.tables import read_tsv, write_tsv
 from rtsa.runlog import logged
 

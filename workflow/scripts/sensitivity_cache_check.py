@@ -2,8 +2,8 @@ import pandas as pd
 
 from rtsa.io.tables import write_tsv
 from rtsa.runlog import logged
-from rtsa.sensitivity import cache_check
-from rtsa.verification import drawn_ids, geometry_run
+from rtsa.verification.sensitivity import cache_check
+from rtsa.verification.selection import drawn_ids, geometry_run
 
 with logged(snakemake.log[0]) as log:
     run = geometry_run(**snakemake.params.run, statistics=(snakemake.input.statistics or [None])[0])

@@ -1,7 +1,7 @@
 from rtsa.io.tables import write_tsv
 from rtsa.runlog import logged
-from rtsa.sensitivity import analysis_job
-from rtsa.verification import geometry_run
+from rtsa.verification.sensitivity import analysis_job
+from rtsa.verification.selection import geometry_run
 
 with logged(snakemake.log[0]) as log:
     run = geometry_run(**snakemake.params.run, statistics=(snakemake.input.statistics or [None])[0])

@@ -1,6 +1,6 @@
 from rtsa.io.tables import write_tsv
 from rtsa.runlog import logged
-from rtsa.sensitivity import table_job
+from rtsa.verification.sensitivity import table_job
 
 with logged(snakemake.log[0]) as log:
     long, printed = table_job(snakemake.input.cells, snakemake.input.selection, snakemake.wildcards.analysis,

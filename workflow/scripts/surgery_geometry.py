@@ -3,7 +3,7 @@ from rtsa.msk.geometry import export_state_trial
 from rtsa.msk.io import save_geometry
 from rtsa.msk.states import ModelState
 from rtsa.runlog import logged
-from rtsa.surgery import state_edits
+from rtsa.surgery.states import state_edits
 
 p = snakemake.params
 with logged(snakemake.log[0]) as log:

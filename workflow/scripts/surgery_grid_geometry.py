@@ -3,7 +3,8 @@ from rtsa.msk.geometry import Poser
 from rtsa.msk.io import save_geometry
 from rtsa.msk.states import ModelState
 from rtsa.runlog import logged
-from rtsa.surgery import export_at_angles, state_edits
+from rtsa.surgery.loads import export_at_angles
+from rtsa.surgery.states import state_edits
 
 p = snakemake.params
 with logged(snakemake.log[0]) as log:

@@ -1,5 +1,7 @@
 from rtsa.runlog import logged
-from rtsa.verification import geometry_run, shoulder_job, write_json
+from rtsa.io.tables import write_json
+from rtsa.verification.selection import geometry_run
+from rtsa.verification.virtual_surgery import shoulder_job
 
 with logged(snakemake.log[0]) as log:
     run = geometry_run(**snakemake.params.run, statistics=(snakemake.input.statistics or [None])[0])

@@ -1,6 +1,7 @@
 from rtsa.io.tables import write_tsv
 from rtsa.runlog import logged
-from rtsa.verification import read_json, tab2_sentence, virtual_surgery_table
+from rtsa.io.tables import read_json
+from rtsa.verification.virtual_surgery import tab2_sentence, virtual_surgery_table
 
 with logged(snakemake.log[0]) as log:
     table = virtual_surgery_table([read_json(p)["record"] for p in snakemake.input.shoulders])

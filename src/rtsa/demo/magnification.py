@@ -30,7 +30,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from rtsa.io.annotations import write_edge_annotation
+from rtsa.magnification.annotations import write_edge_annotation
 from rtsa.io.dicom import write_radiograph
 
 TRUE_DIAMETER_MM = 36.6

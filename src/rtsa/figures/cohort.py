@@ -1,6 +1,6 @@
 """Figures of the cohort statistics (thesis Fig. 73-81): cached tables in, figure out.
 
-Each function reads the cohort table and the statistics tables of ``rtsa.cohort_stats``
+Each function reads the cohort table and the statistics tables of ``rtsa.cohort.statistics``
 (never recomputes a test) and writes ``stem.<fmt>`` with :func:`rtsa.figures.style.save`.
 """
 
@@ -14,7 +14,7 @@ import pandas as pd
 from matplotlib.patches import Ellipse, Rectangle
 from scipy import stats
 
-from rtsa.cohort_stats import SHORT_LABELS, axis_label
+from rtsa.cohort.statistics import SHORT_LABELS, axis_label
 from rtsa.figures.style import GROUP_COLOURS, new_figure, save
 
 GROUP_LABELS = {"F": "F", "M": "M", "L": "L", "R": "R", "concentric": "concentric", "eccentric": "eccentric"}

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from rtsa.errors import InputDataError
-from rtsa.magnification import Line, fit_line
+from rtsa.lines import Line, fit_line
 
 
 def midline(edge_a: np.ndarray, edge_b: np.ndarray) -> Line:

@@ -1,8 +1,7 @@
 """Operators' segmentation CSVs of the geometry study (thesis 4.2.2).
 
-One CSV per radiograph, ``<shoulder>/preop.csv`` and ``<shoulder>/postop.csv``, as Fiji's
-*Measure* of a multi-point selection writes it: an unnamed index column, ``X`` and ``Y`` in
-**pixels** (X = column, Y = row, origin top left) and ``Counter``:
+One CSV per radiograph, ``<shoulder>/preop.csv`` and ``<shoulder>/postop.csv``, a Fiji
+multi-point CSV (:mod:`rtsa.io.fiji`) whose ``Counter`` names the structure:
 
 ====== =====================================================================
 Counter structure
@@ -22,12 +21,11 @@ image's right (the patient's left on an AP view), y up.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
-import pandas as pd
 
 from rtsa.errors import InputDataError
+from rtsa.io.fiji import read_points
 from rtsa.geometry.overlap import check_contour
 
 STRUCTURES = {0: "humerus", 1: "clavicle", 2: "component_edge_a", 3: "component_edge_b",
@@ -45,26 +43,12 @@ class Segmentation:
 
 
 def read_segmentation(path, required=(0, 1), min_contour_points: int = 8, min_edge_points: int = 2) -> Segmentation:
-    path = Path(path)
-    try:
-        df = pd.read_csv(path)
-    except FileNotFoundError as exc:
-        raise InputDataError(path, "segmentation file not found") from exc
-    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
-        raise InputDataError(path, f"not a readable CSV ({exc})") from exc
-    df.columns = [str(c).strip() for c in df.columns]
-    missing = [c for c in ("X", "Y", "Counter") if c not in df.columns]
-    if missing:
-        raise InputDataError(path, f"missing column(s) {', '.join(missing)}")
-    xy = df[["X", "Y"]].apply(pd.to_numeric, errors="coerce")
-    ctr = pd.to_numeric(df["Counter"], errors="coerce")
-    if xy.isna().any().any() or ctr.isna().any():
-        bad = int((xy.isna().any(axis=1) | ctr.isna()).to_numpy().argmax())
-        raise InputDataError(path, f"non-numeric value in data row {bad + 1}")
-    unknown = sorted(set(ctr.astype(int)) - set(STRUCTURES))
+    points = read_points(path, "segmentation", require_counter=True)
+    path, ctr = points.path, points.counter
+    unknown = sorted(set(ctr) - set(STRUCTURES))
     if unknown:
         raise InputDataError(path, f"unknown Counter value(s) {unknown}; allowed {sorted(STRUCTURES)}")
-    pts = {int(k): xy.to_numpy(float)[ctr.to_numpy() == k] for k in sorted(set(ctr.astype(int)))}
+    pts = {int(k): points.xy[ctr == k] for k in sorted(set(ctr))}
     for k in required:
         if k not in pts:
             raise InputDataError(path, f"no points for Counter {k} ({STRUCTURES[k]})")

@@ -24,7 +24,7 @@ from pathlib import Path
 
 EDITS: dict[str, Callable] = {}
 # modules that register edits when imported (loaded on first need; a missing one is skipped)
-EDIT_MODULES = ["rtsa.msk.rtsa_edits"]
+EDIT_MODULES = ["rtsa.surgery.edits"]
 
 
 def _load_edit_modules() -> None:

@@ -1,6 +1,6 @@
 """Sensitivity analysis of the geometry method (thesis 4.2.12, Tab. 3-7, Fig. 51-55).
 
-On a seeded draw of shoulders (:func:`rtsa.verification.choose_shoulders`), one setting of the
+On a seeded draw of shoulders (:func:`rtsa.verification.selection.choose_shoulders`), one setting of the
 method is varied at a time, every other setting staying at the geometry stage's configured
 value, and the total change d_T (``change_total_mm``) is reported per setting value and shoulder.
 
@@ -440,7 +440,7 @@ def display_table(long: pd.DataFrame, analysis: str) -> pd.DataFrame:
 
 
 def _inputs_for(sheet_path, shoulder_id: str, run):
-    from rtsa.verification import sheet_row
+    from rtsa.verification.selection import sheet_row
 
     base = run.settings()
     row = sheet_row(sheet_path, shoulder_id)
@@ -454,7 +454,8 @@ def analysis_job(sheet_path, selection_path, default_path, shoulder_id: str, ana
     """One analysis on one drawn shoulder -> its long-table rows. ``default_path`` is the geometry
     stage's result of the shoulder (results/geometry/<shoulder>/geometry.json), reused as the
     default fit when it was made with the same settings (else the default is recomputed)."""
-    from rtsa.verification import read_json, selection_label
+    from rtsa.io.tables import read_json
+    from rtsa.verification.selection import selection_label
 
     inputs, base = _inputs_for(sheet_path, shoulder_id, run)
     default = read_json(default_path) if default_path else None

@@ -1,10 +1,8 @@
 """Edge annotations of the humeral body as an observer exports them from Fiji.
 
 Format (docs/data-formats.md): one CSV per image and observer,
-``<annotations_dir>/<image_id>/<observer>.csv``, as Fiji's *Measure* of a multi-point
-selection writes it: an unnamed index column, ``X`` and ``Y`` in **pixels** (X = column,
-Y = row, origin top left) and ``Counter``, the point counter: 0 = lateral edge, 1 = medial
-edge. An ``Edge`` column with the words lateral/medial may replace ``Counter``; with neither,
+``<annotations_dir>/<image_id>/<observer>.csv``, a Fiji multi-point CSV (:mod:`rtsa.io.fiji`)
+whose ``Counter`` is 0 = lateral edge, 1 = medial edge. An ``Edge`` column with the words lateral/medial may replace ``Counter``; with neither,
 the first half of the points is the lateral edge and the second half the medial edge.
 """
 
@@ -17,6 +15,7 @@ import numpy as np
 import pandas as pd
 
 from rtsa.errors import InputDataError
+from rtsa.io.fiji import read_points
 
 EDGE_NAMES = {0: "lateral", 1: "medial"}
 
@@ -32,24 +31,10 @@ class EdgeAnnotation:
 
 def read_edge_annotation(path: str | Path, min_points: int = 2) -> EdgeAnnotation:
     """Read one annotation CSV; InputDataError names the file and the problem."""
-    path = Path(path)
-    try:
-        df = pd.read_csv(path)
-    except FileNotFoundError as exc:
-        raise InputDataError(path, "annotation file not found") from exc
-    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
-        raise InputDataError(path, f"not a readable CSV ({exc})") from exc
-    df.columns = [str(c).strip() for c in df.columns]
-    missing = [c for c in ("X", "Y") if c not in df.columns]
-    if missing:
-        raise InputDataError(path, f"missing column(s) {', '.join(missing)}")
-    xy = df[["X", "Y"]].apply(pd.to_numeric, errors="coerce")
-    if xy.isna().any().any():
-        bad = int(xy.isna().any(axis=1).to_numpy().argmax())
-        raise InputDataError(path, f"non-numeric coordinate in data row {bad + 1}")
-    pts = xy.to_numpy(dtype=float)
-    if "Counter" in df.columns:
-        edge = pd.to_numeric(df["Counter"], errors="coerce").map(EDGE_NAMES)
+    points = read_points(path, "annotation", require_counter=False)
+    path, pts, df = points.path, points.xy, points.table
+    if points.counter is not None:
+        edge = pd.Series(points.counter).map(EDGE_NAMES)
         if edge.isna().any():
             raise InputDataError(path, "Counter must be 0 (lateral) or 1 (medial)")
     elif "Edge" in df.columns:

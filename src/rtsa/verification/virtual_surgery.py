@@ -18,60 +18,19 @@ choosing ``n`` without replacement; patients are labelled A, B, C ... in draw or
 from __future__ import annotations
 
 import logging
-import string
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 import numpy as np
 import pandas as pd
 
 from rtsa.errors import InputDataError
+from rtsa.verification.selection import GeometryRun, selection_label, sheet_row
 
 log = logging.getLogger(__name__)
 
 # Tab. 2 columns: (output column, column of the geometry result)
 TAB2 = {"inferior_shift_mm": "change_inferior_mm", "medial_shift_mm": "change_medial_mm",
         "d_T_mm": "change_total_mm"}
-SELECTION_COLUMNS = ["label", "shoulder_id", "patient_id", "side", "glenosphere", "draw_seed", "draw_index"]
-
-
-def patient_labels(n: int) -> list[str]:
-    """A, B, ..., Z, AA, AB, ... (the thesis names the drawn patients by letters)."""
-    out = []
-    for i in range(n):
-        s, k = "", i
-        while True:
-            s = string.ascii_uppercase[k % 26] + s
-            k = k // 26 - 1
-            if k < 0:
-                break
-        out.append(s)
-    return out
-
-
-def choose_shoulders(sheet: pd.DataFrame, n: int, seed: int, *, path=None) -> pd.DataFrame:
-    """Seeded draw of ``n`` included shoulders of the geometry sheet (see module doc).
-
-    ``sheet`` is :func:`rtsa.geometry.pipeline.read_shoulder_sheet`'s frame (column ``excluded``);
-    a sheet without that column counts every row as included.
-    """
-    if n < 1:
-        raise ValueError(f"number of shoulders to draw must be >= 1, got {n}")
-    inc = sheet[~sheet["excluded"].astype(bool)] if "excluded" in sheet else sheet
-    inc = inc.sort_values("shoulder_id", kind="stable").reset_index(drop=True)
-    if len(inc) < n:
-        raise InputDataError(path, f"{len(inc)} included shoulder(s) in the sheet, {n} needed for the draw")
-    idx = np.random.default_rng(int(seed)).choice(len(inc), size=int(n), replace=False)
-    chosen = inc.iloc[idx].reset_index(drop=True)
-    out = pd.DataFrame({
-        "label": patient_labels(n),
-        "shoulder_id": chosen["shoulder_id"].astype(str),
-        "patient_id": chosen["patient_id"].astype(str) if "patient_id" in chosen else "",
-        "side": chosen["side"] if "side" in chosen else "",
-        "glenosphere": chosen["glenosphere"] if "glenosphere" in chosen else "",
-        "draw_seed": int(seed),
-        "draw_index": [int(i) for i in idx],
-    })
-    return out[SELECTION_COLUMNS]
 
 
 def virtual_settings(settings):
@@ -161,122 +120,9 @@ def tab2_sentence(table: pd.DataFrame) -> str:
             f"(SD {sd['d_T_mm']:.2f} mm, n = {int(mean['n'])}); the expected value is 0 mm.")
 
 
-__all__ = ["choose_shoulders", "patient_labels", "GeometryRun", "geometry_run", "select_job", "shoulder_job", "virtual_settings", "virtual_surgery_record",
-           "run_virtual_surgery", "virtual_surgery_table", "tab2_sentence", "TAB2", "SELECTION_COLUMNS"]
-
-
-# ------------------------------------------------------------------------------------------
-# jobs (called by workflow/scripts/verification_*.py and sensitivity_*.py)
-# ------------------------------------------------------------------------------------------
-
-@dataclass(frozen=True)
-class GeometryRun:
-    """How the geometry stage runs a shoulder (its rule's settings and reader arguments), so that
-    stage 3 runs the same method: ``settings_from_config(cfg, statistics)`` and ``run_shoulder``'s
-    ``threshold_hu`` / ``radiograph_kw``; file columns of the sheet are relative to ``root``."""
-
-    cfg: dict
-    statistics: str | None = None
-    threshold_hu: float = 400.0
-    radiograph_kw: dict | None = None
-    root: str = "."
-
-    def settings(self, **override):
-        from rtsa.geometry.pipeline import settings_from_config
-
-        return settings_from_config(dict(self.cfg or {}), self.statistics, **override)
-
-    def run_kw(self) -> dict:
-        return {"threshold_hu": float(self.threshold_hu), "radiograph_kw": dict(self.radiograph_kw or {})}
-
-
-def geometry_run(cfg: dict | None, statistics=None, threshold_hu=None, radiograph_kw=None, root=".") -> GeometryRun:
-    cfg = dict(cfg or {})
-    th = threshold_hu if threshold_hu is not None else cfg.get("bone_threshold_hu", 400.0)
-    return GeometryRun(cfg, None if not statistics else str(statistics), float(th), dict(radiograph_kw or {}),
-                       str(root))
-
-
-def read_sheet(path):
-    from rtsa.geometry.pipeline import read_shoulder_sheet
-
-    return read_shoulder_sheet(path)
-
-
-def select_job(sheet_path, n: int, seed: int) -> pd.DataFrame:
-    return choose_shoulders(read_sheet(sheet_path), int(n), int(seed), path=sheet_path)
-
-
-def sheet_row(sheet_path, shoulder_id: str) -> dict:
-    sheet = read_sheet(sheet_path)
-    sel = sheet[sheet["shoulder_id"] == shoulder_id]
-    if sel.empty:
-        raise InputDataError(sheet_path, f"no shoulder {shoulder_id!r} in the sheet")
-    return sel.iloc[0].to_dict()
-
-
-def selection_label(selection_path, shoulder_id: str) -> str:
-    from rtsa.io.tables import read_tsv
-
-    sel = read_tsv(selection_path, dtype=str)
-    hit = sel[sel["shoulder_id"] == shoulder_id]
-    if hit.empty:
-        raise InputDataError(selection_path, f"shoulder {shoulder_id!r} is not in the draw")
-    return str(hit.iloc[0]["label"])
-
-
-def _jsonable(obj):
-    if isinstance(obj, dict):
-        return {k: _jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_jsonable(v) for v in obj]
-    if isinstance(obj, (np.floating, np.integer, np.bool_)):
-        return obj.item()
-    if isinstance(obj, np.ndarray):
-        return obj.tolist()
-    return obj
-
-
-def write_json(obj, path) -> None:
-    import json
-    from pathlib import Path
-
-    p = Path(path)
-    p.parent.mkdir(parents=True, exist_ok=True)
-    p.write_text(json.dumps(_jsonable(obj), indent=1, allow_nan=True))
-
-
-def read_json(path):
-    import json
-    from pathlib import Path
-
-    return json.loads(Path(path).read_text())
-
-
 def shoulder_job(sheet_path, selection_path, shoulder_id: str, run: GeometryRun) -> dict:
     """Virtual surgery on one drawn shoulder -> {"record": Tab. 2 row, "result": full result}."""
     row = sheet_row(sheet_path, shoulder_id)
     label = selection_label(selection_path, shoulder_id)
     return run_virtual_surgery(row, run.root, run.settings(), label, **run.run_kw())
 
-
-def drawn_ids(selection_path) -> list[str]:
-    """Shoulder ids of a draw (results/.../selection.tsv), in draw order (used by the rules)."""
-    import csv
-
-    with open(selection_path, newline="") as fh:
-        return [r["shoulder_id"] for r in csv.DictReader(fh, delimiter="\t")]
-
-
-SHEET_FILE_COLUMNS = ("ct", "preop_radiograph", "postop_radiograph", "preop_segmentation", "postop_segmentation")
-
-
-def sheet_files(sheet_path, shoulder_id: str) -> list[str]:
-    """The raw files of one shoulder from a checked sheet (so that a changed file re-runs its jobs)."""
-    import csv
-
-    with open(sheet_path, newline="") as fh:
-        for r in csv.DictReader(fh, delimiter="\t"):
-            if r["shoulder_id"] == shoulder_id:
-                return [r[c] for c in SHEET_FILE_COLUMNS]
-    return []
