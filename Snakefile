@@ -24,14 +24,19 @@ for _section in ("geometry", "cohort", "verification", "sensitivity", "msk", "su
             validate(_parent[_section], str(_schema))
 
 
+# One file per stage. Each reads its file names from its package's targets module
+# (rtsa.<stage>.targets) and the helpers of common.smk; surgery.smk reuses msk.smk's rules
+# (`use rule`), figures.smk makes the figure rules of every stage from rtsa.figures.registry, and
+# report.smk collects what the others registered, so those three come after the ones they use.
 include: "workflow/rules/common.smk"
 include: "workflow/rules/demo.smk"
 include: "workflow/rules/magnification.smk"
 include: "workflow/rules/geometry.smk"
-include: "workflow/rules/msk.smk"
-include: "workflow/rules/cohort.smk"
 include: "workflow/rules/verification.smk"
+include: "workflow/rules/cohort.smk"
+include: "workflow/rules/msk.smk"
 include: "workflow/rules/surgery.smk"
+include: "workflow/rules/figures.smk"
 include: "workflow/rules/report.smk"
 
 

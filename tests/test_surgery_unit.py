@@ -10,7 +10,8 @@ import pytest
 import yaml
 
 from rtsa.errors import InputDataError
-from rtsa.surgery import loads as sl, states as ss, targets as st
+from rtsa.figures import registry as figure_registry
+from rtsa.surgery import loads as sl, states as ss
 
 FIXED = {"cor_medial_mm": 19.9, "cor_inferior_mm": 6.2, "prolongation_axial_mm": 15.2,
          "prolongation_lateral_mm": 11.8}
@@ -194,7 +195,7 @@ def test_captions_of_the_stage_render_with_the_repository_config(root):
 
     cfg = yaml.safe_load((root / "config" / "config.yaml").read_text())
     env = jinja2.Environment(undefined=jinja2.StrictUndefined)
-    stems = [v[0] for v in st.figure_specs(cfg).values()]
+    stems = [f.stem for f in figure_registry.figures(cfg) if f.stage == "surgery"]
     assert len(stems) == 17 and stems[0].startswith("fig91_") and stems[-1].startswith("fig107_")
     files = sorted((root / "workflow" / "report").glob("surgery_*.rst"))
     files += [root / "workflow" / "report" / f"fig{n}.rst" for n in range(91, 108)]

@@ -4,7 +4,8 @@
 #   n_rows(file, **match)            the number of matching rows of a results table
 # and then read as reStructuredText. No literal result belongs here: every number comes
 # from the config or from a results file. A chapter whose `requires` files are missing is
-# replaced by a statement of what is missing (`missing`).
+# replaced by a statement of what is missing (`missing`). A chapter's figures are those of the
+# figure registry (rtsa.figures.registry) whose stage is the chapter's id.
 title: "Clinical biomechanics of reverse total shoulder arthroplasty: radiographic magnification, musculoskeletal geometry and glenohumeral joint load"
 
 chapters:
@@ -62,9 +63,6 @@ chapters:
         optional: true
         where: {row: summary}
         columns: [observer, n, mean_error_pct, sd_error_pct, mae_pct, max_abs_error_pct]
-    figures:
-      - fig71_magnification_histogram
-      - fig72_magnification_regression
 
   - id: geometry
     title: Changes in musculoskeletal geometry after RTSA
@@ -128,12 +126,6 @@ chapters:
       - title: "Tab. 7 Sensitivity to the mesh node count"
         file: results/sensitivity/nodes_table.tsv
         optional: true
-    figures:
-      - fig51_sensitivity_rotation
-      - fig52_sensitivity_magnification
-      - fig53_sensitivity_ratio
-      - fig54_sensitivity_sphere_area
-      - fig55_sensitivity_nodes
 
   - id: cohort
     title: Cohort statistics of the geometry change
@@ -167,16 +159,6 @@ chapters:
         file: results/cohort/tukey_indication.tsv
       - title: "Tukey HSD: prolongation by surgeon"
         file: results/cohort/tukey_surgeon.tsv
-    figures:
-      - fig73_cor_shift_histogram
-      - fig74_prolongation_histogram
-      - fig75_prolongation_by_sex
-      - fig76_prolongation_by_side
-      - fig77_prolongation_by_glenosphere
-      - fig78_prolongation_by_indication
-      - fig79_prolongation_by_surgeon
-      - fig80_prolongation_correlations
-      - fig81_correlation_matrix
 
   - id: msk
     title: Glenohumeral joint load in the anatomical shoulder
@@ -212,21 +194,6 @@ chapters:
       - title: "Against OpenSim's StaticOptimization and JointReaction"
         file: results/msk/opensim_comparison.tsv
         optional: true
-    figures:
-      - fig64_msk_haeufle_force_length
-      - fig65_msk_thelen_force_length
-      - fig66_msk_mclean_force_length
-      - fig67_msk_geyer_force_length
-      - fig68_msk_tendon_force_length
-      - fig82_msk_load_models_abduction
-      - fig83_msk_load_models_flexion
-      - fig84_msk_load_models_shrug
-      - fig85_msk_muscle_forces_abduction
-      - fig86_msk_muscle_forces_flexion
-      - fig87_msk_muscle_forces_shrug
-      - fig88_msk_load_trials_abduction
-      - fig89_msk_load_trials_flexion
-      - fig90_msk_load_trials_shrug
 
   - id: surgery
     title: Virtual RTSA and the safe zone of humerus prolongation
@@ -253,21 +220,3 @@ chapters:
       - title: "Safe zone: largest prolongation below the anatomical load [mm]"
         file: results/surgery/safe_zone.tsv
         columns: [motion, angle_deg, mode, anatomical_R_N, largest_prolongation_lat0_mm, best_lateral_mm, largest_prolongation_best_mm, not_converged, parameter_source]
-    figures:
-      - fig91_surgery_no_rc_abduction
-      - fig92_surgery_no_rc_flexion
-      - fig93_surgery_no_rc_shrug
-      - fig94_surgery_rtsa_abduction
-      - fig95_surgery_rtsa_flexion
-      - fig96_surgery_rtsa_shrug
-      - fig97_surgery_components_abduction
-      - fig98_surgery_components_flexion
-      - fig99_surgery_components_shrug
-      - fig100_surgery_muscle_forces_abduction
-      - fig101_safe_zone_abduction_30deg
-      - fig102_safe_zone_abduction_60deg
-      - fig103_safe_zone_abduction_90deg
-      - fig104_safe_zone_flexion_30deg
-      - fig105_safe_zone_flexion_60deg
-      - fig106_safe_zone_flexion_90deg
-      - fig107_surgery_muscle_forces_prolongation

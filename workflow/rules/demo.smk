@@ -4,10 +4,10 @@
 
 rule demo_magnification:
     output:
-        sheet=f"{DEMO}/magnification/radiographs.tsv",
-        images=directory(f"{DEMO}/magnification/dicom"),
-        annotations=directory(f"{DEMO}/magnification/annotations"),
-        truth=f"{DEMO}/magnification/ground_truth.tsv",
+        sheet=demo_targets.MAGNIFICATION_SHEET,
+        images=directory(demo_targets.MAGNIFICATION_DICOM),
+        annotations=directory(demo_targets.MAGNIFICATION_ANNOTATIONS),
+        truth=demo_targets.MAGNIFICATION_TRUTH,
     params:
         cfg=config["demo"]["magnification"],
         seed=config["demo"]["seed"],
@@ -17,3 +17,20 @@ rule demo_magnification:
         "benchmarks/demo/magnification.tsv"
     script:
         "../scripts/demo_magnification.py"
+
+
+rule demo_geometry:
+    output:
+        sheet=demo_targets.GEOMETRY_SHEET,
+        truth=demo_targets.GEOMETRY_TRUTH,
+        shoulders=directory(demo_targets.GEOMETRY_SHOULDERS),
+    params:
+        cfg=config["demo"]["geometry"],
+        seed=config["demo"]["seed"],
+        outdir=demo_targets.GEOMETRY,
+    log:
+        "logs/demo/geometry.log",
+    benchmark:
+        "benchmarks/demo/geometry.tsv"
+    script:
+        "../scripts/demo_geometry.py"

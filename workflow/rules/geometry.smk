@@ -1,41 +1,54 @@
 # Stage 2: per-shoulder geometry from CT and radiographs (thesis 4.2.3-4.2.10, 5.2; docs/geometry.md).
 # One job per shoulder (results/geometry/{shoulder}/), so editing one shoulder's segmentation
 # re-runs that shoulder and the cohort tables only.
-GEO = "results/geometry"
-GEO_DEMO = f"{DEMO}/geometry"
+import pandas as pd
+
+GEO = geometry_targets
+try:
+    GEO_SHEET_IN = geometry_targets.sheet_input(config)
+except FileNotFoundError as exc:
+    raise WorkflowError(str(exc))
+# how every job that runs the method runs it (stage 3 uses the same): settings, CT threshold, DICOM spacing
+GEO_RUN = geometry_targets.run_params(config)
+GEO_STATISTICS = geometry_targets.statistics_input(config)
 
 
 wildcard_constraints:
     shoulder="[A-Za-z0-9_.-]+",
 
 
-include: "geometry_common.smk"
+def _geometry_sheet():
+    df = pd.read_csv(checkpoints.geometry_sheet.get().output[0], sep="\t", dtype=str, keep_default_na=False)
+    return df.set_index("shoulder_id", drop=False)
 
 
-rule demo_geometry:
-    output:
-        sheet=f"{GEO_DEMO}/shoulders.tsv",
-        truth=f"{GEO_DEMO}/ground_truth.tsv",
-        shoulders=directory(f"{GEO_DEMO}/shoulders"),
-    params:
-        cfg=config["demo"]["geometry"],
-        seed=config["demo"]["seed"],
-        outdir=lambda wc, output: str(Path(output.sheet).parent),
-    log:
-        "logs/demo/geometry.log",
-    benchmark:
-        "benchmarks/demo/geometry.tsv"
-    script:
-        "../scripts/demo_geometry.py"
+def geometry_included():
+    df = _geometry_sheet()
+    return list(df.loc[df["excluded"] != "True", "shoulder_id"])
+
+
+def _shoulder(wc):
+    """The shoulder a job works on: its wildcard, or (no wildcard) the first included shoulder."""
+    return getattr(wc, "shoulder", None) or geometry_included()[0]
+
+
+def _shoulder_inputs(wc):
+    row = _geometry_sheet().loc[_shoulder(wc)]
+    return {c: row[c] for c in GEO.FILE_COLUMNS} | ({"statistics": GEO_STATISTICS[0]} if GEO_STATISTICS else {})
+
+
+def _shoulder_row(wc):
+    row = _geometry_sheet().loc[_shoulder(wc)]
+    return {c: row[c] for c in GEO.ROW_COLUMNS}
 
 
 checkpoint geometry_sheet:
     input:
-        sheet=geometry_sheet_input(),
+        sheet=GEO_SHEET_IN,
     output:
-        f"{GEO}/shoulders.tsv",
+        GEO.SHEET,
     params:
-        root=_sheet_root,
+        root=geometry_targets.sheet_root(config, GEO_SHEET_IN),
     log:
         "logs/geometry/sheet.log",
     benchmark:
@@ -48,17 +61,11 @@ rule geometry_shoulder:
     input:
         unpack(_shoulder_inputs),
     output:
-        json=f"{GEO}/{{shoulder}}/geometry.json",
-        stl=f"{GEO}/{{shoulder}}/humerus.stl",
+        json=GEO.SHOULDER_JSON,
+        stl=GEO.SHOULDER_STL,
     params:
         row=_shoulder_row,
-        settings=config["geometry"],
-        threshold_hu=config["geometry"]["bone_threshold_hu"],
-        radiograph={
-            "spacing_tag": config["magnification"]["spacing_tag"],
-            "spacing_fallback": config["magnification"]["spacing_fallback"],
-            "device_correction": config["magnification"]["device_correction"],
-        },
+        **GEO_RUN,
     log:
         "logs/geometry/{shoulder}.log",
     benchmark:
@@ -68,19 +75,14 @@ rule geometry_shoulder:
 
 
 rule geometry_search_check:
+    """The first included shoulder with the pruned and with the exhaustive search."""
     input:
-        unpack(_first_inputs),
+        unpack(_shoulder_inputs),
     output:
-        report(f"{GEO}/search_check.tsv", caption="../report/geometry_search_check.rst", category="Validation"),
+        report(GEO.SEARCH_CHECK, caption="../report/geometry_search_check.rst", category="Validation"),
     params:
-        row=_first_row,
-        settings=config["geometry"],
-        threshold_hu=config["geometry"]["bone_threshold_hu"],
-        radiograph={
-            "spacing_tag": config["magnification"]["spacing_tag"],
-            "spacing_fallback": config["magnification"]["spacing_fallback"],
-            "device_correction": config["magnification"]["device_correction"],
-        },
+        row=_shoulder_row,
+        **GEO_RUN,
     log:
         "logs/geometry/search_check.log",
     benchmark:
@@ -91,12 +93,11 @@ rule geometry_search_check:
 
 rule geometry_cohort:
     input:
-        sheet=f"{GEO}/shoulders.tsv",
-        results=lambda wc: expand(f"{GEO}/{{s}}/geometry.json", s=geometry_included()),
+        sheet=GEO.SHEET,
+        results=lambda wc: expand(GEO.SHOULDER_JSON, shoulder=geometry_included()),
     output:
-        cohort=report(f"{GEO}/cohort.tsv", caption="../report/geometry_cohort.rst", category="5.2 Geometry"),
-        exclusions=report(f"{GEO}/exclusions.tsv", caption="../report/geometry_exclusions.rst",
-                          category="5.2 Geometry"),
+        cohort=report(GEO.COHORT, caption="../report/geometry_cohort.rst", category="5.2 Geometry"),
+        exclusions=report(GEO.EXCLUSIONS, caption="../report/geometry_exclusions.rst", category="5.2 Geometry"),
     log:
         "logs/geometry/cohort.log",
     benchmark:
@@ -107,10 +108,10 @@ rule geometry_cohort:
 
 rule geometry_validation:
     input:
-        cohort=f"{GEO}/cohort.tsv",
-        truth=f"{GEO_DEMO}/ground_truth.tsv",
+        cohort=GEO.COHORT,
+        truth=demo_targets.GEOMETRY_TRUTH,
     output:
-        report(f"{GEO}/validation.tsv", caption="../report/geometry_validation.rst", category="Validation"),
+        report(GEO.VALIDATION, caption="../report/geometry_validation.rst", category="Validation"),
     log:
         "logs/geometry/validation.log",
     benchmark:
@@ -121,16 +122,16 @@ rule geometry_validation:
 
 rule geometry_figure:
     input:
-        f"{GEO}/{{shoulder}}/geometry.json",
+        GEO.SHOULDER_JSON,
     output:
         report(
-            expand(f"{GEO}/{{{{shoulder}}}}/shoulder_complex.{{fmt}}", fmt=config["figures"]["formats"]),
+            expand(GEO.SHOULDER_FIGURE + ".{fmt}", fmt=config["figures"]["formats"], allow_missing=True),
             caption="../report/geometry_shoulder_complex.rst",
             category="5.2 Geometry",
             subcategory="Shoulder complex",
         ),
     params:
-        stem=f"{GEO}/{{shoulder}}/shoulder_complex",
+        stem=GEO.SHOULDER_FIGURE,
         style=config["figures"],
     log:
         "logs/figures/geometry_{shoulder}.log",
@@ -142,10 +143,10 @@ rule geometry_figure:
 
 rule geometry_figures:
     input:
-        lambda wc: expand(f"{GEO}/{{s}}/shoulder_complex.{{fmt}}", s=geometry_included(),
+        lambda wc: expand(f"{GEO.SHOULDER_FIGURE}.{{fmt}}", shoulder=geometry_included(),
                           fmt=config["figures"]["formats"]),
     output:
-        f"{GEO}/shoulder_complex_figures.tsv",
+        GEO.FIGURE_INDEX,
     log:
         "logs/geometry/figures.log",
     benchmark:
@@ -154,9 +155,4 @@ rule geometry_figures:
         "../scripts/geometry_figures_index.py"
 
 
-register(
-    outputs=[f"{GEO}/cohort.tsv", f"{GEO}/exclusions.tsv", f"{GEO}/shoulder_complex_figures.tsv",
-             f"{GEO}/search_check.tsv"]
-    + ([f"{GEO}/validation.tsv"] if use_demo_geometry() else []),
-    raw=[str(Path(geometry_sheet_input()).parent)],
-)
+register(outputs=GEO.outputs(config), raw=[str(Path(GEO_SHEET_IN).parent)])

@@ -1,7 +1,11 @@
 # Stage 1: radiographic magnification from DICOM and edge annotations (thesis 4.1, 5.1).
 
-MAG = "results/magnification"
-MAG_IN = magnification_inputs()
+MAG = magnification_targets
+try:
+    MAG_IN = magnification_targets.inputs(config)
+except FileNotFoundError as exc:
+    raise WorkflowError(str(exc))
+MAG_CFG = config["magnification"]
 
 
 rule magnification_measure:
@@ -10,19 +14,19 @@ rule magnification_measure:
         images=MAG_IN["images"],
         annotations=MAG_IN["annotations"],
     output:
-        per_image=f"{MAG}/per_image.tsv",
-        exclusions=f"{MAG}/exclusions.tsv",
-        cohort=f"{MAG}/cohort.tsv",
+        per_image=MAG.PER_IMAGE,
+        exclusions=MAG.EXCLUSIONS,
+        cohort=MAG.COHORT,
     params:
         # the folder the sheet's file column is relative to (the demo sheet's own folder)
-        images_root=lambda w, input: str(Path(input.sheet).parent) if use_demo_magnification() else input.images,
-        true_diameter_mm=config["magnification"]["true_diameter_mm"],
-        spacing_tag=config["magnification"]["spacing_tag"],
-        spacing_fallback=config["magnification"]["spacing_fallback"],
-        device_correction=config["magnification"]["device_correction"],
-        min_points_per_edge=config["magnification"]["min_points_per_edge"],
-        max_edge_angle_deg=config["magnification"]["max_edge_angle_deg"],
-        main_observer=config["magnification"]["main_observer"],
+        images_root=MAG_IN["root"],
+        true_diameter_mm=MAG_CFG["true_diameter_mm"],
+        spacing_tag=MAG_CFG["spacing_tag"],
+        spacing_fallback=MAG_CFG["spacing_fallback"],
+        device_correction=MAG_CFG["device_correction"],
+        min_points_per_edge=MAG_CFG["min_points_per_edge"],
+        max_edge_angle_deg=MAG_CFG["max_edge_angle_deg"],
+        main_observer=MAG_CFG["main_observer"],
     log:
         "logs/magnification/measure.log",
     benchmark:
@@ -33,12 +37,12 @@ rule magnification_measure:
 
 rule magnification_icc:
     input:
-        per_image=f"{MAG}/per_image.tsv",
+        per_image=MAG.PER_IMAGE,
     output:
-        report(f"{MAG}/icc.tsv", caption="../report/magnification_icc.rst", category="5.1 Magnification"),
+        report(MAG.ICC, caption="../report/magnification_icc.rst", category="5.1 Magnification"),
     params:
-        main_observer=config["magnification"]["main_observer"],
-        include_main=config["magnification"]["icc_include_main_observer"],
+        main_observer=MAG_CFG["main_observer"],
+        include_main=MAG_CFG["icc_include_main_observer"],
     log:
         "logs/magnification/icc.log",
     benchmark:
@@ -49,16 +53,16 @@ rule magnification_icc:
 
 rule magnification_statistics:
     input:
-        cohort=f"{MAG}/cohort.tsv",
+        cohort=MAG.COHORT,
     output:
         statistics=report(
-            f"{MAG}/statistics.tsv",
+            MAG.STATISTICS,
             caption="../report/magnification_statistics.rst",
             category="5.1 Magnification",
         ),
-        lines=f"{MAG}/fit_lines.tsv",
+        lines=MAG.FIT_LINES,
     params:
-        alpha=config["magnification"]["alpha"],
+        alpha=MAG_CFG["alpha"],
     log:
         "logs/magnification/statistics.log",
     benchmark:
@@ -69,10 +73,10 @@ rule magnification_statistics:
 
 rule magnification_validation:
     input:
-        per_image=f"{MAG}/per_image.tsv",
-        truth=f"{DEMO}/magnification/ground_truth.tsv",
+        per_image=MAG.PER_IMAGE,
+        truth=demo_targets.MAGNIFICATION_TRUTH,
     output:
-        report(f"{MAG}/validation.tsv", caption="../report/magnification_validation.rst", category="Validation"),
+        report(MAG.VALIDATION, caption="../report/magnification_validation.rst", category="Validation"),
     log:
         "logs/magnification/validation.log",
     benchmark:
@@ -81,44 +85,7 @@ rule magnification_validation:
         "../scripts/magnification_validation.py"
 
 
-rule fig71_magnification_histogram:
-    input:
-        cohort=f"{MAG}/cohort.tsv",
-        statistics=f"{MAG}/statistics.tsv",
-    output:
-        report(fig("fig71_magnification_histogram"), caption="../report/fig71.rst", category="5.1 Magnification"),
-    params:
-        figure="fig71",
-        style=config["figures"],
-    log:
-        "logs/figures/fig71.log",
-    benchmark:
-        "benchmarks/figures/fig71.tsv"
-    script:
-        "../scripts/magnification_figure.py"
-
-
-rule fig72_magnification_regression:
-    input:
-        cohort=f"{MAG}/cohort.tsv",
-        statistics=f"{MAG}/statistics.tsv",
-        lines=f"{MAG}/fit_lines.tsv",
-    output:
-        report(fig("fig72_magnification_regression"), caption="../report/fig72.rst", category="5.1 Magnification"),
-    params:
-        figure="fig72",
-        style=config["figures"],
-    log:
-        "logs/figures/fig72.log",
-    benchmark:
-        "benchmarks/figures/fig72.tsv"
-    script:
-        "../scripts/magnification_figure.py"
-
-
 register(
-    outputs=[f"{MAG}/per_image.tsv", f"{MAG}/cohort.tsv", f"{MAG}/exclusions.tsv", f"{MAG}/icc.tsv", f"{MAG}/statistics.tsv"]
-    + ([f"{MAG}/validation.tsv"] if use_demo_magnification() else []),
-    figures=["fig71_magnification_histogram", "fig72_magnification_regression"],
+    outputs=MAG.outputs(config),
     raw=[MAG_IN["sheet"], MAG_IN["images"], MAG_IN["annotations"]],
 )

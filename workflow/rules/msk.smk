@@ -1,15 +1,11 @@
 # Stage 5: muscle geometry from the OpenSim shoulder model, four Hill-type muscle models,
 # quasi-static muscle redundancy and glenohumeral joint load (thesis 4.3-4.5, 5.3-5.4).
 # See docs/msk.md. The model and trials are third-party data read from data.msk.model_dir.
-from rtsa.msk import targets as msk_targets
-
-MSK = msk_targets.MSK
+MSK = msk_targets
 MSK_CFG = config["msk"]
 MSK_MODEL = msk_targets.model_file(config)
 MSK_TRIALS = list(MSK_CFG["trials"])
-# shared with later stages (surgery.smk): the trial's .mot file and its x axis
-msk_trial_file = lambda trial: msk_targets.trial_file(config, trial)  # noqa: E731
-msk_x_axis = lambda trial: msk_targets.x_axis(config, trial)  # noqa: E731
+MSK_SOLVER = msk_targets.solver_params(config)  # how every joint-load job solves
 
 _msk_problems = msk_targets.config_problems(config) if msk_enabled() else []
 if _msk_problems:
@@ -20,16 +16,16 @@ rule msk_geometry:
     """Per trial and model state: lengths, J^T f moment arms, arm force directions, gravity."""
     input:
         model=MSK_MODEL,
-        trial=lambda w: msk_targets.trial_file(config, w.trial),
+        trial=lambda w: MSK.trial_file(config, w.trial),
     output:
-        f"{MSK}/geometry/{{state}}/{{trial}}.parquet",
+        MSK.GEOMETRY,
     wildcard_constraints:
         state="|".join(MSK_CFG["states"]),
         trial="|".join(MSK_TRIALS),
     params:
         edits=lambda w: MSK_CFG["states"][w.state],
-        x_axis=lambda w: msk_targets.x_axis(config, w.trial),
-        step=lambda w: MSK_CFG["step"][msk_targets.x_axis(config, w.trial)],
+        x_axis=lambda w: MSK.x_axis(config, w.trial),
+        step=lambda w: MSK_CFG["step"][MSK.x_axis(config, w.trial)],
         max_frames=MSK_CFG["max_frames"],
         arm_bodies=MSK_CFG["arm_bodies"],
     log:
@@ -47,8 +43,8 @@ rule msk_parameters:
         muscles=MSK_CFG["muscle_table"],
         segments=MSK_CFG["segment_table"],
     output:
-        muscles=report(f"{MSK}/tab09_muscles.tsv", caption="../report/msk_tab09.rst", category="4.3 Musculoskeletal model"),
-        segments=report(f"{MSK}/tab10_segments.tsv", caption="../report/msk_tab10.rst", category="4.3 Musculoskeletal model"),
+        muscles=report(MSK.TAB09, caption="../report/msk_tab09.rst", category="4.3 Musculoskeletal model"),
+        segments=report(MSK.TAB10, caption="../report/msk_tab10.rst", category="4.3 Musculoskeletal model"),
     params:
         muscle_source=MSK_CFG["muscle_parameters"],
         mass_source=MSK_CFG["segment_masses"],
@@ -63,9 +59,9 @@ rule msk_parameters:
 rule msk_motions:
     """Tab. 8: the studied motions and the range of the exported frames."""
     input:
-        expand(f"{MSK}/geometry/anatomical/{{trial}}.parquet", trial=MSK_TRIALS),
+        expand(MSK.GEOMETRY, state="anatomical", trial=MSK_TRIALS),
     output:
-        report(f"{MSK}/tab08_motions.tsv", caption="../report/msk_tab08.rst", category="4.3 Musculoskeletal model"),
+        report(MSK.TAB08, caption="../report/msk_tab08.rst", category="4.3 Musculoskeletal model"),
     params:
         trials=MSK_CFG["trials"],
     log:
@@ -79,11 +75,11 @@ rule msk_motions:
 rule msk_curves:
     """Force-length relations of CE, PEE, total and SEE of one muscle for every model."""
     input:
-        muscles=f"{MSK}/tab09_muscles.tsv",
+        muscles=MSK.TAB09,
     output:
-        f"{MSK}/curves/force_length.tsv",
+        MSK.CURVES,
     params:
-        models=["haeufle", "thelen", "mclean", "geyer"],  # Fig. 64-68 show all four, whatever msk.models runs
+        models=list(figure_registry.MSK_MODELS),  # Fig. 64-68 show all four, whatever msk.models runs
         constants=MSK_CFG["muscle_models"],
         curves=MSK_CFG["curves"],
     log:
@@ -97,21 +93,18 @@ rule msk_curves:
 rule msk_load:
     """Active and passive GH joint load of one trial, state and muscle model."""
     input:
-        geometry=f"{MSK}/geometry/{{state}}/{{trial}}.parquet",
-        muscles=f"{MSK}/tab09_muscles.tsv",
-        segments=f"{MSK}/tab10_segments.tsv",
+        geometry=MSK.GEOMETRY,
+        muscles=MSK.TAB09,
+        segments=MSK.TAB10,
     output:
-        active=f"{MSK}/load/{{state}}/{{model}}/{{trial}}_active.tsv",
-        passive=f"{MSK}/load/{{state}}/{{model}}/{{trial}}_passive.tsv",
+        active=MSK.LOAD.replace("{mode}", "active"),
+        passive=MSK.LOAD.replace("{mode}", "passive"),
     wildcard_constraints:
         state="|".join(MSK_CFG["states"]),
         trial="|".join(MSK_TRIALS),
-        model="haeufle|thelen|mclean|geyer",
+        model=MSK.MODELS,
     params:
-        constants=MSK_CFG["muscle_models"],
-        solver=MSK_CFG["solver"],
-        equilibrium_coordinates=MSK_CFG["equilibrium_coordinates"],
-        arm_bodies=MSK_CFG["arm_bodies"],
+        **MSK_SOLVER,
     log:
         "logs/msk/load/{state}/{model}/{trial}.log",
     benchmark:
@@ -123,9 +116,9 @@ rule msk_load:
 rule msk_load_summary:
     """Frames, convergence, residual and peak load of every load table."""
     input:
-        msk_targets.load_tables(config),
+        MSK.load_tables(config),
     output:
-        report(f"{MSK}/load_summary.tsv", caption="../report/msk_load_summary.rst", category="5.3 Joint load"),
+        report(MSK.SUMMARY, caption="../report/msk_load_summary.rst", category="5.3 Joint load"),
     log:
         "logs/msk/load_summary.log",
     benchmark:
@@ -134,79 +127,9 @@ rule msk_load_summary:
         "../scripts/msk_summary.py"
 
 
-# --------------------------------------------------------------------------- figures
-MSK_CURVE_FIGS = {
-    "fig64": ("fig64_msk_haeufle_force_length", "haeufle"),
-    "fig65": ("fig65_msk_thelen_force_length", "thelen"),
-    "fig66": ("fig66_msk_mclean_force_length", "mclean"),
-    "fig67": ("fig67_msk_geyer_force_length", "geyer"),
-    "fig68": ("fig68_msk_tendon_force_length", None),
-}
-MSK_LOAD_FIGS = {  # figure -> (stem, motion, kind)
-    "fig82": ("fig82_msk_load_models_abduction", "abduction", "models"),
-    "fig83": ("fig83_msk_load_models_flexion", "flexion", "models"),
-    "fig84": ("fig84_msk_load_models_shrug", "shrug", "models"),
-    "fig85": ("fig85_msk_muscle_forces_abduction", "abduction", "muscles"),
-    "fig86": ("fig86_msk_muscle_forces_flexion", "flexion", "muscles"),
-    "fig87": ("fig87_msk_muscle_forces_shrug", "shrug", "muscles"),
-    "fig88": ("fig88_msk_load_trials_abduction", "abduction", "trials"),
-    "fig89": ("fig89_msk_load_trials_flexion", "flexion", "trials"),
-    "fig90": ("fig90_msk_load_trials_shrug", "shrug", "trials"),
-}
-
-
-for _fig, (_stem, _model) in MSK_CURVE_FIGS.items():
-
-    rule:
-        name:
-            f"{_fig}_msk"
-        input:
-            curves=f"{MSK}/curves/force_length.tsv",
-        output:
-            report(fig(_stem), caption=f"../report/{_fig}.rst", category="4.4 Muscle models"),
-        params:
-            figure=_fig,
-            model=_model,
-            style=config["figures"],
-        log:
-            f"logs/figures/{_fig}.log",
-        benchmark:
-            f"benchmarks/figures/{_fig}.tsv"
-        script:
-            "../scripts/msk_figure_curves.py"
-
-
-for _fig, (_stem, _motion, _kind) in MSK_LOAD_FIGS.items():
-
-    rule:
-        name:
-            f"{_fig}_msk"
-        input:
-            tables=msk_targets.figure_load_inputs(config, _motion, _kind),
-        output:
-            report(fig(_stem), caption=f"../report/{_fig}.rst", category="5.3 Joint load"),
-        params:
-            figure=_fig,
-            kind=_kind,
-            motion=_motion,
-            x_axis=MSK_CFG["x_axis"][_motion],
-            reference_model=MSK_CFG["reference_model"],
-            style=config["figures"],
-        log:
-            f"logs/figures/{_fig}.log",
-        benchmark:
-            f"benchmarks/figures/{_fig}.tsv"
-        script:
-            "../scripts/msk_figure_load.py"
-
-
 if msk_enabled():
-  register(
-    outputs=[f"{MSK}/tab08_motions.tsv", f"{MSK}/tab09_muscles.tsv", f"{MSK}/tab10_segments.tsv",
-             f"{MSK}/curves/force_length.tsv", f"{MSK}/load_summary.tsv"] + msk_targets.load_tables(config),
-    figures=[s for s, _ in MSK_CURVE_FIGS.values()] + [s for s, _, _ in MSK_LOAD_FIGS.values()],
-    raw=[MSK_MODEL] + [msk_targets.trial_file(config, t) for t in MSK_TRIALS],
-  )
+
+    register(outputs=MSK.outputs(config), raw=MSK.raw_inputs(config))
 
 
 # --------------------------------------------------------------------------- the peer (on demand)
@@ -217,23 +140,20 @@ rule msk_opensim_comparison:
     """OpenSim StaticOptimization + JointReaction against our solver (not part of `all`)."""
     input:
         model=MSK_MODEL,
-        geometry=expand(f"{MSK}/geometry/anatomical/{{trial}}.parquet", trial=MSK_OSIM["trials"]),
+        geometry=expand(MSK.GEOMETRY, state="anatomical", trial=MSK_OSIM["trials"]),
         muscles=MSK_CFG["muscle_table"],
         segments=MSK_CFG["segment_table"],
     output:
-        summary=report(f"{MSK}/opensim_comparison.tsv", caption="../report/msk_opensim_comparison.rst",
+        summary=report(MSK.OPENSIM_COMPARISON, caption="../report/msk_opensim_comparison.rst",
                        category="5.3 Joint load"),
-        frames=expand(f"{MSK}/opensim/{{trial}}.tsv", trial=MSK_OSIM["trials"]),
+        frames=expand(MSK.OPENSIM_FRAMES, trial=MSK_OSIM["trials"]),
     params:
         trials=MSK_OSIM["trials"],
         model_name=MSK_OSIM["model"],
         convergence=MSK_OSIM["convergence_tolerance"],
         max_frames=MSK_OSIM["max_frames"],
-        constants=MSK_CFG["muscle_models"],
-        solver=MSK_CFG["solver"],
-        equilibrium_coordinates=MSK_CFG["equilibrium_coordinates"],
-        arm_bodies=MSK_CFG["arm_bodies"],
-        workdir=f"{MSK}/opensim/work",
+        workdir=f"{MSK.MSK}/opensim/work",
+        **MSK_SOLVER,
     log:
         "logs/msk/opensim_comparison.log",
     benchmark:

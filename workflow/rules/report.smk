@@ -21,6 +21,7 @@ rule report:
         config=config,
         raw=raw_inputs(),
         figures=figure_stems(),
+        chapter_figures=figure_registry.by_stage(config),
     log:
         "logs/report/dissertation.log",
     benchmark:

@@ -12,6 +12,7 @@ with logged(snakemake.log[0]) as log:
         html_path=snakemake.output.html,
         pdf_path=snakemake.output.pdf[0] if snakemake.output.pdf else None,
         expected_figures=snakemake.params.figures,
+        chapter_figures=snakemake.params.chapter_figures,
         registered=list(snakemake.input.outputs),
         log=log,
     )

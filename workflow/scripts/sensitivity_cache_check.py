@@ -6,7 +6,8 @@ from rtsa.verification.sensitivity import cache_check
 from rtsa.verification.selection import drawn_ids, geometry_run
 
 with logged(snakemake.log[0]) as log:
-    run = geometry_run(**snakemake.params.run, statistics=(snakemake.input.statistics or [None])[0])
+    p = snakemake.params
+    run = geometry_run(p.settings, (snakemake.input.statistics or [None])[0], p.threshold_hu, p.radiograph)
     sid = drawn_ids(snakemake.input.selection)[0]
     rows = []
     for analysis, cells in zip(snakemake.params.analyses, snakemake.input.cells):

@@ -4,6 +4,7 @@ from rtsa.verification.selection import geometry_run
 from rtsa.verification.virtual_surgery import shoulder_job
 
 with logged(snakemake.log[0]) as log:
-    run = geometry_run(**snakemake.params.run, statistics=(snakemake.input.statistics or [None])[0])
+    p = snakemake.params
+    run = geometry_run(p.settings, (snakemake.input.statistics or [None])[0], p.threshold_hu, p.radiograph)
     out = shoulder_job(snakemake.input.sheet, snakemake.input.selection, snakemake.wildcards.shoulder, run)
     write_json(out, snakemake.output[0])

@@ -8,7 +8,16 @@ from itertools import product
 from pathlib import Path
 
 MSK = "results/msk"
+GEOMETRY = MSK + "/geometry/{state}/{trial}.parquet"
 LOAD = MSK + "/load/{state}/{model}/{trial}_{mode}.tsv"
+TAB08 = f"{MSK}/tab08_motions.tsv"
+TAB09 = f"{MSK}/tab09_muscles.tsv"
+TAB10 = f"{MSK}/tab10_segments.tsv"
+CURVES = f"{MSK}/curves/force_length.tsv"
+SUMMARY = f"{MSK}/load_summary.tsv"
+OPENSIM_COMPARISON = f"{MSK}/opensim_comparison.tsv"
+OPENSIM_FRAMES = MSK + "/opensim/{trial}.tsv"
+MODELS = "haeufle|thelen|mclean|geyer"  # the four Hill-type models (wildcard constraint)
 
 
 def model_file(config) -> str:
@@ -46,6 +55,21 @@ def figure_load_inputs(config, motion: str, kind: str) -> list[str]:
     if kind == "muscles":
         return load_tables(config, ["anatomical"], [ref], [m["figure_trial"][motion]])
     return load_tables(config, ["anatomical"], [ref], trials_of(config, motion))
+
+
+def solver_params(config) -> dict:
+    """How every joint-load job solves (this stage's and the virtual-RTSA stage's)."""
+    m = config["msk"]
+    return {"constants": m["muscle_models"], "solver": m["solver"],
+            "equilibrium_coordinates": m["equilibrium_coordinates"], "arm_bodies": m["arm_bodies"]}
+
+
+def outputs(config) -> list[str]:
+    return [TAB08, TAB09, TAB10, CURVES, SUMMARY] + load_tables(config)
+
+
+def raw_inputs(config) -> list[str]:
+    return [model_file(config)] + [trial_file(config, t) for t in config["msk"]["trials"]]
 
 
 def config_problems(config) -> list[str]:

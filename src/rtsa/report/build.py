@@ -35,12 +35,13 @@ def collect_provenance(config: Mapping, *, root: str | Path, raw_inputs: Iterabl
 def build_report(spec_path: str | Path, config: Mapping, *, root: str | Path, report_dir: str | Path,
                  schema_dir: str | Path, raw_inputs: Iterable[str | Path], html_path: str | Path,
                  pdf_path: str | Path | None = None, expected_figures: Iterable[str] | None = None,
-                 registered: Iterable[str] | None = None, log=None) -> list[str]:
+                 registered: Iterable[str] | None = None, chapter_figures: Mapping | None = None,
+                 log=None) -> list[str]:
     start = time.perf_counter()
     spec = yaml.safe_load(Path(spec_path).read_text())
     provenance = collect_provenance(config, root=root, raw_inputs=raw_inputs)
     page = build_html(spec, config, root=root, report_dir=report_dir, schema_dir=schema_dir, provenance=provenance,
-                      expected_figures=expected_figures, registered=registered)
+                      expected_figures=expected_figures, registered=registered, chapter_figures=chapter_figures)
     html_path = Path(html_path)
     html_path.parent.mkdir(parents=True, exist_ok=True)
     tmp = html_path.with_suffix(".html.part")

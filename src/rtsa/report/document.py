@@ -308,11 +308,15 @@ def chapter_block(ctx: Context, chapter: Mapping, figures_dir: str) -> dict:
 
 def build_html(spec: Mapping, config: Mapping, *, root: str | Path, report_dir: str | Path,
                schema_dir: str | Path, provenance: Mapping, figures_dir: str = "results/figures",
-               expected_figures=None, registered=None) -> str:
+               expected_figures=None, registered=None, chapter_figures=None) -> str:
+    """The document. A chapter's figures are ``chapter_figures[chapter id]`` (the figure registry's
+    stems of that stage), else the chapter's own ``figures`` list of the spec."""
     ctx = Context(config=config, root=Path(root), report_dir=Path(report_dir), schema_dir=Path(schema_dir),
                   expected_figures=None if expected_figures is None else set(expected_figures),
                   registered=None if registered is None else {Path(r).as_posix() for r in registered})
-    chapters = [chapter_block(ctx, ch, figures_dir) for ch in spec["chapters"]]
+    chapter_figures = dict(chapter_figures or {})
+    chapters = [chapter_block(ctx, {**ch, "figures": chapter_figures.get(ch["id"], ch.get("figures", []))}, figures_dir)
+                for ch in spec["chapters"]]
     # every figure the workflow made appears: those no chapter lists go to a last chapter
     made = sorted({p.stem for p in ctx.path(figures_dir).glob("*.png")}) if ctx.path(figures_dir).is_dir() else []
     extra = [s for s in made if s not in ctx.used_figures]

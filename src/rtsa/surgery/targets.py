@@ -3,17 +3,52 @@ workflow/rules/surgery.smk, so that the rule file holds rules only)."""
 
 from __future__ import annotations
 
-from rtsa.surgery.states import fmt, grid_spec, grid_state
+from pathlib import Path
+
+from rtsa.msk import targets as msk_targets
+from rtsa.surgery.states import grid_spec, grid_state
 
 
 SURGERY = "results/surgery"
 MODES = ("active", "passive")
+STATES = f"{SURGERY}/states.tsv"
+GEOMETRY = SURGERY + "/geometry/{state}/{trial}.parquet"
+LOAD = SURGERY + "/load/{state}/{model}/{trial}_{mode}.tsv"
+GRID = f"{SURGERY}/grid/geometry"
+GRID_ROW = GRID + "/p{prol}/l{lat}/{trial}.parquet"
+GRID_REFERENCE = GRID + "/reference/{trial}.parquet"
+GRID_TRIAL_LOAD = SURGERY + "/grid/load_{gtrial}.tsv"
+GRID_LOAD = f"{SURGERY}/grid_load.tsv"
+SAFE_ZONE = f"{SURGERY}/safe_zone.tsv"
+COMPARISON_SUMMARY = f"{SURGERY}/comparison_summary.tsv"
+
+
+def comparison(state: str) -> str:
+    """Before/after table of one state (no_rc, rtsa)."""
+    return f"{SURGERY}/comparison_{state}.tsv"
+
+
+def outputs(config) -> list[str]:
+    return [STATES, GRID_LOAD, SAFE_ZONE, comparison("no_rc"), comparison("rtsa"), COMPARISON_SUMMARY]
+
+
+def statistics_input(config, cohort_statistics: str) -> list[str]:
+    """The cohort statistics the RTSA state's numbers come from, as an input of the states rule:
+    none for source 'fixed'; for 'auto' the file when the cohort stage makes it or it exists."""
+    par = config["surgery"]["parameters"]
+    if par["source"] == "fixed":
+        return []
+    path = par["statistics"]
+    if par["source"] == "cohort" or path == cohort_statistics or Path(path).exists():
+        return [path]
+    return []
 
 
 def load_table(state: str, trial: str, mode: str, model: str) -> str:
     """Load table of a state: the msk stage's for 'anatomical', this stage's otherwise."""
-    base = "results/msk" if state == "anatomical" else SURGERY
-    return f"{base}/load/{state}/{model}/{trial}_{mode}.tsv"
+    if state == "anatomical":
+        return msk_targets.LOAD.format(state=state, model=model, trial=trial, mode=mode)
+    return LOAD.format(state=state, model=model, trial=trial, mode=mode)
 
 
 def comparison_loads(config: dict, state: str) -> list[str]:
@@ -41,44 +76,6 @@ def grid_row_jobs(config: dict, prol: str) -> list[tuple[str, str]]:
     _, lat = grid_spec(config["surgery"])
     trials = list(config["surgery"]["safe_zone"]["trials"].values())
     return [(grid_state(float(prol), lt), t) for lt in lat for t in trials]
-
-
-def figure_specs(config: dict) -> dict[str, tuple]:
-    """fig -> (stem, kind, motion, extra) of Fig. 91-107."""
-    s = config["surgery"]
-    figs = {}
-    for i, motion in enumerate(["abduction", "flexion", "shrug"]):
-        figs[f"fig{91 + i}"] = (f"fig{91 + i}_surgery_no_rc_{motion}", "load", motion, "no_rc")
-        figs[f"fig{94 + i}"] = (f"fig{94 + i}_surgery_rtsa_{motion}", "load", motion, "rtsa")
-        figs[f"fig{97 + i}"] = (f"fig{97 + i}_surgery_components_{motion}", "components", motion, "rtsa")
-    figs["fig100"] = ("fig100_surgery_muscle_forces_abduction", "muscles", "abduction", "rtsa")
-    for i, motion in enumerate(["abduction", "flexion"]):
-        if motion not in s["safe_zone"]["trials"]:
-            continue
-        for k, angle in enumerate(s["safe_zone"]["angles_deg"][:3]):
-            n = 101 + 3 * i + k
-            figs[f"fig{n}"] = (f"fig{n}_safe_zone_{motion}_{fmt(angle).replace('.', 'p')}deg", "safe_zone",
-                               motion, float(angle))
-    figs["fig107"] = ("fig107_surgery_muscle_forces_prolongation", "fig107", "abduction", None)
-    return dict(sorted(figs.items(), key=lambda kv: int(kv[0][3:])))
-
-
-def figure_inputs(config: dict, kind: str, motion: str, extra) -> dict[str, str]:
-    s = config["surgery"]
-    model = s["model"]
-    states = f"{SURGERY}/states.tsv"
-    if kind == "load":
-        return {"comparison": f"{SURGERY}/comparison_{extra}.tsv"}
-    if kind == "components":
-        return {"comparison": f"{SURGERY}/comparison_rtsa.tsv"}
-    if kind == "safe_zone":
-        return {"grid": f"{SURGERY}/grid_load.tsv", "states": states}
-    trial = s["comparison_trials"][motion]
-    if kind == "muscles":
-        return {"before": load_table("anatomical", trial, "active", model),
-                "after": load_table("rtsa", trial, "active", model)}
-    return {"a": load_table("fig107_a", trial, "active", model), "b": load_table("fig107_b", trial, "active", model),
-            "states": states}
 
 
 def config_problems(config: dict) -> list[str]:

@@ -53,15 +53,6 @@ import pandas as pd
 log = logging.getLogger(__name__)
 
 ANALYSES = ("rotation", "magnification", "ratio", "sphere_area", "nodes")
-TABLE = {"rotation": 3, "magnification": 4, "ratio": 5, "sphere_area": 6, "nodes": 7}
-FIGURE = {"rotation": "fig51", "magnification": "fig52", "ratio": "fig53", "sphere_area": "fig54", "nodes": "fig55"}
-FIGURE_STEMS = {
-    "rotation": "fig51_sensitivity_rotation",
-    "magnification": "fig52_sensitivity_magnification",
-    "ratio": "fig53_sensitivity_ratio",
-    "sphere_area": "fig54_sensitivity_sphere_area",
-    "nodes": "fig55_sensitivity_nodes",
-}
 VALUE_LABEL = {
     "rotation": "Number of increments to full circle",
     "magnification": "Humerus magnification (contour scale) [%]",
@@ -502,7 +493,7 @@ def cache_check(sheet_path, selection_path, default_path, cells_path, shoulder_i
             "seconds_cached": float(cached["seconds"].sum())}
 
 
-__all__ = ["cache_check", "analysis_job", "table_job", "ANALYSES", "TABLE", "FIGURE", "FIGURE_STEMS", "VALUE_LABEL", "LONG_COLUMNS", "RESULT_COLUMNS",
+__all__ = ["cache_check", "analysis_job", "table_job", "ANALYSES", "VALUE_LABEL", "LONG_COLUMNS", "RESULT_COLUMNS",
            "overrides", "settings_for", "default_value", "marked_value", "optimised_value", "ShoulderInputs",
            "load_inputs", "run_cell", "run_default", "run_analysis", "memoised_scans", "aggregate",
            "display_table", "value_text", "cell_record", "same_settings"]

@@ -1,0 +1,25 @@
+"""Where the generated demo cohort is written (workflow/rules/demo.smk) and how a stage tells
+whether it reads the demo or configured real data (an empty ``data.<stage>.sheet``)."""
+
+from __future__ import annotations
+
+DEMO = "results/demo"
+MAGNIFICATION = f"{DEMO}/magnification"
+MAGNIFICATION_SHEET = f"{MAGNIFICATION}/radiographs.tsv"
+MAGNIFICATION_DICOM = f"{MAGNIFICATION}/dicom"
+MAGNIFICATION_ANNOTATIONS = f"{MAGNIFICATION}/annotations"
+MAGNIFICATION_TRUTH = f"{MAGNIFICATION}/ground_truth.tsv"
+GEOMETRY = f"{DEMO}/geometry"
+GEOMETRY_SHEET = f"{GEOMETRY}/shoulders.tsv"
+GEOMETRY_SHOULDERS = f"{GEOMETRY}/shoulders"
+GEOMETRY_TRUTH = f"{GEOMETRY}/ground_truth.tsv"
+
+
+def data_path(config, section: str, key: str) -> str:
+    """``config[data][section][key]``, or "" when not set."""
+    return config.get("data", {}).get(section, {}).get(key, "") or ""
+
+
+def uses_demo(config, section: str) -> bool:
+    """The stage reads the generated demo when its real-data sheet is not configured."""
+    return data_path(config, section, "sheet") == ""

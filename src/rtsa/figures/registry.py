@@ -1,0 +1,196 @@
+"""Every numbered figure of the dissertation, declared once.
+
+A :class:`Figure` says what the workflow and the document need to know about one figure: its
+number and file stem, the stage (= the document's chapter) it belongs to, the function that
+draws it, the tables it reads, the keyword arguments it takes from the config, its caption file
+and its report category. Everything else reads this list:
+
+* ``workflow/rules/figures.smk`` makes one rule per figure (rule name = file stem) and registers
+  the figures of the enabled stages in the targets ``all`` and ``figures``;
+* ``workflow/scripts/figure.py`` draws any figure with :func:`render`;
+* the document (:mod:`rtsa.report.document`) places each chapter's figures from
+  :func:`by_stage`;
+* the tests check the captions, stems and rules against it.
+
+Adding a figure: write the drawing function in ``rtsa.figures.<stage>`` (keyword arguments named
+after its input tables, then ``stem`` and ``style``), add one :class:`Figure` below and a caption
+``workflow/report/fig<number>.rst``.
+"""
+
+from __future__ import annotations
+
+import importlib
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+from rtsa.cohort import targets as cohort
+from rtsa.magnification import targets as magnification
+from rtsa.msk import targets as msk
+from rtsa.surgery import targets as surgery
+from rtsa.surgery.states import fmt
+from rtsa.verification import targets as verification
+from rtsa.verification.sensitivity import ANALYSES
+
+CAPTIONS = "workflow/report"
+MOTIONS = ("abduction", "flexion", "shrug")
+MSK_MODELS = ("haeufle", "thelen", "mclean", "geyer")  # Fig. 64-67 show all four, whatever msk.models runs
+
+# how a figure's input tables are read (identifiers as strings, not numbers)
+COHORT_DTYPES = {"shoulder_id": "str", "patient_id": "str", "surgeon": "str"}
+MAGNIFICATION_DTYPES = {"image_id": "str", "sex": "str"}
+SENSITIVITY_DTYPES = {"shoulder_id": "str", "patient_id": "str", "label": "str", "flag": "str"}
+
+
+@dataclass(frozen=True)
+class Figure:
+    number: int
+    name: str  # the stem without its "fig<number>_" prefix
+    stage: str  # magnification | verification | cohort | msk | surgery (= the document's chapter id)
+    draw: str  # "module:function"; called as function(**tables, **params, stem=..., style=...)
+    inputs: Mapping[str, str | list[str]]  # argument name -> table (a list of files: a list of tables)
+    category: str  # category in `snakemake --report`
+    params: Mapping = field(default_factory=dict)  # further keyword arguments (from the config)
+    dtypes: Mapping[str, Mapping] = field(default_factory=dict)  # argument name -> read_tsv dtype
+    enabled: bool = True  # in `all` / `figures` with this config (the rule exists either way)
+
+    @property
+    def stem(self) -> str:
+        return f"fig{self.number}_{self.name}"
+
+    @property
+    def caption(self) -> str:
+        return f"{CAPTIONS}/fig{self.number}.rst"
+
+
+def _magnification(config) -> list[Figure]:
+    common = {"cohort": magnification.COHORT, "statistics": magnification.STATISTICS}
+    kw = dict(stage="magnification", category="5.1 Magnification", dtypes={"cohort": MAGNIFICATION_DTYPES})
+    return [
+        Figure(71, "magnification_histogram", draw="rtsa.figures.magnification:fig71_histogram", inputs=common, **kw),
+        Figure(72, "magnification_regression", draw="rtsa.figures.magnification:fig72_regression",
+               inputs={**common, "lines": magnification.FIT_LINES}, **kw),
+    ]
+
+
+def _sensitivity(config) -> list[Figure]:
+    run = set(verification.analyses(config))
+    return [Figure(51 + i, f"sensitivity_{a}", stage="verification", draw="rtsa.figures.sensitivity:sensitivity_figure",
+                   inputs={"long": verification.SENS_LONG.format(analysis=a)}, params={"analysis": a},
+                   dtypes={"long": SENSITIVITY_DTYPES}, category="4.2 Verification and sensitivity",
+                   enabled=a in run)
+            for i, a in enumerate(ANALYSES)]
+
+
+def _cohort(config) -> list[Figure]:
+    c = config["cohort"]
+    common = {"cohort": cohort.INPUT, "statistics": cohort.STATISTICS}
+    kw = dict(stage="cohort", category="5.2 Geometry", dtypes={"cohort": COHORT_DTYPES})
+    mod = "rtsa.figures.cohort"
+    bins = {"bin_mm": c["histogram_bin_mm"]}
+    return [
+        Figure(73, "cor_shift_histogram", draw=f"{mod}:fig73_cor_histogram", inputs=common, params=bins, **kw),
+        Figure(74, "prolongation_histogram", draw=f"{mod}:fig74_prolongation_histogram", inputs=common, params=bins,
+               **kw),
+        Figure(75, "prolongation_by_sex", draw=f"{mod}:fig75_sex", inputs=common, **kw),
+        Figure(76, "prolongation_by_side", draw=f"{mod}:fig76_side", inputs=common, **kw),
+        Figure(77, "prolongation_by_glenosphere", draw=f"{mod}:fig77_glenosphere", inputs=common, **kw),
+        Figure(78, "prolongation_by_indication", draw=f"{mod}:fig78_indication", inputs=common,
+               params={"order": c["anova"]["indication"].get("order")}, **kw),
+        Figure(79, "prolongation_by_surgeon", draw=f"{mod}:fig79_surgeon", inputs=common,
+               params={"order": c["anova"]["surgeon"].get("order")}, **kw),
+        Figure(80, "prolongation_correlations", draw=f"{mod}:fig80_pearson",
+               inputs={**common, "lines": cohort.FIT_LINES}, **kw),
+        Figure(81, "correlation_matrix", draw=f"{mod}:fig81_correlation_matrix",
+               inputs={"correlations": cohort.CORRELATIONS}, params={"alpha": c["alpha"]}, **kw),
+    ]
+
+
+def msk_enabled(config) -> bool:
+    """The joint-load and RTSA stages run only with a model directory (data.msk.model_dir)."""
+    return bool(config["data"].get("msk", {}).get("model_dir", ""))
+
+
+def _msk(config) -> list[Figure]:
+    on = msk_enabled(config)
+    curves = {"curves": msk.CURVES}
+    mod = "rtsa.figures.msk"
+    out = [Figure(64 + i, f"msk_{m}_force_length", stage="msk", draw=f"{mod}:force_length", inputs=curves,
+                  params={"model": m}, category="4.4 Muscle models", enabled=on)
+           for i, m in enumerate(MSK_MODELS)]
+    out.append(Figure(68, "msk_tendon_force_length", stage="msk", draw=f"{mod}:tendon_curves", inputs=curves,
+                      category="4.4 Muscle models", enabled=on))
+    for first, kind, name, fn in ((82, "models", "load_models", "load_by_model"),
+                                  (85, "muscles", "muscle_forces", "muscle_forces"),
+                                  (88, "trials", "load_trials", "load_by_trial")):
+        for i, motion in enumerate(MOTIONS):
+            out.append(Figure(first + i, f"msk_{name}_{motion}", stage="msk", draw=f"{mod}:{fn}",
+                              inputs={"tables": msk.figure_load_inputs(config, motion, kind)},
+                              params={"motion": motion, "x_axis": config["msk"]["x_axis"][motion]},
+                              category="5.3 Joint load", enabled=on))
+    return out
+
+
+def _surgery(config) -> list[Figure]:
+    on = msk_enabled(config)
+    s, x_axis = config["surgery"], config["msk"]["x_axis"]
+    mod = "rtsa.figures.surgery"
+    rtsa_kw = dict(stage="surgery", category="5.5 Virtual RTSA", enabled=on)
+    zone_kw = dict(stage="surgery", category="5.6 Safe zone", enabled=on)
+    out = []
+    for i, motion in enumerate(MOTIONS):
+        for first, state in ((91, "no_rc"), (94, "rtsa")):
+            out.append(Figure(first + i, f"surgery_{state}_{motion}", draw=f"{mod}:load_before_after",
+                              inputs={"comp": surgery.comparison(state)},
+                              params={"motion": motion, "x_axis": x_axis[motion]}, **rtsa_kw))
+        out.append(Figure(97 + i, f"surgery_components_{motion}", draw=f"{mod}:components_planes",
+                          inputs={"comp": surgery.comparison("rtsa")}, params={"motion": motion}, **rtsa_kw))
+    trial = s["comparison_trials"]["abduction"]
+    active = {"mode": "active", "model": s["model"], "trial": trial}
+    out.append(Figure(100, "surgery_muscle_forces_abduction", draw=f"{mod}:muscle_forces_before_after",
+                      inputs={"before": surgery.load_table("anatomical", **active),
+                              "after": surgery.load_table("rtsa", **active)},
+                      params={"x_axis": x_axis["abduction"]}, **rtsa_kw))
+    for i, motion in enumerate(("abduction", "flexion")):
+        if motion not in s["safe_zone"]["trials"]:
+            continue
+        for k, angle in enumerate(s["safe_zone"]["angles_deg"][:3]):
+            out.append(Figure(101 + 3 * i + k, f"safe_zone_{motion}_{fmt(angle).replace('.', 'p')}deg",
+                              draw=f"{mod}:safe_zone_map", inputs={"grid": surgery.GRID_LOAD, "states": surgery.STATES},
+                              params={"motion": motion, "angle": float(angle),
+                                      "levels": s["safe_zone"]["contour_levels"]}, **zone_kw))
+    out.append(Figure(107, "surgery_muscle_forces_prolongation", draw=f"{mod}:muscle_forces_prolongations",
+                      inputs={"a": surgery.load_table("fig107_a", **active), "b": surgery.load_table("fig107_b", **active),
+                              "states": surgery.STATES},
+                      params={"x_axis": x_axis["abduction"]}, **zone_kw))
+    return out
+
+
+def figures(config) -> list[Figure]:
+    """Every numbered figure with this configuration's inputs and parameters, by number."""
+    out = _magnification(config) + _sensitivity(config) + _cohort(config) + _msk(config) + _surgery(config)
+    numbers = [f.number for f in out]
+    if len(set(numbers)) != len(numbers):
+        raise ValueError(f"figure numbers declared twice: {sorted({n for n in numbers if numbers.count(n) > 1})}")
+    return sorted(out, key=lambda f: f.number)
+
+
+def by_stage(config) -> dict[str, list[str]]:
+    """Stage (= chapter id) -> the stems of its figures, by number."""
+    out: dict[str, list[str]] = {}
+    for f in figures(config):
+        out.setdefault(f.stage, []).append(f.stem)
+    return out
+
+
+def render(draw: str, inputs: Mapping[str, str | list[str]], params: Mapping, dtypes: Mapping, stem: str,
+           style: Mapping | None):
+    """Read the input tables and call the drawing function; returns the files written."""
+    from rtsa.io.tables import read_tsv
+
+    def read(name, path):
+        return read_tsv(path, dtype=dtypes.get(name))
+
+    tables = {name: [read(name, p) for p in paths] if isinstance(paths, (list, tuple)) else read(name, paths)
+              for name, paths in inputs.items()}
+    module, function = draw.split(":")
+    return getattr(importlib.import_module(module), function)(**tables, **params, stem=stem, style=style)

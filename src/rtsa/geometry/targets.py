@@ -1,0 +1,57 @@
+"""File names and targets of the per-shoulder geometry stage (workflow/rules/geometry.smk)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from rtsa.demo import targets as demo
+from rtsa.magnification import targets as magnification
+
+DIR = "results/geometry"
+SHEET = f"{DIR}/shoulders.tsv"  # the checked sheet (checkpoint), file columns relative to the working directory
+SHOULDER_JSON = DIR + "/{shoulder}/geometry.json"
+SHOULDER_STL = DIR + "/{shoulder}/humerus.stl"
+SHOULDER_FIGURE = DIR + "/{shoulder}/shoulder_complex"
+COHORT = f"{DIR}/cohort.tsv"
+EXCLUSIONS = f"{DIR}/exclusions.tsv"
+VALIDATION = f"{DIR}/validation.tsv"
+SEARCH_CHECK = f"{DIR}/search_check.tsv"
+FIGURE_INDEX = f"{DIR}/shoulder_complex_figures.tsv"
+FILE_COLUMNS = ("ct", "preop_radiograph", "postop_radiograph", "preop_segmentation", "postop_segmentation")
+ROW_COLUMNS = ("shoulder_id", "patient_id", "side", "glenosphere")
+
+
+def sheet_input(config) -> str:
+    """The shoulder sheet the stage starts from: the demo's, or data.geometry.sheet."""
+    if demo.uses_demo(config, "geometry"):
+        return demo.GEOMETRY_SHEET
+    sheet = demo.data_path(config, "geometry", "sheet")
+    if not Path(sheet).is_file():
+        raise FileNotFoundError(f"config data.geometry.sheet: {sheet} does not exist")
+    return sheet
+
+
+def sheet_root(config, sheet: str) -> str:
+    """Folder the sheet's file columns are relative to: data.geometry.root, else the sheet's folder."""
+    if demo.uses_demo(config, "geometry"):
+        return str(Path(sheet).parent)
+    return demo.data_path(config, "geometry", "root") or str(Path(sheet).parent)
+
+
+def statistics_input(config) -> list[str]:
+    """An empty geometry.magnification_range_pct means: the magnification study's observed range,
+    read from its statistics table, which is then an input of every geometry job."""
+    return [] if config["geometry"]["magnification_range_pct"] else [magnification.STATISTICS]
+
+
+def run_params(config) -> dict:
+    """How every job that runs the geometry method (stage 2 and stage 3) runs it: the settings,
+    the CT bone threshold and the radiograph reader's pixel-spacing arguments."""
+    g, m = config["geometry"], config["magnification"]
+    return {"settings": g, "threshold_hu": g["bone_threshold_hu"],
+            "radiograph": {k: m[k] for k in ("spacing_tag", "spacing_fallback", "device_correction")}}
+
+
+def outputs(config) -> list[str]:
+    out = [COHORT, EXCLUSIONS, FIGURE_INDEX, SEARCH_CHECK]
+    return out + ([VALIDATION] if demo.uses_demo(config, "geometry") else [])

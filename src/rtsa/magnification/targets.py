@@ -1,0 +1,37 @@
+"""File names and targets of the magnification stage (workflow/rules/magnification.smk)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from rtsa.demo import targets as demo
+
+DIR = "results/magnification"
+PER_IMAGE = f"{DIR}/per_image.tsv"
+EXCLUSIONS = f"{DIR}/exclusions.tsv"
+COHORT = f"{DIR}/cohort.tsv"
+ICC = f"{DIR}/icc.tsv"
+STATISTICS = f"{DIR}/statistics.tsv"
+FIT_LINES = f"{DIR}/fit_lines.tsv"
+VALIDATION = f"{DIR}/validation.tsv"
+
+
+def inputs(config) -> dict[str, str]:
+    """Sheet, image folder and annotation folder of the study; ``root`` is the folder the sheet's
+    ``file`` column is relative to. Raises FileNotFoundError naming a configured path that is missing."""
+    if demo.uses_demo(config, "magnification"):
+        return {"sheet": demo.MAGNIFICATION_SHEET, "images": demo.MAGNIFICATION_DICOM,
+                "root": demo.MAGNIFICATION, "annotations": demo.MAGNIFICATION_ANNOTATIONS}
+    sheet = Path(demo.data_path(config, "magnification", "sheet"))
+    images = demo.data_path(config, "magnification", "images_dir") or str(sheet.parent)
+    annotations = demo.data_path(config, "magnification", "annotations_dir") or str(sheet.parent / "annotations")
+    for what, path in (("sheet", sheet), ("images_dir", images), ("annotations_dir", annotations)):
+        if not Path(path).exists():
+            raise FileNotFoundError(f"config data.magnification.{what}: {path} does not exist")
+    return {"sheet": str(sheet), "images": images, "root": images, "annotations": annotations}
+
+
+def outputs(config) -> list[str]:
+    """The stage's tables in `all` (the validation against the ground truth on the demo only)."""
+    out = [PER_IMAGE, COHORT, EXCLUSIONS, ICC, STATISTICS]
+    return out + ([VALIDATION] if demo.uses_demo(config, "magnification") else [])

@@ -1,0 +1,97 @@
+"""The figure registry (rtsa.figures.registry) is the one place a figure is declared: every
+entry has a caption, a drawing function whose arguments match its inputs, a rule of the same
+name in the workflow, and the document places it in its stage's chapter."""
+
+from __future__ import annotations
+
+import importlib
+import inspect
+import re
+
+import pandas as pd
+import pytest
+import yaml
+
+from rtsa.figures import registry
+
+
+@pytest.fixture()
+def figures(repo_config):
+    return registry.figures(repo_config)
+
+
+def test_numbers_and_stems_are_unique_and_follow_one_scheme(figures):
+    numbers = [f.number for f in figures]
+    assert numbers == sorted(set(numbers))
+    assert all(re.fullmatch(r"fig\d+_[a-z0-9_]+", f.stem) for f in figures)
+    # the thesis's figures of these stages: 51-55, 64-68, 71-107
+    assert set(numbers) == set(range(51, 56)) | set(range(64, 69)) | set(range(71, 108))
+
+
+def test_every_figure_has_a_caption_and_a_function_taking_its_inputs(figures, root):
+    for f in figures:
+        assert (root / f.caption).is_file(), f.caption
+        module, name = f.draw.split(":")
+        fn = getattr(importlib.import_module(module), name)
+        params = inspect.signature(fn).parameters
+        for arg in [*f.inputs, *f.params, "stem", "style"]:
+            assert arg in params, f"{f.stem}: {f.draw} takes no argument {arg!r}"
+        required = [p for p, v in params.items() if v.default is inspect.Parameter.empty]
+        missing = [p for p in required if p not in {*f.inputs, *f.params, "stem", "style"}]
+        assert not missing, f"{f.stem}: {f.draw} needs {missing} that the registry does not give"
+
+
+def test_no_caption_file_without_a_figure(figures, root):
+    captions = {p.name for p in (root / "workflow" / "report").glob("fig*.rst")}
+    assert captions == {f"fig{f.number}.rst" for f in figures}
+
+
+def test_chapters_of_the_document_are_the_stages_of_the_figures(repo_config, root):
+    spec = yaml.safe_load((root / "workflow" / "report" / "dissertation.yaml").read_text())
+    chapters = {c["id"] for c in spec["chapters"]}
+    assert set(registry.by_stage(repo_config)) <= chapters
+    assert not any("figures" in c for c in spec["chapters"]), "figures are placed from the registry"
+
+
+def test_stage_switches_decide_what_is_in_all(repo_config):
+    on = {f.stem for f in registry.figures(repo_config) if f.enabled}
+    assert "fig82_msk_load_models_abduction" in on and "fig101_safe_zone_abduction_30deg" in on
+    repo_config["data"]["msk"]["model_dir"] = ""
+    repo_config["sensitivity"]["analyses"] = ["ratio"]
+    off = {f.stem for f in registry.figures(repo_config) if not f.enabled}
+    assert {f.stem for f in registry.figures(repo_config) if f.stage in ("msk", "surgery")} <= off
+    assert "fig53_sensitivity_ratio" not in off and "fig51_sensitivity_rotation" in off
+
+
+def test_inputs_and_parameters_follow_the_config(repo_config):
+    repo_config["msk"]["x_axis"]["abduction"] = "arm_elevation"
+    repo_config["surgery"]["safe_zone"]["angles_deg"] = [45]
+    figs = {f.number: f for f in registry.figures(repo_config)}
+    assert figs[82].params["x_axis"] == "arm_elevation"
+    assert figs[101].name == "safe_zone_abduction_45deg" and 102 not in figs
+    assert figs[73].params["bin_mm"] == repo_config["cohort"]["histogram_bin_mm"]
+
+
+def test_render_reads_the_tables_with_their_types_and_calls_the_function(tmp_path, monkeypatch):
+    table = tmp_path / "t.tsv"
+    pd.DataFrame({"shoulder_id": ["007"], "value": [1.5]}).to_csv(table, sep="\t", index=False)
+    seen = {}
+
+    def draw(cohort, tables, stem, style=None, scale=1.0):
+        seen.update(cohort=cohort, tables=tables, stem=stem, scale=scale)
+        return [stem + ".png"]
+
+    monkeypatch.setattr(registry, "_probe_draw", draw, raising=False)
+    out = registry.render("rtsa.figures.registry:_probe_draw", {"cohort": str(table), "tables": [str(table)] * 2},
+                          {"scale": 2.0}, {"cohort": {"shoulder_id": "str"}}, "out/fig1", None)
+    assert out == ["out/fig1.png"] and seen["scale"] == 2.0
+    assert seen["cohort"]["shoulder_id"].iat[0] == "007"  # identifiers stay strings
+    assert isinstance(seen["tables"], list) and len(seen["tables"]) == 2
+    assert seen["tables"][0]["shoulder_id"].iat[0] == 7
+
+
+def test_duplicate_numbers_are_refused(repo_config, monkeypatch):
+    extra = registry.Figure(71, "again", stage="magnification", draw="m:f", inputs={}, category="x")
+    monkeypatch.setattr(registry, "_cohort", lambda cfg: [extra])
+    with pytest.raises(ValueError, match="71"):
+        registry.figures(repo_config)
