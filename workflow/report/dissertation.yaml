@@ -57,7 +57,7 @@ chapters:
         columns: [icc, ci_low, ci_high, F, df1, df2, p, n_targets, n_raters, main_observer_included]
       - title: Statistics of the radiographic magnification
         file: results/magnification/statistics.tsv
-        columns: [name, group, n, estimate, sd, min, max, statistic, df, p, ci_low, ci_high]
+        columns: [name, groups, n, estimate, sd, min, max, statistic, df1, p, ci_low, ci_high]
       - title: "Validation on the demo cohort: measured minus true magnification [percentage points]"
         file: results/magnification/validation.tsv
         optional: true

@@ -12,7 +12,7 @@ LABELS = {"all": "all", "F": "female", "M": "male"}
 
 
 def _stat(table: pd.DataFrame, name: str, group: str) -> pd.Series:
-    row = table[(table["name"] == name) & (table["group"] == group)]
+    row = table[(table["name"] == name) & (table["groups"] == group)]
     if row.empty:
         raise KeyError(f"statistics table has no row {name}/{group}")
     return row.iloc[0]

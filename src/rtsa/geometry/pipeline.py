@@ -153,9 +153,9 @@ def magnification_range_from_statistics(path) -> tuple[float, float]:
     from rtsa.io.tables import read_tsv
 
     st = read_tsv(path)
-    row = st[(st["name"] == "magnification") & (st["group"].astype(str) == "all")]
+    row = st[(st["name"] == "magnification") & (st["groups"].astype(str) == "all")]
     if row.empty:
-        raise InputDataError(path, "no row name=magnification, group=all (the study's descriptive statistics)")
+        raise InputDataError(path, "no row name=magnification, groups=all (the study's descriptive statistics)")
     lo, hi = float(row["min"].iloc[0]), float(row["max"].iloc[0])
     if not (np.isfinite(lo) and np.isfinite(hi) and hi >= lo):
         raise InputDataError(path, f"magnification min/max are not a range: {lo}, {hi}")

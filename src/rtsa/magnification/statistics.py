@@ -1,9 +1,11 @@
 """Statistics of the magnification study (thesis 4.1, 4.7, 5.1) as result tables.
 
 Every row carries the sentence the thesis would print for it. Column contract of
-``statistics.tsv`` (later stages and the report read it): name, group, n, statistic, df, df2,
-p, estimate, sd, min, max, se, ci_low, ci_high, sentence. The descriptive row with
-name == "magnification" and group == "all" holds the cohort's mean (estimate), SD, min and
+``statistics.tsv`` (later stages and the report read it): name, groups, n, statistic, df1, df2,
+p, estimate, sd, min, max, se, ci_low, ci_high, sentence - the vocabulary of the cohort
+statistics (``rtsa.cohort.statistics``): ``groups`` is the group or comparison a row is about,
+``df1``/``df2`` the (first/second) degrees of freedom. The descriptive row with
+name == "magnification" and groups == "all" holds the cohort's mean (estimate), SD, min and
 max in percent; the geometry stage bounds its magnification scan with min and max.
 """
 
@@ -16,8 +18,10 @@ from rtsa.stats import sentences as s
 from rtsa.stats.agreement import icc21
 from rtsa.stats.inference import describe, line_band, ols, pearson, shapiro_wilk, welch_ttest
 
-STAT_COLUMNS = ["name", "group", "n", "statistic", "df", "df2", "p", "estimate", "sd", "min", "max",
+STAT_COLUMNS = ["name", "groups", "n", "statistic", "df1", "df2", "p", "estimate", "sd", "min", "max",
                 "se", "ci_low", "ci_high", "sentence"]
+# the statistics helpers' keys -> the table's columns
+_COLUMN_NAMES = {"group": "groups", "df": "df1"}
 SEX_WORDS = {"all": "all patients", "F": "female patients", "M": "male patients"}
 
 
@@ -103,7 +107,7 @@ def study_statistics(cohort: pd.DataFrame, alpha: float = 0.05) -> tuple[pd.Data
         band = line_band(x, m, grid, alpha)
         band.insert(0, "predictor", var)
         lines.append(band)
-    table = pd.DataFrame(rows).reindex(columns=STAT_COLUMNS)
+    table = pd.DataFrame(rows).rename(columns=_COLUMN_NAMES).reindex(columns=STAT_COLUMNS)
     return table, pd.concat(lines, ignore_index=True)
 
 
