@@ -20,6 +20,7 @@ from rtsa.geometry.segmentation import read_segmentation
 from rtsa.geometry.shoulder import OUTPUT_COLUMNS, GeometrySettings, RadiographInput, measure_shoulder
 from rtsa.io.ct import read_ct_series, read_stl
 from rtsa.io.dicom import read_radiograph
+from rtsa.geometry.targets import FILE_COLUMNS
 from rtsa.io.sheets import numeric_columns, read_table
 
 SHEET_COLUMNS = ["shoulder_id", "patient_id", "side", "sex", "age_years", "height_cm", "weight_kg", "indication",
@@ -178,7 +179,6 @@ def settings_from_config(cfg: dict, statistics_path=None, **override) -> Geometr
     return GeometrySettings.from_config(cfg, **kw)
 
 
-FILE_COLUMNS = ["ct", "preop_radiograph", "postop_radiograph", "preop_segmentation", "postop_segmentation"]
 
 
 def checked_sheet(path, root=None) -> pd.DataFrame:
@@ -212,3 +212,14 @@ def compare_search(row: dict, root, settings: GeometrySettings, *, threshold_hu:
                         for k in ("view_angle_deg", "magnification_pct", "iou", "n_fits")},
                      **res["results"]})
     return pd.DataFrame(rows)
+
+
+def job_arguments(params, inputs) -> tuple[dict, GeometrySettings, dict]:
+    """What a geometry rule's job (workflow/rules/geometry.smk) passes to :func:`run_shoulder` /
+    :func:`compare_search`: the sheet row with the shoulder's files, the settings (the observed
+    magnification range from the ``statistics`` input when the config leaves it empty) and the
+    readers' keyword arguments."""
+    row = dict(params.row)
+    row.update({k: inputs[k] for k in FILE_COLUMNS})
+    settings = settings_from_config(params.settings, inputs.get("statistics"))
+    return row, settings, {"threshold_hu": params.threshold_hu, "radiograph_kw": params.radiograph}

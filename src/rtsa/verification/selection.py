@@ -15,6 +15,7 @@ import numpy as np
 import pandas as pd
 
 from rtsa.errors import InputDataError
+from rtsa.geometry.targets import FILE_COLUMNS
 
 SELECTION_COLUMNS = ["label", "shoulder_id", "patient_id", "side", "glenosphere", "draw_seed", "draw_index"]
 
@@ -121,7 +122,6 @@ def drawn_ids(selection_path) -> list[str]:
         return [r["shoulder_id"] for r in csv.DictReader(fh, delimiter="\t")]
 
 
-SHEET_FILE_COLUMNS = ("ct", "preop_radiograph", "postop_radiograph", "preop_segmentation", "postop_segmentation")
 
 
 def sheet_files(sheet_path, shoulder_id: str) -> list[str]:
@@ -129,6 +129,6 @@ def sheet_files(sheet_path, shoulder_id: str) -> list[str]:
     with open(sheet_path, newline="") as fh:
         for r in csv.DictReader(fh, delimiter="\t"):
             if r["shoulder_id"] == shoulder_id:
-                return [r[c] for c in SHEET_FILE_COLUMNS]
+                return [r[c] for c in FILE_COLUMNS]
     return []
 
