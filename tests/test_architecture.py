@@ -3,10 +3,23 @@
 from __future__ import annotations
 
 import ast
+import contextlib
+import io
+import json
+from dataclasses import dataclass
+from pathlib import Path
 
-from conftest import ROOT
+import pytest
+
+from conftest import ROOT, copy_workflow
 
 SRC = ROOT / "src" / "rtsa"
+# Target rules that only collect the outputs of other rules: no job runs for them, so they have
+# no log and no benchmark. Any other rule without shell/script/run must be listed here.
+COLLECTORS = {"all", "figures"}
+# The one lint the project accepts: a pinned pip environment replaces per-rule conda
+# environments (README "Conventions").
+CONDA_LINT = "Specify a conda environment or container for each rule."
 
 
 def _imports(path):
@@ -37,15 +50,124 @@ def test_only_validation_code_mentions_ground_truth():
     assert offenders == []
 
 
-def test_rules_declare_log_and_benchmark():
-    text = "\n".join(p.read_text() for p in (ROOT / "workflow" / "rules").glob("*.smk"))
-    blocks = [b for b in text.split("\nrule ")[1:]]
-    missing = []
-    for block in blocks:
-        name = block.split(":")[0].strip()
-        body = block.split("\nrule ")[0]
-        if name in {"all", "figures"} or "localrule" in body:
-            continue
-        if "log:" not in body or "benchmark:" not in body:
-            missing.append(name)
-    assert missing == []
+# ------------------------------------------------------------------- the workflow as Snakemake reads it
+
+
+@dataclass(frozen=True)
+class RuleFacts:
+    name: str
+    checkpoint: bool
+    log: bool
+    benchmark: bool
+    runs_job: bool  # has shell:, script:, run:, ... (not only input:)
+    defined_at: tuple[str, int]  # (Snakefile, line of the compiled rule): the same for looped rules
+
+
+@dataclass(frozen=True)
+class ParsedWorkflow:
+    rules: list[RuleFacts]
+    lints: dict  # as `snakemake --lint json` prints it: {"snakefiles": [...], "rules": [...]}
+
+
+def parse_workflow(workdir: Path) -> ParsedWorkflow:
+    """The workflow in ``workdir`` read by Snakemake's Python API (no DAG, no job): every rule,
+    checkpoints and rules made in loops included, and its lints."""
+    from snakemake.api import SnakemakeApi
+    from snakemake.settings.types import OutputSettings, ResourceSettings
+
+    lint_json = io.StringIO()
+    with SnakemakeApi(OutputSettings(enable_file_logging=False)) as api:
+        wf_api = api.workflow(ResourceSettings(cores=1), snakefile=workdir / "Snakefile", workdir=workdir)
+        # the API has no public accessor of the parsed Workflow; list_rules() uses the same one
+        rules = [RuleFacts(r.name, r.is_checkpoint, bool(r.log), bool(r.benchmark), not r.norun,
+                           (r.snakefile, r.lineno))
+                 for r in wf_api._workflow.rules]
+        with contextlib.redirect_stdout(lint_json):
+            wf_api.lint(json=True)  # (`snakemake --lint json` of 9.27 prints text)
+    return ParsedWorkflow(rules, json.loads(lint_json.getvalue()))
+
+
+def rules_without_log_or_benchmark(parsed: ParsedWorkflow) -> dict[str, list[str]]:
+    missing = {r.name: [what for what, has in (("log", r.log), ("benchmark", r.benchmark)) if not has]
+               for r in parsed.rules if r.name not in COLLECTORS}
+    return {name: what for name, what in missing.items() if what}
+
+
+def unexpected_lints(parsed: ParsedWorkflow) -> list[tuple[str, str]]:
+    """(where, lint title) of every lint but the accepted conda one."""
+    found = [(item["for"].get("rule", item["for"]["snakefile"]), lint["title"])
+             for group in ("snakefiles", "rules") for item in parsed.lints[group] for lint in item["lints"]]
+    return [f for f in found if f[1] != CONDA_LINT]
+
+
+@pytest.fixture(scope="module")
+def parsed(tmp_path_factory) -> ParsedWorkflow:
+    # a copy, so that Snakemake's .snakemake/ folder is not written into the checkout
+    return parse_workflow(copy_workflow(tmp_path_factory.mktemp("parsed") / "wf"))
+
+
+# rules added to a copy of the workflow: a looped rule without log and benchmark, a checkpoint
+# without benchmark and an unlisted rule that only collects
+BROKEN_RULES = '''
+
+for _name in ("unlogged_a", "unlogged_b"):
+
+    rule:
+        name:
+            _name
+        output:
+            f"results/{_name}.txt"
+        shell:
+            "touch {output}"
+
+
+checkpoint unbenchmarked:
+    output:
+        "results/unbenchmarked.txt"
+    log:
+        "logs/unbenchmarked.log"
+    shell:
+        "touch {output} 2> {log}"
+
+
+rule collect_more:
+    input:
+        "results/unbenchmarked.txt",
+'''
+
+
+@pytest.fixture(scope="module")
+def parsed_broken(tmp_path_factory) -> ParsedWorkflow:
+    wd = copy_workflow(tmp_path_factory.mktemp("parsed_broken") / "wf")
+    with (wd / "workflow" / "rules" / "report.smk").open("a") as f:
+        f.write(BROKEN_RULES)
+    return parse_workflow(wd)
+
+
+def test_the_parse_sees_checkpoints_looped_rules_and_collectors(parsed):
+    names = [r.name for r in parsed.rules]
+    assert len(names) == len(set(names)) and COLLECTORS <= set(names)
+    assert any(r.checkpoint for r in parsed.rules)
+    definitions = [r.defined_at for r in parsed.rules]
+    assert any(definitions.count(d) > 1 for d in definitions)  # one rule statement, several rules
+
+
+def test_rules_declare_log_and_benchmark(parsed):
+    assert rules_without_log_or_benchmark(parsed) == {}
+
+
+def test_only_the_listed_collectors_run_no_job(parsed):
+    assert {r.name for r in parsed.rules if not r.runs_job} == COLLECTORS
+
+
+def test_lint_reports_only_the_conda_environment(parsed):
+    assert parsed.lints["rules"]  # the linter ran (and found the accepted lint)
+    assert unexpected_lints(parsed) == []
+
+
+def test_the_structure_checks_catch_a_rule_without_log(parsed_broken):
+    assert rules_without_log_or_benchmark(parsed_broken) == {
+        "unlogged_a": ["log", "benchmark"], "unlogged_b": ["log", "benchmark"], "unbenchmarked": ["benchmark"],
+        "collect_more": ["log", "benchmark"]}
+    assert {r.name for r in parsed_broken.rules if not r.runs_job} == COLLECTORS | {"collect_more"}
+    assert ("unlogged_b", "No log directive defined") in unexpected_lints(parsed_broken)
