@@ -16,6 +16,11 @@ ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
 
 
+def load_config() -> dict:
+    """config/config.yaml as a dict (read afresh on every call)."""
+    return yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+
+
 @pytest.fixture(scope="session")
 def root() -> Path:
     return ROOT
@@ -24,7 +29,7 @@ def root() -> Path:
 @pytest.fixture()
 def repo_config() -> dict:
     """A fresh copy of config/config.yaml as a dict."""
-    return copy.deepcopy(yaml.safe_load((ROOT / "config" / "config.yaml").read_text()))
+    return load_config()
 
 
 def copy_workflow(dest: Path, config: dict | None = None) -> Path:
@@ -34,9 +39,7 @@ def copy_workflow(dest: Path, config: dict | None = None) -> Path:
     checkout so that the copy finds the same inputs.
     """
     dest.mkdir(parents=True, exist_ok=True)
-    if config is None:
-        config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
-    config = copy.deepcopy(config)
+    config = copy.deepcopy(load_config() if config is None else config)
     _absolute_data_paths(config.get("data", {}))
     shutil.copy2(ROOT / "Snakefile", dest / "Snakefile")
     for sub in ("config", "workflow"):

@@ -4,16 +4,24 @@ from __future__ import annotations
 
 import ast
 import contextlib
+import copy
 import io
 import json
 from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
+import snakemake.utils
 
-from conftest import ROOT, copy_workflow
+from conftest import ROOT, copy_workflow, load_config
 
 SRC = ROOT / "src" / "rtsa"
+SCHEMA_DIR = ROOT / "config" / "schema"
+# The sections the Snakefile validates with config/schema/<section>.schema.yaml (top level),
+# demo_<section>.schema.yaml (demo.<section>) and data_<section>.schema.yaml (data.<section>);
+# config.schema.yaml validates the whole file.
+SCHEMA_SECTIONS = ("geometry", "cohort", "verification", "sensitivity", "msk", "surgery", "report")
+SCHEMA_PARENTS = {"": (), "demo_": ("demo",), "data_": ("data",)}
 # Target rules that only collect the outputs of other rules: no job runs for them, so they have
 # no log and no benchmark. Any other rule without shell/script/run must be listed here.
 COLLECTORS = {"all", "figures"}
@@ -67,24 +75,36 @@ class RuleFacts:
 class ParsedWorkflow:
     rules: list[RuleFacts]
     lints: dict  # as `snakemake --lint json` prints it: {"snakefiles": [...], "rules": [...]}
+    schemas: set[str]  # the schema files the Snakefile validated the config with (relative paths)
 
 
 def parse_workflow(workdir: Path) -> ParsedWorkflow:
     """The workflow in ``workdir`` read by Snakemake's Python API (no DAG, no job): every rule,
-    checkpoints and rules made in loops included, and its lints."""
+    checkpoints and rules made in loops included, its lints, and the schema files passed to
+    snakemake.utils.validate while the Snakefile was read."""
     from snakemake.api import SnakemakeApi
     from snakemake.settings.types import OutputSettings, ResourceSettings
 
+    schemas = set()
+    real_validate = snakemake.utils.validate
+
+    def recording_validate(data, schema, *args, **kwargs):
+        path = workdir / schema  # a relative schema path is relative to the Snakefile (in workdir)
+        schemas.add(path.resolve().relative_to(workdir.resolve()).as_posix())
+        return real_validate(data, str(path), *args, **kwargs)
+
     lint_json = io.StringIO()
-    with SnakemakeApi(OutputSettings(enable_file_logging=False)) as api:
-        wf_api = api.workflow(ResourceSettings(cores=1), snakefile=workdir / "Snakefile", workdir=workdir)
-        # the API has no public accessor of the parsed Workflow; list_rules() uses the same one
-        rules = [RuleFacts(r.name, r.is_checkpoint, bool(r.log), bool(r.benchmark), not r.norun,
-                           (r.snakefile, r.lineno))
-                 for r in wf_api._workflow.rules]
-        with contextlib.redirect_stdout(lint_json):
-            wf_api.lint(json=True)  # (`snakemake --lint json` of 9.27 prints text)
-    return ParsedWorkflow(rules, json.loads(lint_json.getvalue()))
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(snakemake.utils, "validate", recording_validate)
+        with SnakemakeApi(OutputSettings(enable_file_logging=False)) as api:
+            wf_api = api.workflow(ResourceSettings(cores=1), snakefile=workdir / "Snakefile", workdir=workdir)
+            # the API has no public accessor of the parsed Workflow; list_rules() uses the same one
+            rules = [RuleFacts(r.name, r.is_checkpoint, bool(r.log), bool(r.benchmark), not r.norun,
+                               (r.snakefile, r.lineno))
+                     for r in wf_api._workflow.rules]
+            with contextlib.redirect_stdout(lint_json):
+                wf_api.lint(json=True)  # (`snakemake --lint json` of 9.27 prints text)
+    return ParsedWorkflow(rules, json.loads(lint_json.getvalue()), schemas)
 
 
 def rules_without_log_or_benchmark(parsed: ParsedWorkflow) -> dict[str, list[str]]:
@@ -171,3 +191,37 @@ def test_the_structure_checks_catch_a_rule_without_log(parsed_broken):
         "collect_more": ["log", "benchmark"]}
     assert {r.name for r in parsed_broken.rules if not r.runs_job} == COLLECTORS | {"collect_more"}
     assert ("unlogged_b", "No log directive defined") in unexpected_lints(parsed_broken)
+
+
+# ------------------------------------------------------------------------------ the config schemas
+
+
+def _section_of(schema: Path) -> tuple[str, ...] | None:
+    """The config keys a schema file validates, by the Snakefile's naming; None for no section."""
+    name = schema.name.removesuffix(".schema.yaml")
+    if name == "config":
+        return ()
+    for prefix, parents in SCHEMA_PARENTS.items():
+        section = name.removeprefix(prefix)
+        if name.startswith(prefix) and section in SCHEMA_SECTIONS:
+            return (*parents, section)
+    return None
+
+
+SCHEMA_FILES = sorted(SCHEMA_DIR.glob("*.schema.yaml"))
+
+
+def test_every_schema_file_is_validated_by_the_workflow(parsed):
+    assert SCHEMA_FILES
+    assert {p.relative_to(ROOT).as_posix() for p in SCHEMA_FILES} - parsed.schemas == set()
+
+
+@pytest.mark.parametrize("schema", SCHEMA_FILES, ids=lambda p: p.name)
+def test_repository_config_is_valid_against_the_schema(schema):
+    keys = _section_of(schema)
+    assert keys is not None, f"{schema.name} is named after no section the Snakefile validates"
+    data = load_config()
+    for key in keys:
+        assert key in data, f"config.yaml has no {'.'.join(keys)} for {schema.name}"
+        data = data[key]
+    snakemake.utils.validate(copy.deepcopy(data), str(schema))
