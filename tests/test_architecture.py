@@ -16,6 +16,7 @@ import snakemake.utils
 from conftest import ROOT, copy_workflow, load_config
 
 SRC = ROOT / "src" / "rtsa"
+TESTS = ROOT / "tests"
 SCHEMA_DIR = ROOT / "config" / "schema"
 # The sections the Snakefile validates with config/schema/<section>.schema.yaml (top level),
 # demo_<section>.schema.yaml (demo.<section>) and data_<section>.schema.yaml (data.<section>);
@@ -56,6 +57,15 @@ def test_only_validation_code_mentions_ground_truth():
         if "ground_truth.tsv" in p.read_text():
             offenders.append(p.relative_to(ROOT).as_posix())
     assert offenders == []
+
+
+def test_no_test_module_imports_another():
+    # shared helpers live in conftest.py (``from conftest import ...``); a test module imported
+    # by another couples the two, and a test or fixture imported with a helper is collected twice
+    modules = {p.stem for p in TESTS.glob("test_*.py")}
+    offenders = {p.name: sorted(m for m in set(_imports(p)) if m.split(".")[0] in modules)
+                 for p in sorted(TESTS.glob("*.py"))}
+    assert {name: mods for name, mods in offenders.items() if mods} == {}
 
 
 # ------------------------------------------------------------------- the workflow as Snakemake reads it
