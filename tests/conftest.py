@@ -32,6 +32,18 @@ def load_config() -> dict:
     return yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
 
 
+# The third-party OpenSim shoulder model and its trials (config.yaml data.msk), beside the checkout;
+# the tests that need it are skipped where it is absent.
+MSK_DIR = (ROOT / "../shared/msk").resolve()
+MSK_MODEL = MSK_DIR / "TSM_subject_noWeight.osim"
+needs_msk_model = pytest.mark.skipif(not MSK_MODEL.is_file(), reason=f"OpenSim model not found at {MSK_MODEL}")
+
+
+def msk_trial(trial: str) -> Path:
+    """The kinematics (.mot) of one trial of the OpenSim data, e.g. ``msk_trial("abd01")``."""
+    return MSK_DIR / "kinematics" / f"{trial}_IK.mot"
+
+
 @pytest.fixture(scope="session")
 def root() -> Path:
     return ROOT

@@ -7,13 +7,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import ROOT
+from conftest import MSK_MODEL as MODEL, msk_trial, needs_msk_model
 
-MSK_DIR = (ROOT / "../shared/msk").resolve()
-MODEL = MSK_DIR / "TSM_subject_noWeight.osim"
-TRIAL = MSK_DIR / "kinematics" / "abd01_IK.mot"
-
-needs_model = pytest.mark.skipif(not MODEL.is_file(), reason=f"OpenSim model not found at {MODEL}")
+TRIAL = msk_trial("abd01")
 
 
 @pytest.fixture(scope="module")
@@ -30,7 +26,7 @@ def geo(poser):
     return export_trial(MODEL, TRIAL, x_axis="shoulder_elv", step=1.0, poser=poser, max_frames=4)
 
 
-@needs_model
+@needs_msk_model
 def test_export_shapes_and_grid(geo):
     F, M, U = geo.n_frames, len(geo.muscles), len(geo.coordinates)
     assert (F, M, U) == (4, 33, 17)
@@ -44,7 +40,7 @@ def test_export_shapes_and_grid(geo):
     assert geo.frames["arm_elevation_deg"].iat[-1] > geo.frames["shoulder_elv_deg"].iat[-1] + 30
 
 
-@needs_model
+@needs_msk_model
 def test_gravity_equals_inverse_dynamics(poser, geo):
     import opensim as osim
 
@@ -64,7 +60,7 @@ def test_gravity_equals_inverse_dynamics(poser, geo):
     assert np.allclose(tau, -grav, atol=1e-6 * np.abs(tau).max())
 
 
-@needs_model
+@needs_msk_model
 def test_moment_arms_are_the_generalised_forces_opensim_applies(poser, geo):
     """Tension of one muscle alone: OpenSim's inverse dynamics changes by -R * tension on
     every coordinate, girdle ones included (the J^T f moment arms are exact there)."""
@@ -101,7 +97,7 @@ def test_moment_arms_are_the_generalised_forces_opensim_applies(poser, geo):
     assert geo.moment_arm[3][geo.coordinates.index("elbow_flexion"), j] == 0
 
 
-@needs_model
+@needs_msk_model
 def test_glenohumeral_moment_arm_matches_compute_moment_arm(poser, geo):
     q = np.array([geo.frames[f"q:{c}"].iat[1] for c in geo.coordinates])
     poser.pose(q, assemble=False)
@@ -115,7 +111,7 @@ def test_glenohumeral_moment_arm_matches_compute_moment_arm(poser, geo):
     assert geo.moment_arm[1][k, geo.muscles.index("DeltoideusScapula_M")] > 0.005
 
 
-@needs_model
+@needs_msk_model
 def test_geometry_file_round_trip(geo, tmp_path):
     from rtsa.msk.io import load_geometry, save_geometry
 
@@ -127,7 +123,7 @@ def test_geometry_file_round_trip(geo, tmp_path):
     assert back.frames["state"].iat[0] == "anatomical" and back.frames["trial"].iat[0] == "abd01"
 
 
-@needs_model
+@needs_msk_model
 def test_model_state_edits_are_applied_before_initialisation():
     import opensim as osim
 

@@ -4,12 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-import yaml
 
-from conftest import ROOT
+from conftest import load_config
 from rtsa.msk import equilibrium, muscles as mu
 
-CONST = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["msk"]["muscle_models"]
+CONST = load_config()["msk"]["muscle_models"]
 # middle deltoid of Tab. 9 and a second, different muscle (vectorised over the last axis)
 P = mu.MuscleParams(["delt_M", "tri"], [2597.8, 1580.6], [0.0748, 0.0969], [0.064, 0.241],
                     np.radians([5.0, 10.0]))

@@ -4,21 +4,19 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-import yaml
 
-from conftest import ROOT
+from conftest import MSK_MODEL as MODEL, ROOT, load_config, msk_trial, needs_msk_model
 
-MODEL = (ROOT / "../shared/msk/TSM_subject_noWeight.osim").resolve()
-CFG = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["msk"]
+CFG = load_config()["msk"]
 
 
-@pytest.mark.skipif(not MODEL.is_file(), reason="OpenSim model not available")
+@needs_msk_model
 def test_opensim_static_optimisation_agrees_with_ours(tmp_path):
     from rtsa.msk import opensim_compare as oc
     from rtsa.msk.geometry import export_trial
     from rtsa.msk.stage import muscle_parameters, segment_parameters
 
-    geo = export_trial(MODEL, MODEL.parent / "kinematics" / "abd01_IK.mot", x_axis="shoulder_elv",
+    geo = export_trial(MODEL, msk_trial("abd01"), x_axis="shoulder_elv",
                        step=1.0, max_frames=6)   # GCV splines of the states need >= 6 rows
     tab9 = muscle_parameters(MODEL, ROOT / "config" / "muscles.tsv", "model")
     tab10 = segment_parameters(MODEL, ROOT / "config" / "segments.tsv", "model")

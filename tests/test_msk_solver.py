@@ -5,13 +5,12 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 import pytest
-import yaml
 
-from conftest import ROOT
+from conftest import MSK_MODEL as MODEL, ROOT, load_config, msk_trial, needs_msk_model
 from rtsa.msk import muscles as mu, solver as so
 from rtsa.msk.io import Geometry
 
-CFG = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["msk"]
+CFG = load_config()["msk"]
 
 
 def test_qp_matches_a_general_solver_and_warm_start():
@@ -91,16 +90,13 @@ def test_infeasible_frame_is_reported_not_dropped():
     assert np.allclose(t["a:m1"], 1.0) and np.allclose(t["a:m2"], 1.0)
 
 
-MODEL = (ROOT / "../shared/msk/TSM_subject_noWeight.osim").resolve()
-
-
-@pytest.mark.skipif(not MODEL.is_file(), reason="OpenSim model not available")
+@needs_msk_model
 @pytest.mark.parametrize("name", ["thelen", "haeufle"])
 def test_real_geometry_equilibrium_holds(name, tmp_path):
     from rtsa.msk.geometry import export_trial
     from rtsa.msk.stage import muscle_parameters, segment_parameters, solve_load
 
-    geo = export_trial(MODEL, MODEL.parent / "kinematics" / "abd01_IK.mot", x_axis="shoulder_elv",
+    geo = export_trial(MODEL, msk_trial("abd01"), x_axis="shoulder_elv",
                        step=1.0, max_frames=4)
     tab9 = muscle_parameters(MODEL, ROOT / "config" / "muscles.tsv", "table")
     tab10 = segment_parameters(MODEL, ROOT / "config" / "segments.tsv", "table")

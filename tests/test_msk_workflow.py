@@ -7,11 +7,10 @@ import copy
 import pandas as pd
 import pytest
 
-from conftest import ROOT, copy_workflow, run_snakemake
+from conftest import copy_workflow, needs_msk_model, run_snakemake
 
 pytestmark = pytest.mark.workflow
 
-MODEL = (ROOT / "../shared/msk/TSM_subject_noWeight.osim").resolve()
 MSK = "results/msk"
 
 
@@ -24,7 +23,7 @@ def _config(repo_config):
     return cfg
 
 
-@pytest.mark.skipif(not MODEL.is_file(), reason="OpenSim model not available")
+@needs_msk_model
 def test_stage_runs_and_reports_every_frame(repo_config, tmp_path):
     wd = copy_workflow(tmp_path / "wf", _config(repo_config))
     targets = [f"{MSK}/load_summary.tsv", f"{MSK}/tab08_motions.tsv",

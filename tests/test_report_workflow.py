@@ -14,11 +14,9 @@ import subprocess
 import pytest
 import yaml
 
-from conftest import ROOT, SNAKEMAKE, copy_workflow, run_snakemake, write_config
+from conftest import ROOT, SNAKEMAKE, copy_workflow, needs_msk_model, run_snakemake, write_config
 
-MODEL = (ROOT / "../shared/msk/TSM_subject_noWeight.osim").resolve()
-pytestmark = [pytest.mark.workflow,
-              pytest.mark.skipif(not MODEL.is_file(), reason="third-party OpenSim model not present")]
+pytestmark = [pytest.mark.workflow, needs_msk_model]
 
 HTML = "results/report/dissertation.html"
 

@@ -172,11 +172,11 @@ def test_comparison_merges_on_x_and_summarises():
     assert list(shrug.index) == ["peak", "mean"]  # shrug's x is a displacement, not an angle
 
 
-def test_repository_config_section_is_valid(root):
+def test_repository_config_section_is_valid(root, repo_config):
     import jsonschema
 
     schema = yaml.safe_load((root / "config" / "schema" / "surgery.schema.yaml").read_text())
-    cfg = yaml.safe_load((root / "config" / "config.yaml").read_text())["surgery"]
+    cfg = repo_config["surgery"]
     jsonschema.Draft202012Validator(schema).validate(cfg)
     bad = json.loads(json.dumps(cfg))
     bad["safe_zone"]["prolongation_mm"]["step"] = 0
@@ -186,13 +186,13 @@ def test_repository_config_section_is_valid(root):
     assert 0.0 in lat and len(p) >= 2
 
 
-def test_captions_of_the_stage_render_with_the_repository_config(root):
+def test_captions_of_the_stage_render_with_the_repository_config(root, repo_config):
     from types import SimpleNamespace
 
     import jinja2
     from docutils.core import publish_parts
 
-    cfg = yaml.safe_load((root / "config" / "config.yaml").read_text())
+    cfg = repo_config
     env = jinja2.Environment(undefined=jinja2.StrictUndefined)
     stems = [v[0] for v in st.figure_specs(cfg).values()]
     assert len(stems) == 17 and stems[0].startswith("fig91_") and stems[-1].startswith("fig107_")
