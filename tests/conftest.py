@@ -88,10 +88,14 @@ def _absolute_data_paths(node) -> None:
             node[key] = str((ROOT / value).resolve())
 
 
-def run_snakemake(workdir: Path, *args: str, check: bool = True) -> subprocess.CompletedProcess:
-    """Run the pinned snakemake in ``workdir``; on failure show its output in the assertion."""
+def run_snakemake(workdir: Path, *args: str, check: bool = True, quiet: bool = True) -> subprocess.CompletedProcess:
+    """Run the pinned snakemake in ``workdir``; on failure show its output in the assertion.
+
+    ``quiet`` appends ``--quiet rules`` (no job details); a dry run whose jobs and wildcards the
+    test reads passes ``quiet=False``.
+    """
     proc = subprocess.run(
-        [SNAKEMAKE, "--cores", "2", *args, "--quiet", "rules"],
+        [SNAKEMAKE, "--cores", "2", *args, *(("--quiet", "rules") if quiet else ())],
         cwd=workdir,
         capture_output=True,
         text=True,

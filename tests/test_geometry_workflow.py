@@ -5,12 +5,11 @@ from __future__ import annotations
 
 import json
 import re
-import subprocess
 
 import pandas as pd
 import pytest
 
-from conftest import ROOT, SNAKEMAKE, copy_workflow, run_snakemake
+from conftest import copy_workflow, load_config, run_snakemake
 
 pytestmark = pytest.mark.workflow
 
@@ -20,9 +19,7 @@ IDS = ["G02", "G05"]
 
 @pytest.fixture(scope="module")
 def small_run(tmp_path_factory):
-    import yaml
-
-    cfg = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    cfg = load_config()
     cfg["demo"]["geometry"]["only_shoulders"] = IDS
     cfg["geometry"].update(rotation_increment_deg=10.0, magnification_range_pct=[5.0, 20.0],
                            magnification_step_pct=1.0)
@@ -33,8 +30,7 @@ def small_run(tmp_path_factory):
 
 
 def dry_run(wd, *args):
-    proc = subprocess.run([SNAKEMAKE, "--cores", "2", "-n", *args], cwd=wd, capture_output=True, text=True)
-    assert proc.returncode == 0, proc.stdout + proc.stderr
+    proc = run_snakemake(wd, "-n", *args, quiet=False)  # the planned jobs with their wildcards
     return proc.stdout + proc.stderr
 
 
