@@ -99,7 +99,9 @@ def parse_workflow(workdir: Path) -> ParsedWorkflow:
     real_validate = snakemake.utils.validate
 
     def recording_validate(data, schema, *args, **kwargs):
-        path = workdir / schema  # a relative schema path is relative to the Snakefile (in workdir)
+        # a relative schema path is relative to the Snakefile (in workdir); called from here, the
+        # real validate cannot find the Snakefile from its caller, so it gets the absolute path
+        path = workdir / schema
         schemas.add(path.resolve().relative_to(workdir.resolve()).as_posix())
         return real_validate(data, str(path), *args, **kwargs)
 
