@@ -5,6 +5,7 @@ from __future__ import annotations
 import ast
 import contextlib
 import copy
+import functools
 import io
 import json
 from dataclasses import dataclass
@@ -114,8 +115,11 @@ def parse_workflow(workdir: Path) -> ParsedWorkflow:
             rules = [RuleFacts(r.name, r.is_checkpoint, bool(r.log), bool(r.benchmark), not r.norun,
                                (r.snakefile, r.lineno))
                      for r in wf_api._workflow.rules]
+            # (`snakemake --lint json` of 9.27 prints text; and its JSON writer fails on the
+            # LocalSourceFile that rules made by `use rule` carry, so such values print as text)
+            mp.setattr(json, "dumps", functools.partial(json.dumps, default=str))
             with contextlib.redirect_stdout(lint_json):
-                wf_api.lint(json=True)  # (`snakemake --lint json` of 9.27 prints text)
+                wf_api.lint(json=True)
     return ParsedWorkflow(rules, json.loads(lint_json.getvalue()), schemas)
 
 

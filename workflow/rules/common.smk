@@ -1,8 +1,9 @@
-# Shared helpers of the rule files: the lists of outputs that the target rules `all` and
+# Shared helpers of the workflow - the lists of outputs that the target rules `all` and
 # `figures` collect, and the raw inputs whose checksums the document records. File names live in
 # each stage's targets module (rtsa.<stage>.targets); the figures in rtsa.figures.registry.
 from pathlib import Path
 
+import pandas as pd
 from snakemake.exceptions import WorkflowError
 
 from rtsa.cohort import targets as cohort_targets
@@ -13,6 +14,7 @@ from rtsa.magnification import targets as magnification_targets
 from rtsa.msk import targets as msk_targets
 from rtsa.surgery import targets as surgery_targets
 from rtsa.verification import targets as verification_targets
+from rtsa.verification.selection import drawn_ids
 
 FIGURES = "results/figures"
 
@@ -55,3 +57,38 @@ def figure_stems():
 
 def raw_inputs():
     return sorted(set(_RAW_INPUTS))
+
+
+# --------------------------------------------------------------------------- checkpoint readers
+# The shoulders of the checked geometry sheet (checkpoint geometry_sheet) and of the seeded draws
+# (checkpoints verification_selection, sensitivity_selection), read when a rule's input needs them.
+GEO_STATISTICS = geometry_targets.statistics_input(config)
+
+
+def _geometry_sheet():
+    df = pd.read_csv(checkpoints.geometry_sheet.get().output[0], sep="\t", dtype=str, keep_default_na=False)
+    return df.set_index("shoulder_id", drop=False)
+
+
+def geometry_included():
+    df = _geometry_sheet()
+    return list(df.loc[df["excluded"] != "True", "shoulder_id"])
+
+
+def _shoulder(wc):
+    """The shoulder a job works on: its wildcard, or (no wildcard) the first included shoulder."""
+    return getattr(wc, "shoulder", None) or geometry_included()[0]
+
+
+def _shoulder_inputs(wc):
+    row = _geometry_sheet().loc[_shoulder(wc)]
+    return {c: row[c] for c in geometry_targets.FILE_COLUMNS} | ({"statistics": GEO_STATISTICS[0]} if GEO_STATISTICS else {})
+
+
+def _shoulder_row(wc):
+    row = _geometry_sheet().loc[_shoulder(wc)]
+    return {c: row[c] for c in geometry_targets.ROW_COLUMNS}
+
+
+def _drawn(checkpoint):
+    return drawn_ids(checkpoint.get().output[0])

@@ -27,7 +27,7 @@ rule demo_geometry:
     params:
         cfg=config["demo"]["geometry"],
         seed=config["demo"]["seed"],
-        outdir=demo_targets.GEOMETRY,
+        outdir=lambda wc, output: str(Path(output.sheet).parent),
     log:
         "logs/demo/geometry.log",
     benchmark:

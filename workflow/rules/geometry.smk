@@ -1,8 +1,6 @@
 # Stage 2: per-shoulder geometry from CT and radiographs (thesis 4.2.3-4.2.10, 5.2; docs/geometry.md).
 # One job per shoulder (results/geometry/{shoulder}/), so editing one shoulder's segmentation
 # re-runs that shoulder and the cohort tables only.
-import pandas as pd
-
 GEO = geometry_targets
 try:
     GEO_SHEET_IN = geometry_targets.sheet_input(config)
@@ -10,36 +8,10 @@ except FileNotFoundError as exc:
     raise WorkflowError(str(exc))
 # how every job that runs the method runs it (stage 3 uses the same): settings, CT threshold, DICOM spacing
 GEO_RUN = geometry_targets.run_params(config)
-GEO_STATISTICS = geometry_targets.statistics_input(config)
 
 
 wildcard_constraints:
     shoulder="[A-Za-z0-9_.-]+",
-
-
-def _geometry_sheet():
-    df = pd.read_csv(checkpoints.geometry_sheet.get().output[0], sep="\t", dtype=str, keep_default_na=False)
-    return df.set_index("shoulder_id", drop=False)
-
-
-def geometry_included():
-    df = _geometry_sheet()
-    return list(df.loc[df["excluded"] != "True", "shoulder_id"])
-
-
-def _shoulder(wc):
-    """The shoulder a job works on: its wildcard, or (no wildcard) the first included shoulder."""
-    return getattr(wc, "shoulder", None) or geometry_included()[0]
-
-
-def _shoulder_inputs(wc):
-    row = _geometry_sheet().loc[_shoulder(wc)]
-    return {c: row[c] for c in GEO.FILE_COLUMNS} | ({"statistics": GEO_STATISTICS[0]} if GEO_STATISTICS else {})
-
-
-def _shoulder_row(wc):
-    row = _geometry_sheet().loc[_shoulder(wc)]
-    return {c: row[c] for c in GEO.ROW_COLUMNS}
 
 
 checkpoint geometry_sheet:
@@ -48,7 +20,7 @@ checkpoint geometry_sheet:
     output:
         GEO.SHEET,
     params:
-        root=geometry_targets.sheet_root(config, GEO_SHEET_IN),
+        root=lambda wc, input: GEO.sheet_root(config, input.sheet),
     log:
         "logs/geometry/sheet.log",
     benchmark:
@@ -125,7 +97,7 @@ rule geometry_figure:
         GEO.SHOULDER_JSON,
     output:
         report(
-            expand(GEO.SHOULDER_FIGURE + ".{fmt}", fmt=config["figures"]["formats"], allow_missing=True),
+            expand(f"{GEO.SHOULDER_FIGURE}.{{fmt}}", fmt=config["figures"]["formats"], allow_missing=True),
             caption="../report/geometry_shoulder_complex.rst",
             category="5.2 Geometry",
             subcategory="Shoulder complex",

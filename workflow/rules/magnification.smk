@@ -19,7 +19,7 @@ rule magnification_measure:
         cohort=MAG.COHORT,
     params:
         # the folder the sheet's file column is relative to (the demo sheet's own folder)
-        images_root=MAG_IN["root"],
+        images_root=lambda wc, input: MAG.images_root(config, input.sheet, input.images),
         true_diameter_mm=MAG_CFG["true_diameter_mm"],
         spacing_tag=MAG_CFG["spacing_tag"],
         spacing_fallback=MAG_CFG["spacing_fallback"],

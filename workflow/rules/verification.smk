@@ -4,7 +4,7 @@
 # (rtsa.geometry.targets.run_params) on a seeded draw of the included shoulders of the
 # checked geometry sheet: one job per shoulder (virtual surgery) and one per shoulder x analysis
 # (sensitivity), so that Snakemake runs them in parallel.
-from rtsa.verification.selection import drawn_ids, sheet_files
+from rtsa.verification.selection import sheet_files
 
 VER = verification_targets
 VER_GEO = geometry_targets
@@ -15,10 +15,6 @@ SENS_CFG = config["sensitivity"]
 
 wildcard_constraints:
     analysis="|".join(verification_targets.ANALYSES),
-
-
-def _drawn(checkpoint):
-    return drawn_ids(checkpoint.get().output[0])
 
 
 checkpoint verification_selection:

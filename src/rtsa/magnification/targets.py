@@ -17,18 +17,24 @@ VALIDATION = f"{DIR}/validation.tsv"
 
 
 def inputs(config) -> dict[str, str]:
-    """Sheet, image folder and annotation folder of the study; ``root`` is the folder the sheet's
-    ``file`` column is relative to. Raises FileNotFoundError naming a configured path that is missing."""
+    """Sheet, image folder and annotation folder of the study. Raises FileNotFoundError naming a
+    configured path that is missing."""
     if demo.uses_demo(config, "magnification"):
         return {"sheet": demo.MAGNIFICATION_SHEET, "images": demo.MAGNIFICATION_DICOM,
-                "root": demo.MAGNIFICATION, "annotations": demo.MAGNIFICATION_ANNOTATIONS}
+                "annotations": demo.MAGNIFICATION_ANNOTATIONS}
     sheet = Path(demo.data_path(config, "magnification", "sheet"))
     images = demo.data_path(config, "magnification", "images_dir") or str(sheet.parent)
     annotations = demo.data_path(config, "magnification", "annotations_dir") or str(sheet.parent / "annotations")
     for what, path in (("sheet", sheet), ("images_dir", images), ("annotations_dir", annotations)):
         if not Path(path).exists():
             raise FileNotFoundError(f"config data.magnification.{what}: {path} does not exist")
-    return {"sheet": str(sheet), "images": images, "root": images, "annotations": annotations}
+    return {"sheet": str(sheet), "images": images, "annotations": annotations}
+
+
+def images_root(config, sheet: str, images: str) -> str:
+    """The folder the sheet's ``file`` column is relative to: the demo sheet's own folder, or the
+    configured image folder."""
+    return str(Path(sheet).parent) if demo.uses_demo(config, "magnification") else images
 
 
 def outputs(config) -> list[str]:
