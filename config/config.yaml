@@ -1,75 +1,127 @@
-# Configuration of the RTSA dissertation workflow.
-# Every key is described (with its unit) in config/schema/*.schema.yaml; a wrong key or type
-# stops the run at start. With `data` left empty the workflow generates the synthetic demo
-# cohort (results/demo/) and runs on it; point `data` at real files to run the same rules on them.
+# Configuration of the RTSA dissertation workflow: the single source of every setting.
+# Every key the workflow and the rtsa library read is here with its value; the library holds no
+# second copy. config/schema/*.schema.yaml describe each key (unit, range, allowed values) and
+# require it: a missing, misspelt or mistyped key stops the run at start with a message naming it
+# (the schemas set no defaults). A config passed with `--configfile` is merged over this file, so
+# it only needs the keys it changes. With `data` left empty the workflow generates the synthetic
+# demo cohort (results/demo/) and runs on it; point `data` at real files to run the same rules on them.
+# The order of the keys in a section is part of the rules' parameters (Snakemake compares them
+# as written): reordering a section makes its jobs run again, with the same results.
 
-data:
-  magnification:
+data:                            # raw data; empty paths select the generated demo
+  magnification:                 # stage 1 (thesis 4.1)
     sheet: ""            # radiographs.tsv of a real study; empty = generated demo
-    images_dir: ""       # folder the sheet's `file` column is relative to (default: the sheet's folder)
-    annotations_dir: ""  # folder with <image_id>/<observer>.csv (default: <sheet folder>/annotations)
+    images_dir: ""       # folder the sheet's `file` column is relative to (empty = the sheet's folder)
+    annotations_dir: ""  # folder with <image_id>/<observer>.csv (empty = <sheet folder>/annotations)
   msk:                   # third-party OpenSim data (SimTK "thoracoscapular", CC BY 4.0), never in the repo
-    model_dir: ../shared/msk                 # relative to the working directory
+    model_dir: ../shared/msk                 # relative to the working directory; empty = no msk and surgery stages
     model_file: TSM_subject_noWeight.osim    # inside model_dir
     trial_pattern: "kinematics/{trial}_IK.mot"   # inside model_dir
-  geometry:
+  geometry:                      # stage 2 (thesis 4.2)
     sheet: ""            # shoulders.tsv of a real study; empty = generated demo (docs/geometry.md)
-    root: ""             # folder the sheet's file columns are relative to (default: the sheet's folder)
+    root: ""             # folder the sheet's file columns are relative to (empty = the sheet's folder)
 
-demo:
-  seed: 20191204
-  magnification:
+demo:                            # synthetic demo cohort (used while `data` is empty)
+  seed: 20191204                 # seed of every random draw of the demo generator
+  magnification:                 # magnification study (thesis 4.1, 5.1)
     n_images: 98                 # radiographs, one per patient (thesis 4.1)
     n_rotation_flagged: 3        # flagged in the sheet for obvious arm rotation
     n_missing_spacing: 1         # DICOM written without pixel-spacing tags
     female_fraction: 0.6596      # 62 of 94 included patients
-    age_mean_years: 69.4
-    age_sd_years: 8.7
-    age_min_years: 38
-    age_max_years: 85
-    magnification_mean_pct: 11.91
-    magnification_sd_pct: 3.24
+    age_mean_years: 69.4         # age of the included patients: mean [years]
+    age_sd_years: 8.7            # ... SD [years]
+    age_min_years: 38            # ... youngest [years]
+    age_max_years: 85            # ... oldest [years]
+    magnification_mean_pct: 11.91 # magnification of the included images: mean [%] (thesis 5.1)
+    magnification_sd_pct: 3.24   # ... SD [%]
     magnification_min_pct: 4.0      # truncation of the drawn distribution (published range 5.74-20.31)
-    magnification_max_pct: 22.0
+    magnification_max_pct: 22.0  # ... upper truncation [%]
     male_excess_pct: 1.5         # sex effect beyond what the heavier weight of men explains
     bmi_slope_pct_per_kg_m2: 0.2    # rise of magnification with body thickness (BMI)
     n_independent_images: 20     # images read by every independent observer
-    n_independent_observers: 5
+    n_independent_observers: 5   # independent observers (ICC)
     click_noise_px: 0.35         # SD of an observer's click, perpendicular to the edge
     observer_bias_px: 0.15       # SD of an observer's systematic offset of each edge
     rows: 512                    # demo image size (the device's is 2667 x 1945)
-    columns: 512
-    pixel_spacing_mm: 0.136
-    imager_pixel_spacing_mm: 0.143
+    columns: 512                 # [pixels]
+    pixel_spacing_mm: 0.136      # PixelSpacing written to the DICOM files [mm]
+    imager_pixel_spacing_mm: 0.143 # ImagerPixelSpacing written [mm]
   geometry:                      # geometry cohort (thesis 4.2.1, 5.2); see config/schema/demo_geometry.schema.yaml
     n_patients: 34               # one of them operated on both sides: 35 shoulders
     n_flagged: 3                 # poor radiograph quality -> 31 patients, 32 shoulders
     indication_counts: {CTA: 20, OA: 7, PTD: 3, RA: 2, OCD: 1, PA: 1}   # per patient, before exclusions
-    n_female_included: 20
-    n_left_included: 11
+    n_female_included: 20        # women among the included patients
+    n_left_included: 11          # left shoulders among the included shoulders
     n_eccentric_included: 6      # small group (thesis Welch df 7.3)
     surgeon_counts_included: {S1: 10, S2: 8, S3: 7, S4: 5, S5: 1, S6: 1}   # S5, S6 operate rarely
     prolongation_group_means_mm: {F: 16.44, M: 12.02, L: 16.73, R: 14.01, eccentric: 17.97, concentric: 14.42,
-                                  S1: 12.0, S2: 15.0, S3: 18.5, S4: 14.0}
+                                  S1: 12.0, S2: 15.0, S3: 18.5, S4: 14.0}   # axial prolongation group means of the included shoulders [mm] (thesis 5.2)
     ct_pixel_mm: 0.8             # demo CT grid (thesis scanner: 0.39 mm, 512 x 512), cropped to the humerus
-    ct_slice_mm: 1.5
+    ct_slice_mm: 1.5             # [mm] (thesis 1.5)
     pixel_spacing_mm: 0.272      # demo radiographs 2x2 binned (device 0.136 mm)
-    imager_pixel_spacing_mm: 0.286
+    imager_pixel_spacing_mm: 0.286 # [mm]
+    flag_indications: [CTA, OA]  # indications the n_flagged patients are drawn from
+    n_operators: 4               # operators who segmented the radiographs (O1 ... O4)
+    operator_noise_mm: {O1: 0.25, O2: 0.3, O3: 0.35, O4: 0.4}   # SD of each operator's click normal to the outline, true size [mm]
+    # patient characteristics of the included shoulders, standardised to these mean / SD, clipped to min / max
+    age_mean_years: 67.2         # [years]
+    age_sd_years: 8.8            # [years]
+    age_min_years: 42            # [years]
+    age_max_years: 82            # [years]
+    bmi_mean: 29.1               # [kg/m2]
+    bmi_sd: 5.5                  # [kg/m2]
+    bmi_min: 17.7                # [kg/m2]
+    bmi_max: 45.8                # [kg/m2]
+    # true geometry change (thesis 5.2), standardised over the included shoulders [mm]
+    cor_medial_mean_mm: 19.9     # + = medial
+    cor_medial_sd_mm: 7.9
+    cor_inferior_mean_mm: 6.2    # + = inferior
+    cor_inferior_sd_mm: 7.4
+    prolongation_mean_mm: 15.2   # axial prolongation before the group calibration (prolongation_group_means_mm)
+    prolongation_residual_sd_mm: 5.0   # SD of the individual residual [mm]
+    lateral_mean_mm: 11.8        # lateral displacement of the humerus (skewed draw)
+    lateral_sd_mm: 4.5
+    # anatomy of the synthetic humerus: uniform draws from [min, max]
+    head_radius_mm: [21.0, 26.0] # [mm]
+    neck_shaft_angle_deg: [128.0, 142.0] # [deg]
+    retroversion_deg: [15.0, 35.0] # [deg]
+    tuberosity_scale: [0.85, 1.15]   # size factor of the greater tuberosity [-]
+    shaft_radius_mm: [11.0, 13.5]    # proximal shaft radius
+    shaft_taper: [0.1, 0.3]          # relative taper of the shaft radius over the CT length [-]
+    ct_length_mm: 140.0          # humerus in the CT, from the top of the head [mm]
+    ct_bone_hu: 800.0            # HU inside bone (soft tissue 0) [HU]
+    # radiographs: magnification, pose and implant
+    magnification_mean_pct: 11.91    # drawn radiographic magnification [%] (thesis 5.1)
+    magnification_sd_pct: 3.24   # [%]
+    magnification_range_pct: [6.5, 19.0]   # truncation of the drawn magnifications [%]
+    postop_ratio_range: [0.95, 1.05]       # (1 + M_post) / (1 + M_pre) [-]
+    arm_rotation_deg: [-30.0, 30.0]        # preop arm rotation about the humeral axis vs the CT [deg]
+    postop_rotation_change_deg: 20.0       # largest change of that rotation on the postop radiograph [deg]
+    abduction_deg: [-4.0, 10.0]            # in-plane rotation of the humerus [deg]
+    trunk_rotation_deg: 4.0                # largest in-plane rotation postop vs preop radiograph [deg]
+    component_tilt_sd_deg: 2.0             # SD of the humeral component's tilt from the humeral axis [deg]
+    anchor_tilt_deg: 10.0                  # largest tilt of the glenosphere anchor from horizontal [deg]
+    resection_depth: [0.27, 0.33]          # resection plane from the head centre along the neck axis [head radii]
+    rows: 1100                   # radiograph size [pixels]
+    columns: 900                 # [pixels]
+    contour_points_humerus: 80   # points an operator clicks along the humerus
+    contour_points_clavicle: 60  # ... and along the clavicle
+    only_shoulders: []           # write only these shoulder ids (small test cohorts); [] = all
 
-magnification:
+magnification:                   # stage 1: radiographic magnification (thesis 4.1, 5.1; docs/magnification.md)
   true_diameter_mm: 36.6         # humeral body of the SMR reverse component (no. 1352.20.010)
   spacing_tag: PixelSpacing      # PixelSpacing (as the thesis) or ImagerPixelSpacing
   spacing_fallback: true         # use the other spacing tag, converted, when the chosen one is absent
   device_correction: 1.0515      # ImagerPixelSpacing / PixelSpacing of the device, when the file has no factor
-  main_observer: main
-  icc_include_main_observer: false
-  min_points_per_edge: 2
+  main_observer: main            # observer who read every image (the cohort's values)
+  icc_include_main_observer: false # main observer also joins the independent observers in the ICC
+  min_points_per_edge: 2         # fewest points that define an edge line
   max_edge_angle_deg: 5.0        # edges further from parallel than this are an exclusion
-  alpha: 0.05
+  alpha: 0.05                    # significance level [-]
 
 msk:                             # stage 5: muscle geometry, Hill-type models, GH joint load (docs/msk.md)
   trials:                        # trial id -> motion (files: data.msk.trial_pattern)
-    abd01: abduction
+    abd01: abduction             # abduction | flexion | shrug
     abd02: abduction
     abd03: abduction
     flx01: flexion
@@ -79,100 +131,100 @@ msk:                             # stage 5: muscle geometry, Hill-type models, G
     shrug02: shrug
     shrug03: shrug
   states:                        # model state -> list of edits of the model (anatomical = none)
-    anatomical: []
+    anatomical: []               # no edits
   load_states: [anatomical]      # states whose joint load this stage solves
   x_axis:                        # frame grid and figure x axis per motion
     abduction: shoulder_elv      # shoulder_elv | arm_elevation [deg] | cor_displacement [mm]
     flexion: shoulder_elv
     shrug: cor_displacement
   step:                          # grid step of the x axis (raising phase), [deg] or [mm]
-    shoulder_elv: 1.0
-    arm_elevation: 1.0
-    cor_displacement: 1.0
+    shoulder_elv: 1.0            # [deg]
+    arm_elevation: 1.0           # [deg]
+    cor_displacement: 1.0        # [mm]
   max_frames: 0                  # >0 keeps that many evenly spread grid frames per trial (tests)
-  arm_bodies: [humerus, ulna, radius, hand]
+  arm_bodies: [humerus, ulna, radius, hand] # bodies whose force equilibrium gives the GH reaction
   muscle_table: config/muscles.tsv      # Tab. 9
   segment_table: config/segments.tsv    # Tab. 10
   muscle_parameters: table       # table (Tab. 9, generic lengths) | model (the .osim file's scaled values)
   segment_masses: table          # table (Tab. 10) | model (the .osim file's masses)
   equilibrium_coordinates: [clav_prot, clav_elev, scapula_abduction, scapula_elevation,
-                            scapula_upward_rot, scapula_winging, plane_elv, shoulder_elv, axial_rot]
-  models: [haeufle, thelen, mclean, geyer]
+                            scapula_upward_rot, scapula_winging, plane_elv, shoulder_elv, axial_rot]   # generalised forces the muscles balance
+  models: [haeufle, thelen, mclean, geyer] # muscle models solved (haeufle | thelen | mclean | geyer)
   reference_model: thelen        # the model of Fig. 85-90
-  solver:
-    activation_min: 0.0
-    activation_max: 1.0
+  solver:                        # muscle redundancy solver (thesis 4.5)
+    activation_min: 0.0          # lower activation bound [-]
+    activation_max: 1.0          # upper activation bound [-]
     tendon: elastic              # elastic | rigid
     passive_fibre: true          # PEE force included in the active analysis
-    max_outer_iterations: 30
-    activation_tol: 1.0e-6
+    max_outer_iterations: 30     # sequential QP steps per frame
+    activation_tol: 1.0e-6       # stop when activations change less [-]
     residual_tol_Nm: 1.0e-3      # equilibrium residual [N m] below which a frame counts as converged
-  muscle_models:
+  muscle_models:                 # constants of the Hill-type models (thesis 4.4; [-] unless named); schema has their meaning
     thelen:                      # Thelen 2003, eqs. 10, 17, 27
-      gamma: 0.45
-      k_pe: 5.0
+      gamma: 0.45                # CE shape factor
+      k_pe: 5.0                  # PEE exponential shape factor
       eps0_m: 0.6                # young adults (0.5 old)
-      eps0_t: 0.04
-      k_toe: 3.0
-      f_toe: 0.33
-      eps_toe_factor: 0.609
-      k_lin_factor: 1.712
-      source: "Thelen 2003 J Biomech Eng 125:70; thesis 4.4"
+      eps0_t: 0.04               # tendon strain at F_max
+      k_toe: 3.0                 # tendon toe shape factor
+      f_toe: 0.33                # normalised force at the toe-linear transition
+      eps_toe_factor: 0.609      # eps_toe / eps0_t
+      k_lin_factor: 1.712        # k_lin eps0_t
+      source: "Thelen 2003 J Biomech Eng 125:70; thesis 4.4" # quoted in docs and report
     mclean:                      # McLean 2003, eqs. 12, 19, 20, 29
-      w: 1.0
-      f_min_N: 10.0
+      w: 1.0                     # CE width
+      f_min_N: 10.0              # minimum CE force [N]
       pee_slack: 1.0             # l_CE_slack / l_CE_opt
       eps_iso: 0.04              # tendon strain at F_max (k_SEE = 625 F_max / l_slack^2)
       source: "McLean et al. 2003 J Biomech Eng 125:864; thesis 4.4"
     geyer:                       # Geyer 2003/2010, eqs. 13, 21, 30
-      w: 0.56
+      w: 0.56                    # CE width
       c_remaining: 0.05          # c = ln(0.05): F_CE(l_opt (1 +- w)) = 0.05 F_max
-      w_pee: 0.56
-      eps_ref: 0.04
+      w_pee: 0.56                # PEE width
+      eps_ref: 0.04              # tendon reference strain (F_SEE = F_max)
       source: "Geyer et al. 2003 Proc R Soc B 270:1183; Geyer & Herr 2010 IEEE TNSRE 18:263"
     haeufle:                     # Haeufle 2014, eqs. 9, 14-16, 22-26 (quasi-static: no SDE, no velocity)
-      dW_asc: 0.35
-      dW_des: 0.35
-      nu_ce_asc: 3.0
-      nu_ce_des: 1.5
+      dW_asc: 0.35               # CE width, ascending limb
+      dW_des: 0.35               # CE width, descending limb
+      nu_ce_asc: 3.0             # CE exponent, ascending limb
+      nu_ce_des: 1.5             # CE exponent, descending limb
       L_pee0: 0.95               # thesis Fig. 64 (Haeufle et al. 2014 Table 1: 0.9)
-      nu_pee: 2.5
-      F_pee: 2.0
-      dU_see_nll: 0.0425
-      dU_see_l: 0.017
+      nu_pee: 2.5                # PEE exponent
+      F_pee: 2.0                 # PEE force / F_max at l_opt (1 + dW_des)
+      dU_see_nll: 0.0425         # relative SEE stretch at the non-linear-linear transition
+      dU_see_l: 0.017            # relative additional SEE stretch of the linear part
       dF_see0_rel: 0.4           # dF_SEE0 / F_max (568 N / 1420 N)
       source: "Haeufle et al. 2014 J Biomech 47:1531, Table 1 / ESM muscle_param_mus01.m (Moerl 2012, Guenther 2007)"
   curves:                        # Fig. 64-68
-    muscle: DeltoideusScapula_M
+    muscle: DeltoideusScapula_M  # muscle of the curves (model name)
     l_ce_range: [0.4, 1.8]       # l_CE / l_CE_opt
     strain_max: 0.08             # tendon strain range of Fig. 68
-    points: 281
+    points: 281                  # samples per curve
   figure_trial:                  # trial of Fig. 82-87 per motion
     abduction: abd01
     flexion: flx01
     shrug: shrug01
   opensim_comparison:            # on-demand target msk_opensim_comparison (not in `all`)
-    trials: [abd01, flx01, shrug01]
-    model: thelen
-    convergence_tolerance: 1.0e-6
+    trials: [abd01, flx01, shrug01] # trials compared
+    model: thelen                # our muscle model compared with OpenSim
+    convergence_tolerance: 1.0e-6 # StaticOptimization convergence criterion [-]
     max_frames: 0                # >0 limits the frames per trial (tests)
 
 cohort:                          # stage 4: cohort statistics of the geometry change (thesis 4.7, 5.2; docs/cohort.md)
-  alpha: 0.05
+  alpha: 0.05                    # significance level; CIs are (1 - alpha) [-]
   outcome: prolongation_axial_mm # "humerus prolongation" of the t-tests, ANOVAs and Pearson r (thesis 5.2)
   descriptive: [cor_medial_mm, cor_inferior_mm, prolongation_axial_mm, prolongation_lateral_mm,
-                prolongation_total_mm, change_medial_mm, change_inferior_mm, change_total_mm]
+                prolongation_total_mm, change_medial_mm, change_inferior_mm, change_total_mm]   # mean, SD, range, Shapiro-Wilk (Fig. 73, 74) [mm]
   cohens_d: t_to_d               # t_to_d (2t/sqrt(df), reproduces the thesis) | unpooled | pooled
   ttests:                        # Welch t-tests of the outcome, difference = first group - second
     sex: {column: sex, groups: [F, M]}
     side: {column: side, groups: [L, R]}
     glenosphere: {column: glenosphere, groups: [concentric, eccentric]}
   anova:                         # one-way ANOVA + Tukey HSD; groups below min_group_size stay in the plot only
-    indication: {column: indication, min_group_size: 1, order: [CTA, OA, OCD, PA, PTD, RA]}
+    indication: {column: indication, min_group_size: 1, order: [CTA, OA, OCD, PA, PTD, RA]} # order: level order of tables and figures ([] = sorted)
     surgeon: {column: surgeon, min_group_size: 2, order: []}
-  pearson: [age_years, bmi_kg_m2, height_cm, weight_kg]
+  pearson: [age_years, bmi_kg_m2, height_cm, weight_kg] # predictors correlated with the outcome (Fig. 80)
   correlation_matrix: [age_years, height_cm, weight_kg, bmi_kg_m2, cor_medial_mm, cor_inferior_mm,
-                       prolongation_axial_mm, prolongation_lateral_mm, prolongation_total_mm, change_total_mm]
+                       prolongation_axial_mm, prolongation_lateral_mm, prolongation_total_mm, change_total_mm]   # Fig. 81
   effect_sizes:                  # word thresholds on |d| and |r|; Cohen (1988) as effectsize::interpret_* "cohen1988"
     source: "Cohen (1988), as effectsize::interpret_cohens_d / interpret_r rules = 'cohen1988' (R report package)"
     cohens_d: [0.2, 0.5, 0.8]    # very small < 0.2 <= small < 0.5 <= medium < 0.8 <= large
@@ -182,74 +234,83 @@ cohort:                          # stage 4: cohort statistics of the geometry ch
 surgery:                         # stage 6: virtual RTSA and the safe zone (thesis 4.6, 5.5-5.6; docs/surgery.md)
   parameters:                    # the RTSA state's COR shift and humerus displacement
     source: auto                 # auto (cohort means if the statistics table exists or a rule makes it, else fixed) | cohort | fixed
-    statistics: results/cohort/statistics.tsv
+    statistics: results/cohort/statistics.tsv # cohort statistics table read by source auto | cohort
     fixed:                       # thesis's cohort means [mm]
-      cor_medial_mm: 19.9
-      cor_inferior_mm: 6.2
-      prolongation_axial_mm: 15.2
-      prolongation_lateral_mm: 11.8
-  removed_muscles: [Subscapularis_S, Subscapularis_M, Subscapularis_I, Supraspinatus_P, Supraspinatus_A, BIC_long]
-  cor_carry_wraps: []            # scapula wrap objects moved with the COR (default: only the joint centre moves)
+      cor_medial_mm: 19.9        # + = medial
+      cor_inferior_mm: 6.2       # + = inferior
+      prolongation_axial_mm: 15.2 # + = distal
+      prolongation_lateral_mm: 11.8 # + = lateral
+  removed_muscles: [Subscapularis_S, Subscapularis_M, Subscapularis_I, Supraspinatus_P, Supraspinatus_A, BIC_long] # muscle paths removed in no_rc, RTSA and grid states
+  cor_carry_wraps: []            # scapula wrap objects moved with the COR ([] = only the joint centre moves)
   model: thelen                  # muscle model of every comparison and of the safe zone
   comparison_trials:             # trial per motion of Fig. 91-100
     abduction: abd01
     flexion: flx01
     shrug: shrug01
-  safe_zone:
+  safe_zone:                     # safe zone of humerus prolongation (thesis 4.6, 5.6)
     trials:                      # trial per motion of the grid (Fig. 101-106)
       abduction: abd01
       flexion: flx01
-    prolongation_mm: {start: -10.0, stop: 40.0, step: 5.0}
+    prolongation_mm: {start: -10.0, stop: 40.0, step: 5.0} # humerus prolongation grid [mm]
     lateral_mm: {start: -20.0, stop: 20.0, step: 5.0}    # negative = medial; must contain 0
-    angles_deg: [30.0, 60.0, 90.0]
+    angles_deg: [30.0, 60.0, 90.0] # elevation angles of the grid [deg] (x axis msk.x_axis)
     angle_tolerance_deg: 2.0     # an angle beyond the raising phase's maximum by less than this is taken at the maximum
-    contour_levels: 12
+    contour_levels: 12           # filled contour levels of Fig. 101-106
   fig107:                        # muscle forces in active abduction for two prolongations (COR at RTSA position)
     prolongations_mm: [0.0, cohort]   # [mm], or `cohort` = the RTSA state's prolongation
-    lateral_mm: 0.0
+    lateral_mm: 0.0              # lateral shift of both Fig. 107 states [mm]
 
 geometry:                        # stage 2: per-shoulder geometry (thesis 4.2.3-4.2.10; docs/geometry.md)
-  bone_threshold_hu: 400.0
+  bone_threshold_hu: 400.0       # bone threshold of the CT segmentation [HU] (thesis 4.2.3)
   mesh_nodes: 10000              # quadric edge collapse target (thesis 10 000)
   head_band_mm: 25.0             # sphere fit: points within this of the top of the head
   distal_band_mm: [10.0, 20.0]   # axis: mean of the points this far from the distal end
   rotation_increment_deg: 5.0    # 72 views
   magnification_range_pct: []    # empty = observed min/max of results/magnification/statistics.tsv
-  magnification_step_pct: 0.5
-  clavicle_ratio_range: [0.90, 1.10]
-  clavicle_ratio_step: 0.01
-  clavicle_refine_step: 0.001
+  magnification_step_pct: 0.5    # step of the magnification scan [%]
+  clavicle_ratio_range: [0.90, 1.10] # mutual magnification scan of the clavicle fit [-] (thesis 90-110 %, 4.2.8)
+  clavicle_ratio_step: 0.01      # step of the clavicle scan [-] (thesis 1 %)
+  clavicle_refine_step: 0.001    # finer step around the best clavicle ratio [-]; null = no refinement
   postop_magnification: clavicle # postop scale = preop magnification and clavicle ratio | scan
   postop_model: resected         # postop contour vs the model without its articular surface | full
   postop_view_window_deg: 30.0   # postop views within this of the preop view (thesis 4.2.2 selection)
   contour_outline: hull          # compare hull with hull | segmented
   search: pruned                 # pruned | exhaustive (same optimum, see docs/geometry.md)
-  eccentric_offset_mm: 4.0
+  eccentric_offset_mm: 4.0       # inferior offset of the eccentric glenosphere [mm] (thesis 4.2.9)
+  fixed_magnification_pct: null  # [%] both radiographs at this M instead of the scan; null = scan (sensitivity Tab. 4 sets it)
+  fixed_clavicle_ratio: null     # [-] postop -> preop image scale instead of the clavicle scan; null = scan (Tab. 5 sets it)
+  articular_tolerance_mm: 1.5    # model nodes this close to the fitted sphere are articular surface [mm] (postop_model: resected)
+  model_resection_depth: null    # [head radii] also cut the resected model this far below the centre, normal to the neck axis; null = articular surface only
+  keep_views: 6                  # views kept after the coarse pass of the pruned search
+  min_axis_angle_deg: 10.0       # smallest angle between the implant axes [deg]; below it the edges are an input error (thesis 4.2.9)
+  min_iou_humerus: 0.85          # humerus fits below this IoU do not converge -> exclusion [-]
+  min_iou_clavicle: 0.8          # clavicle fits below this IoU do not converge -> exclusion [-]
+  min_contour_points: 8          # fewest points of a segmented contour; fewer is an input error
 
 verification:                    # stage 3: virtual surgery, Tab. 2 (thesis 4.2.11; docs/verification.md)
   n_shoulders: 5                 # included shoulders of the geometry sheet, seeded draw
-  seed: 4211
+  seed: 4211                     # seed of numpy.random.default_rng for the draw
 
 sensitivity:                     # stage 3: one setting varied at a time, Tab. 3-7, Fig. 51-55 (thesis 4.2.12)
-  n_shoulders: 3
-  seed: 4212
-  analyses: [rotation, magnification, ratio, sphere_area, nodes]
+  n_shoulders: 3                 # included shoulders drawn for the analyses
+  seed: 4212                     # seed of the draw
+  analyses: [rotation, magnification, ratio, sphere_area, nodes] # analyses that `all` builds
   cache_scans: true              # reuse byte-identical humerus scans within a job (same results, faster)
-  grids:
+  grids:                         # values of each analysis
     rotation: [18, 24, 30, 36, 45, 72, 120, 180, 360]            # increments to the full circle
     magnification: [80, 85, 87, 90, 93, 95, 100, 105]            # contour scale 100/(1+M/100) [%]
     ratio: [91, 94, 95, 97, 100, 102, 103, 104, 106, 109, 112, 115]   # clavicle mutual magnification [%]
     sphere_area: [5, 10, 15, 20, 25, 30, 35, 40, 50, 60, 80, 100]     # band from the top of the head [mm]
     nodes: [60000, 45000, 30000, 15000, 10000, 8000]             # mesh node count
 
-figures:
-  preset: double_column
-  presets:
+figures:                         # style shared by every figure
+  preset: double_column          # name of the preset in presets (width and font size)
+  presets:                       # width [mm], base font size [pt]
     single_column: {width_mm: 85.0, font_size_pt: 7.0}
     double_column: {width_mm: 170.0, font_size_pt: 8.0}
-  aspect: 0.62
-  dpi: 300
-  formats: [pdf, png]
+  aspect: 0.62                   # height / width [-]
+  dpi: 300                       # raster resolution [dots per inch]
+  formats: [pdf, png]            # pdf | png | svg; png is required (the report embeds it)
 
-report:
+report:                          # stage 7: the dissertation document (docs/report.md)
   pdf: true                      # also write results/report/dissertation.pdf (WeasyPrint)
