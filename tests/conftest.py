@@ -1,5 +1,6 @@
-"""Shared fixtures: the project root, the repository config, and a copy of the workflow in a
-temporary folder for end-to-end runs (so tests never touch the checkout's results/)."""
+"""Shared fixtures: the project root, the repository config (the single source of every setting)
+and objects built from it, and a copy of the workflow in a temporary folder for end-to-end runs
+(so tests never touch the checkout's results/)."""
 
 from __future__ import annotations
 
@@ -21,10 +22,53 @@ def root() -> Path:
     return ROOT
 
 
+# Observed range of the magnification study (thesis 5.1) [%]: the geometry scan range when
+# config geometry.magnification_range_pct is empty and no statistics table is at hand.
+PUBLISHED_MAGNIFICATION_RANGE_PCT = (5.74, 20.31)
+
+
+def project_config() -> dict:
+    """A fresh copy of config/config.yaml as a dict (every key the code reads is in it)."""
+    return copy.deepcopy(yaml.safe_load((ROOT / "config" / "config.yaml").read_text()))
+
+
 @pytest.fixture()
 def repo_config() -> dict:
     """A fresh copy of config/config.yaml as a dict."""
-    return copy.deepcopy(yaml.safe_load((ROOT / "config" / "config.yaml").read_text()))
+    return project_config()
+
+
+def geometry_settings(**override):
+    """``GeometrySettings`` of config/config.yaml's ``geometry`` section, built as the geometry
+    rule builds them (``settings_from_config``), with ``override`` applied; the empty
+    magnification range of the config is :data:`PUBLISHED_MAGNIFICATION_RANGE_PCT` unless given."""
+    from rtsa.geometry.pipeline import settings_from_config
+
+    override.setdefault("magnification_range_pct", PUBLISHED_MAGNIFICATION_RANGE_PCT)
+    return settings_from_config(project_config()["geometry"], **override)
+
+
+def geometry_config(**override) -> dict:
+    """config/config.yaml's ``geometry`` section with ``override`` (e.g. for ``geometry_run``)."""
+    return {**project_config()["geometry"], **override}
+
+
+def geometry_run_kw() -> dict:
+    """``run_shoulder``'s reader arguments as the geometry rule passes them from the config."""
+    cfg = project_config()
+    return {"threshold_hu": cfg["geometry"]["bone_threshold_hu"],
+            "radiograph_kw": {k: cfg["magnification"][k] for k in ("spacing_tag", "spacing_fallback",
+                                                                     "device_correction")}}
+
+
+def solver_options(**override):
+    """``SolverOptions`` of config/config.yaml's ``msk.solver`` (as ``solve_load`` builds them)."""
+    from rtsa.msk.solver import SolverOptions
+
+    msk = project_config()["msk"]
+    kw = {"equilibrium_coordinates": list(msk["equilibrium_coordinates"]), "arm_bodies": list(msk["arm_bodies"])}
+    kw.update(override)
+    return SolverOptions.from_config(msk["solver"], **kw)
 
 
 def copy_workflow(dest: Path, config: dict | None = None) -> Path:

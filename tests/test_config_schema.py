@@ -1,12 +1,17 @@
-"""The configuration is validated at start: a wrong key, type or path is refused by name."""
+"""The configuration is validated at start: a wrong key, type or path is refused by name, and so
+is a missing key - config/config.yaml is the single source of every value (no schema defaults)."""
 
 from __future__ import annotations
 
+import copy
+import re
+
 import pytest
+import yaml
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
-from conftest import ROOT, run_snakemake
+from conftest import ROOT, project_config, run_snakemake
 
 SCHEMA = str(ROOT / "config" / "schema" / "config.schema.yaml")
 
@@ -44,3 +49,124 @@ def test_workflow_refuses_bad_config_and_missing_data_path(workflow_copy, repo_c
     out = proc.stdout + proc.stderr
     assert proc.returncode != 0
     assert "data.magnification.sheet" in out and "/nonexistent/radiographs.tsv" in out
+
+
+# ------------------------------------------------------------------------------------------
+# config/config.yaml is the single source of every value: the schemas describe and require the
+# keys but set no defaults, and config.yaml has every key that any schema declares.
+SCHEMA_DIR = ROOT / "config" / "schema"
+
+
+def _snakefile_sections() -> list[str]:
+    """The sections the Snakefile validates with their own schema (its ``for _section in (...)``)."""
+    m = re.search(r"for _section in \(([^)]*)\)", (ROOT / "Snakefile").read_text())
+    return re.findall(r'"(\w+)"', m.group(1))
+
+
+def _section_schemas(config: dict):
+    """(schema file, the config node it validates, dotted name) for every section schema the
+    Snakefile applies: <section>, demo_<section> and data_<section>.schema.yaml."""
+    for section in _snakefile_sections():
+        for prefix, parent, dotted in (("", config, ""), ("demo_", config["demo"], "demo."),
+                                       ("data_", config["data"], "data.")):
+            path = SCHEMA_DIR / f"{prefix}{section}.schema.yaml"
+            if path.exists():
+                yield path, parent[section], dotted + section
+
+
+def _schema_nodes(config: dict):
+    yield SCHEMA_DIR / "config.schema.yaml", config, ""
+    yield from _section_schemas(config)
+
+
+def _resolve(node: dict, root: dict) -> dict:
+    while isinstance(node, dict) and "$ref" in node:
+        target = root
+        for part in node["$ref"].lstrip("#/").split("/"):
+            target = target[part]
+        node = {**target, **{k: v for k, v in node.items() if k != "$ref"}}
+    return node
+
+
+def _missing_keys(schema: dict, value, where: str, root: dict) -> list[str]:
+    """Properties declared by ``schema`` (recursively, through $ref, maps and list items) that
+    ``value`` from config.yaml lacks."""
+    schema = _resolve(schema, root)
+    out = []
+    if isinstance(value, dict):
+        for key, sub in (schema.get("properties") or {}).items():
+            if key not in value:
+                out.append(f"{where}.{key}".lstrip("."))
+            else:
+                out += _missing_keys(sub, value[key], f"{where}.{key}", root)
+        if isinstance(schema.get("additionalProperties"), dict):
+            for key, item in value.items():
+                if key not in (schema.get("properties") or {}):
+                    out += _missing_keys(schema["additionalProperties"], item, f"{where}.{key}", root)
+    elif isinstance(value, list) and isinstance(schema.get("items"), dict):
+        for i, item in enumerate(value):
+            out += _missing_keys(schema["items"], item, f"{where}[{i}]", root)
+    return out
+
+
+def _defaults(node, where=""):
+    if isinstance(node, dict):
+        for key, sub in node.items():
+            if key == "default":
+                yield where or "<top>"
+            yield from _defaults(sub, f"{where}.{key}")
+    elif isinstance(node, list):
+        for i, sub in enumerate(node):
+            yield from _defaults(sub, f"{where}[{i}]")
+
+
+def test_every_schema_file_is_applied_by_the_snakefile():
+    applied = {p.name for p, _, _ in _schema_nodes(project_config())}
+    assert applied == {p.name for p in SCHEMA_DIR.glob("*.schema.yaml")}
+
+
+def test_no_schema_sets_a_default():
+    found = {p.name: list(_defaults(yaml.safe_load(p.read_text()))) for p in SCHEMA_DIR.glob("*.schema.yaml")}
+    assert {k: v for k, v in found.items() if v} == {}
+
+
+def test_every_declared_property_is_in_config_yaml():
+    config = project_config()
+    missing = []
+    for path, node, dotted in _schema_nodes(config):
+        schema = yaml.safe_load(path.read_text())
+        missing += [f"{path.name}: {k}" for k in _missing_keys(schema, node, dotted, schema)]
+    assert missing == []
+
+
+def test_every_schema_validates_its_part_of_config_yaml_and_adds_nothing():
+    config = project_config()
+    before = copy.deepcopy(config)
+    validate(config, SCHEMA)
+    for path, node, _ in _section_schemas(config):
+        validate(node, str(path))
+    assert config == before  # no schema filled anything in
+
+
+@pytest.mark.parametrize("dotted", ["magnification.alpha", "data.msk.model_file", "demo.magnification.rows",
+                                    "geometry.min_iou_humerus", "demo.geometry.ct_bone_hu", "cohort.anova.surgeon.order",
+                                    "msk.solver.residual_tol_Nm", "surgery.safe_zone.contour_levels",
+                                    "sensitivity.cache_scans", "report.pdf", "cohort"])
+def test_a_config_lacking_a_key_is_refused_naming_it(dotted):
+    config = project_config()
+    *parents, key = dotted.split(".")
+    node = config
+    for part in parents:
+        node = node[part]
+    del node[key]
+    with pytest.raises(WorkflowError, match=f"'{key}' is a required property"):
+        validate(config, SCHEMA)
+        for path, section, _ in _section_schemas(config):
+            validate(section, str(path))
+
+
+def test_workflow_refuses_a_config_lacking_a_key(workflow_copy):
+    config = project_config()
+    del config["geometry"]["min_iou_humerus"]
+    proc = run_snakemake(workflow_copy(config, "missing_key"), "-n", check=False)
+    assert proc.returncode != 0 and "'min_iou_humerus' is a required property" in proc.stdout + proc.stderr

@@ -8,20 +8,15 @@ import json
 import numpy as np
 import pandas as pd
 import pytest
-import yaml
 
-from conftest import ROOT
+from conftest import project_config
 from rtsa.demo.geometry import draw_cohort, generate
 from rtsa.geometry.pipeline import checked_sheet, run_shoulder
 from rtsa.geometry.shoulder import OUTPUT_COLUMNS, GeometrySettings
 
 
 def demo_config(**override) -> dict:
-    schema = yaml.safe_load((ROOT / "config/schema/demo_geometry.schema.yaml").read_text())
-    cfg = {k: v["default"] for k, v in schema["properties"].items()}
-    cfg.update(yaml.safe_load((ROOT / "config/config.yaml").read_text())["demo"]["geometry"])
-    cfg.update(override)
-    return cfg
+    return {**project_config()["demo"]["geometry"], **override}
 
 
 SMALL = dict(rotation_increment_deg=10.0, magnification_range_pct=(5.0, 20.0), magnification_step_pct=1.0)

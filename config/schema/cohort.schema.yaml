@@ -23,7 +23,7 @@ definitions:
   anova:
     type: object
     additionalProperties: false
-    required: [column, min_group_size]
+    required: [column, min_group_size, order]
     properties:
       column: {type: string, description: "Grouping column of cohort.tsv."}
       min_group_size:
@@ -33,18 +33,15 @@ definitions:
       order:
         type: array
         items: {type: string}
-        default: []
         description: "Level order for tables and figures (R factor order); empty = sorted; unlisted groups follow sorted."
 properties:
   alpha:
     type: number
     exclusiveMinimum: 0
     exclusiveMaximum: 0.5
-    default: 0.05
     description: "Significance level; confidence intervals are (1 - alpha) [-]."
   outcome:
     type: string
-    default: prolongation_axial_mm
     description: "Column tested by the t-tests, ANOVAs and Pearson correlations (the thesis's humerus prolongation) [mm]."
   descriptive:
     $ref: "#/definitions/column_list"
@@ -52,7 +49,6 @@ properties:
   cohens_d:
     type: string
     enum: [t_to_d, unpooled, pooled]
-    default: t_to_d
     description: "Cohen's d of the Welch tests: t_to_d = 2t/sqrt(df) (effectsize::t_to_d, the thesis's values); unpooled = effectsize::cohens_d(pooled_sd = FALSE); pooled = cohens_d()."
   ttests:
     type: object
@@ -96,6 +92,6 @@ properties:
   histogram_bin_mm:
     type: number
     exclusiveMinimum: 0
-    default: 2.5
     description: "Bin width of the histograms of Fig. 73 and 74 [mm]."
-required: [alpha, outcome, descriptive, cohens_d, ttests, anova, pearson, correlation_matrix, effect_sizes]
+required: [alpha, outcome, descriptive, cohens_d, ttests, anova, pearson, correlation_matrix,
+           effect_sizes, histogram_bin_mm]

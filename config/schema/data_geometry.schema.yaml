@@ -3,12 +3,11 @@ title: data.geometry
 description: Raw data of a real geometry study; an empty sheet selects the generated demo cohort.
 type: object
 additionalProperties: false
+required: [sheet, root]
 properties:
   sheet:
     type: string
-    default: ""
     description: "Path of shoulders.tsv (shoulder_id, patient_id, side, sex, age_years, height_cm, weight_kg, [bmi_kg_m2], indication, surgeon, glenosphere, ct, preop_radiograph, postop_radiograph, preop_segmentation, postop_segmentation, [exclude, exclusion_reason]); empty = demo."
   root:
     type: string
-    default: ""
     description: "Folder the sheet's file columns are relative to; empty = the sheet's folder."

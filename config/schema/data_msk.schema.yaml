@@ -5,17 +5,15 @@ description: >
   repository. A missing model or trial stops the run at start with a message naming it.
 type: object
 additionalProperties: false
+required: [model_dir, model_file, trial_pattern]
 properties:
   model_dir:
     type: string
-    default: ../shared/msk
     description: "Folder with the .osim model and kinematics/, relative to the working directory; empty = no musculoskeletal model: the joint-load and virtual-RTSA stages are skipped and the report says so."
   model_file:
     type: string
-    default: TSM_subject_noWeight.osim
     description: File name of the OpenSim model inside model_dir.
   trial_pattern:
     type: string
-    default: "kinematics/{trial}_IK.mot"
     pattern: "\\{trial\\}"
     description: "Path of a trial's inverse-kinematics .mot inside model_dir; {trial} is the trial id."

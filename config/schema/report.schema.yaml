@@ -3,8 +3,8 @@ title: report section
 description: The dissertation document (stage 7).
 type: object
 additionalProperties: false
+required: [pdf]
 properties:
   pdf:
     type: boolean
-    default: true
     description: "Also write results/report/dissertation.pdf with WeasyPrint (needs the pango system library)."

@@ -12,22 +12,18 @@ properties:
   n_shoulders:
     type: integer
     minimum: 1
-    default: 3
     description: "Number of included shoulders of the geometry sheet drawn for the analysis [shoulders] (thesis 3)."
   seed:
     type: integer
     minimum: 0
-    default: 4212
     description: "Seed of numpy.random.default_rng for the draw (shoulders sorted by id, drawn without replacement)."
   analyses:
     type: array
     items: {type: string, enum: [rotation, magnification, ratio, sphere_area, nodes]}
     uniqueItems: true
-    default: [rotation, magnification, ratio, sphere_area, nodes]
     description: "Analyses that `all` builds (each has its table and figure rule regardless)."
   cache_scans:
     type: boolean
-    default: true
     description: "Reuse a humerus scan within a job when its inputs are byte-identical (same results, less time)."
   grids:
     type: object
@@ -49,4 +45,4 @@ properties:
       nodes:
         $ref: "#/definitions/grid"
         description: "Tab. 7 - node count of the decimated humerus mesh [-]."
-required: [n_shoulders, seed, grids]
+required: [n_shoulders, seed, analyses, cache_scans, grids]

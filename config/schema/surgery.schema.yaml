@@ -14,47 +14,42 @@ definitions:
       stop: {type: number, description: "Last grid value, inclusive when reached by whole steps [mm]."}
       step: {type: number, exclusiveMinimum: 0, description: "Grid step [mm]."}
   trial: {type: string, description: "A trial id of config msk.trials."}
+required: [parameters, removed_muscles, cor_carry_wraps, model, comparison_trials, safe_zone, fig107]
 properties:
   parameters:
     type: object
     additionalProperties: false
     description: "The RTSA state's COR shift and humerus displacement."
+    required: [source, statistics, fixed]
     properties:
       source:
         type: string
         enum: [auto, cohort, fixed]
-        default: auto
         description: "auto: cohort means from `statistics` if that file exists or a rule of the workflow makes it, else `fixed`; cohort: the statistics file is required; fixed: always `fixed`. The source used is written to results/surgery/states.tsv (parameter_source)."
       statistics:
         type: string
-        default: results/cohort/statistics.tsv
         description: "Cohort statistics table (rows name = descriptive, groups = all, column estimate = mean)."
       fixed:
         type: object
         additionalProperties: false
         required: [cor_medial_mm, cor_inferior_mm, prolongation_axial_mm, prolongation_lateral_mm]
-        description: "Fixed values [mm] (defaults: the thesis's cohort means)."
+        description: "Fixed values [mm] (config.yaml: the thesis's cohort means)."
         properties:
-          cor_medial_mm: {type: number, default: 19.9, description: "Medial shift of the COR [mm], + = medial."}
-          cor_inferior_mm: {type: number, default: 6.2, description: "Inferior shift of the COR [mm], + = inferior."}
-          prolongation_axial_mm: {type: number, default: 15.2, description: "Humerus displacement along its axis [mm], + = distal (prolongation)."}
-          prolongation_lateral_mm: {type: number, default: 11.8, description: "Humerus displacement perpendicular to its axis [mm], + = lateral."}
-        default: {}
-    default: {}
+          cor_medial_mm: {type: number, description: "Medial shift of the COR [mm], + = medial."}
+          cor_inferior_mm: {type: number, description: "Inferior shift of the COR [mm], + = inferior."}
+          prolongation_axial_mm: {type: number, description: "Humerus displacement along its axis [mm], + = distal (prolongation)."}
+          prolongation_lateral_mm: {type: number, description: "Humerus displacement perpendicular to its axis [mm], + = lateral."}
   removed_muscles:
     type: array
     items: {type: string}
-    default: [Subscapularis_S, Subscapularis_M, Subscapularis_I, Supraspinatus_P, Supraspinatus_A, BIC_long]
     description: "Muscle paths removed in the no_rc, RTSA and grid states (model names)."
   cor_carry_wraps:
     type: array
     items: {type: string}
-    default: []
     description: "Wrap objects of the scapula moved together with the COR shift."
   model:
     type: string
     enum: [haeufle, thelen, mclean, geyer]
-    default: thelen
     description: "Muscle model of the comparisons and of the safe zone."
   comparison_trials:
     type: object
@@ -68,7 +63,7 @@ properties:
   safe_zone:
     type: object
     additionalProperties: false
-    required: [trials, prolongation_mm, lateral_mm, angles_deg]
+    required: [trials, prolongation_mm, lateral_mm, angles_deg, angle_tolerance_deg, contour_levels]
     properties:
       trials:
         type: object
@@ -84,17 +79,14 @@ properties:
         type: array
         items: {type: number}
         minItems: 1
-        default: [30.0, 60.0, 90.0]
         description: "Elevation angles of the grid [deg] (x axis of msk.x_axis for the motion)."
       angle_tolerance_deg:
         type: number
         minimum: 0
-        default: 2.0
         description: "An angle above the raising phase's maximum by less than this is evaluated at the maximum [deg]."
       contour_levels:
         type: integer
         minimum: 2
-        default: 12
         description: "Filled contour levels of Fig. 101-106."
   fig107:
     type: object
@@ -110,4 +102,4 @@ properties:
             - {type: number}
             - {type: string, enum: [cohort]}
         description: "The two prolongations of Fig. 107 [mm]; `cohort` = the RTSA state's prolongation."
-      lateral_mm: {type: number, default: 0.0, description: "Lateral shift of both Fig. 107 states [mm]."}
+      lateral_mm: {type: number, description: "Lateral shift of both Fig. 107 states [mm]."}

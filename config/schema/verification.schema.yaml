@@ -7,11 +7,9 @@ properties:
   n_shoulders:
     type: integer
     minimum: 1
-    default: 5
     description: "Number of included shoulders of the geometry sheet drawn for the virtual surgeries [shoulders] (thesis 5)."
   seed:
     type: integer
     minimum: 0
-    default: 4211
     description: "Seed of numpy.random.default_rng for the draw (shoulders sorted by id, drawn without replacement)."
 required: [n_shoulders, seed]
