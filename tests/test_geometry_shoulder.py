@@ -9,10 +9,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from conftest import project_config
+from conftest import geometry_run_kw, geometry_settings, project_config
 from rtsa.demo.geometry import draw_cohort, generate
 from rtsa.geometry.pipeline import checked_sheet, run_shoulder
-from rtsa.geometry.shoulder import OUTPUT_COLUMNS, GeometrySettings
+from rtsa.geometry.shoulder import OUTPUT_COLUMNS
 
 
 def demo_config(**override) -> dict:
@@ -41,7 +41,7 @@ def test_demo_files_of_a_shoulder(one_shoulder):
 
 def test_one_shoulder_recovers_the_truth(one_shoulder):
     row, truth = one_shoulder
-    res, mesh = run_shoulder(row, ".", GeometrySettings(**SMALL))
+    res, mesh = run_shoulder(row, ".", geometry_settings(**SMALL), **geometry_run_kw())
     json.dumps(res)  # serialisable as geometry.json
     assert res["converged"] and res["n_views"] == 36
     assert mesh.is_watertight and len(mesh.vertices) <= 10_000
@@ -57,7 +57,7 @@ def test_one_shoulder_recovers_the_truth(one_shoulder):
 
 def test_virtual_surgery_gives_no_change(one_shoulder):
     row, _ = one_shoulder
-    res, _ = run_shoulder(row, ".", GeometrySettings(**SMALL, virtual_surgery=True))
+    res, _ = run_shoulder(row, ".", geometry_settings(**SMALL, virtual_surgery=True), **geometry_run_kw())
     r = res["results"]
     assert r["cor_medial_mm"] == 0 and r["cor_inferior_mm"] == 0
     assert r["change_total_mm"] < 3.0, r
@@ -86,8 +86,8 @@ def test_stl_in_place_of_ct(one_shoulder, tmp_path):
     from rtsa.io.ct import write_stl
 
     row, _ = one_shoulder
-    mesh = load_humerus(row["ct"], n_nodes=3000)
+    mesh = load_humerus(row["ct"], threshold_hu=geometry_run_kw()["threshold_hu"], n_nodes=3000)
     stl = write_stl(mesh, tmp_path / "humerus.stl")
-    again = load_humerus(stl, n_nodes=None)
+    again = load_humerus(stl, threshold_hu=geometry_run_kw()["threshold_hu"], n_nodes=None)
     assert again.is_watertight and len(again.vertices) == len(mesh.vertices)
     assert np.allclose(again.bounds, mesh.bounds, atol=1e-3)

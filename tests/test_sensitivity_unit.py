@@ -62,7 +62,7 @@ def test_default_marks_follow_the_thesis():
 
 def test_cells_vary_one_setting_and_reuse_the_default(case):
     inputs, base, default, truth = case
-    t = run_analysis(inputs, "rotation", [6, 12], base, default_result=default, label="A")
+    t = run_analysis(inputs, "rotation", [6, 12], base, default_result=default, label="A", cache=True)
     assert list(t.columns) == LONG_COLUMNS
     assert list(t.n_views) == [6, 12]
     assert list(t.reused) == [False, True]  # 12 views is the default (30 deg)
@@ -88,14 +88,14 @@ def test_caching_leaves_the_ratio_table_unchanged(case):
 def test_a_fit_that_does_not_converge_is_a_flagged_nan_not_a_crash(case):
     inputs, base, default, _ = case
     # contour scale 60 % (M = 67 %): far outside the contour's size, the IoU stays below the threshold
-    t = run_analysis(inputs, "magnification", [60, 89], base, default_result=default, label="A")
+    t = run_analysis(inputs, "magnification", [60, 89], base, default_result=default, label="A", cache=True)
     bad, good = t.iloc[0], t.iloc[1]
     assert not bad.converged and np.isnan(bad.change_total_mm) and np.isfinite(bad.change_total_raw_mm)
     assert bad.flag.startswith("not converged") and "humerus" in bad.flag
     assert good.converged and np.isfinite(good.change_total_mm)
     assert good.magnification_preop_pct == pytest.approx(100 * (100 / 89 - 1))
     # a setting with which the method cannot run at all: a sphere through (almost) one node
-    t = run_analysis(inputs, "sphere_area", [1e-6], base, default_result=default, label="A")
+    t = run_analysis(inputs, "sphere_area", [1e-6], base, default_result=default, label="A", cache=True)
     assert not t.converged[0] and t.flag[0].startswith("failed") and np.isnan(t.change_total_mm[0])
 
 

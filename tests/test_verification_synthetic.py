@@ -19,6 +19,7 @@ import shapely
 import trimesh
 from skimage.measure import marching_cubes
 
+from conftest import geometry_config, geometry_run_kw, geometry_settings
 from rtsa.geometry.shoulder import GeometrySettings, RadiographInput, measure_shoulder
 from rtsa.io.tables import read_json, write_json
 from rtsa.verification.selection import choose_shoulders, geometry_run, patient_labels
@@ -100,11 +101,12 @@ def synthetic_case(mesh, *, rot_pre=0.0, rot_post=30.0, mpre=12.0, mpost=12.5, g
 
 
 def cheap_settings(**kw) -> GeometrySettings:
-    """Few views and magnifications: a test-sized run of the unchanged method."""
+    """Few views and magnifications: a test-sized run of the unchanged method (every other
+    setting as in config/config.yaml)."""
     base = dict(rotation_increment_deg=30.0, magnification_range_pct=(11.0, 13.0), magnification_step_pct=0.5,
                 keep_views=2, mesh_nodes=None)
     base.update(kw)
-    return GeometrySettings(**base)
+    return geometry_settings(**base)
 
 
 def write_case_files(folder, n_shoulders: int = 3, *, excluded=()):
@@ -234,7 +236,8 @@ def test_shoulder_job_reads_the_sheet_files_and_round_trips_json(tmp_path):
     sel = select_job(sheet, 1, 7)
     write_tsv(sel, tmp_path / "selection.tsv")
     sid = sel.shoulder_id[0]
-    run = geometry_run(CHEAP_CFG, root=sheet.parent)
+    run = geometry_run(geometry_config(**CHEAP_CFG), root=sheet.parent,
+                       radiograph_kw=geometry_run_kw()["radiograph_kw"])
     out = shoulder_job(sheet, tmp_path / "selection.tsv", sid, run)
     write_json(out, tmp_path / "s.json")
     back = read_json(tmp_path / "s.json")
@@ -264,11 +267,11 @@ def test_a_virtual_surgery_the_method_cannot_run_is_a_flagged_row(tmp_path):
     sheet = write_case_files(tmp_path / "data", 1)
     row = pd.read_csv(sheet, sep="\t").iloc[0].to_dict()
     # a sphere band of 1e-6 mm holds one node: no sphere, no axis -> the method cannot run
-    out = run_virtual_surgery(row, sheet.parent, cheap_settings(head_band_mm=1e-6), "A")
+    out = run_virtual_surgery(row, sheet.parent, cheap_settings(head_band_mm=1e-6), "A", **geometry_run_kw())
     assert out["result"] is None and out["record"]["flag"].startswith("failed")
     t = virtual_surgery_table([out["record"]])
     assert np.isnan(t.loc[0, "d_T_mm"]) and t[t.row == "mean"].iloc[0]["n"] == 0
     # a missing file is an input error that names the file, not a result
     row["preop_segmentation"] = "shoulders/T01/missing.csv"
     with pytest.raises(ValueError, match="missing.csv"):
-        run_virtual_surgery(row, sheet.parent, cheap_settings(), "A")
+        run_virtual_surgery(row, sheet.parent, cheap_settings(), "A", **geometry_run_kw())

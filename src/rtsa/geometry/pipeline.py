@@ -51,8 +51,9 @@ def read_shoulder_sheet(path) -> pd.DataFrame:
     return df
 
 
-def load_humerus(path, *, threshold_hu: float = 400.0, n_nodes: int | None = 10_000):
-    """A CT series folder -> humerus mesh; an ``.stl`` file is taken as it is (then decimated)."""
+def load_humerus(path, *, threshold_hu: float, n_nodes: int | None):
+    """A CT series folder -> humerus mesh; an ``.stl`` file is taken as it is (then decimated).
+    ``threshold_hu``: config geometry.bone_threshold_hu; ``n_nodes``: geometry.mesh_nodes (None: as given)."""
     path = Path(path)
     if path.suffix.lower() == ".stl":
         mesh = read_stl(path)
@@ -62,9 +63,10 @@ def load_humerus(path, *, threshold_hu: float = 400.0, n_nodes: int | None = 10_
     return ct_to_mesh(read_ct_series(path), threshold_hu, n_nodes)
 
 
-def load_radiograph(dicom_path, segmentation_path, *, postop: bool, spacing_tag: str = "PixelSpacing",
-                    spacing_fallback: bool = True, device_correction: float = 0.143 / 0.136,
-                    min_contour_points: int = 8) -> RadiographInput:
+def load_radiograph(dicom_path, segmentation_path, *, postop: bool, spacing_tag: str, spacing_fallback: bool,
+                    device_correction: float, min_contour_points: int) -> RadiographInput:
+    """A radiograph's segmentation in image mm; the spacing arguments are config ``magnification``'s
+    (as the geometry rule passes them), ``min_contour_points`` is geometry.min_contour_points."""
     rad = read_radiograph(dicom_path, spacing_tag, spacing_fallback, device_correction)
     seg = read_segmentation(segmentation_path, required=(0, 1, 2, 3, 4, 5) if postop else (0, 1),
                             min_contour_points=min_contour_points)
@@ -77,11 +79,13 @@ def load_radiograph(dicom_path, segmentation_path, *, postop: bool, spacing_tag:
     )
 
 
-def run_shoulder(row: dict, root, settings: GeometrySettings, *, threshold_hu: float = 400.0,
-                 radiograph_kw: dict | None = None):
-    """One shoulder from its sheet row (paths relative to ``root``) -> (result, mesh)."""
+def run_shoulder(row: dict, root, settings: GeometrySettings, *, threshold_hu: float, radiograph_kw: dict):
+    """One shoulder from its sheet row (paths relative to ``root``) -> (result, mesh).
+
+    ``threshold_hu`` is config geometry.bone_threshold_hu, ``radiograph_kw`` the spacing arguments
+    of :func:`load_radiograph` (config magnification.spacing_tag, spacing_fallback, device_correction)."""
     root = Path(root)
-    kw = dict(radiograph_kw or {})
+    kw = dict(radiograph_kw)
     mesh = load_humerus(root / row["ct"], threshold_hu=threshold_hu, n_nodes=settings.mesh_nodes)
     pre = load_radiograph(root / row["preop_radiograph"], root / row["preop_segmentation"], postop=False,
                           min_contour_points=settings.min_contour_points, **kw)
@@ -166,7 +170,7 @@ def settings_from_config(cfg: dict, statistics_path=None, **override) -> Geometr
     """GeometrySettings from the config's ``geometry`` block; an empty magnification range is
     taken from the magnification study's statistics table."""
     kw = dict(override)
-    rng = list(cfg.get("magnification_range_pct") or [])
+    rng = list(cfg["magnification_range_pct"] or [])
     if "magnification_range_pct" not in kw:
         if len(rng) == 2:
             kw["magnification_range_pct"] = (float(rng[0]), float(rng[1]))
@@ -195,8 +199,8 @@ def checked_sheet(path, root=None) -> pd.DataFrame:
     return df
 
 
-def compare_search(row: dict, root, settings: GeometrySettings, *, threshold_hu: float = 400.0,
-                   radiograph_kw: dict | None = None) -> pd.DataFrame:
+def compare_search(row: dict, root, settings: GeometrySettings, *, threshold_hu: float,
+                   radiograph_kw: dict) -> pd.DataFrame:
     """The same shoulder with the pruned and the exhaustive search: chosen views,
     magnifications, IoUs, outputs and CPU seconds (shows the pruning keeps the optimum)."""
     import dataclasses

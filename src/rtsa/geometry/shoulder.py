@@ -41,35 +41,41 @@ OUTPUT_COLUMNS = ["cor_medial_mm", "cor_inferior_mm", "prolongation_axial_mm", "
                   "prolongation_total_mm", "change_medial_mm", "change_inferior_mm", "change_total_mm"]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class GeometrySettings:
-    """Settings of the method; defaults are the thesis's (config ``geometry``)."""
+    """Settings of the method. The values are config/config.yaml's ``geometry`` section (one field
+    per key, see its comments and config/schema/geometry.schema.yaml), built with
+    :meth:`from_config` / ``rtsa.geometry.pipeline.settings_from_config``; the class holds no
+    second copy of them. Only the four fields that are not config keys have a value here: the
+    virtual-surgery switch (set by the verification stage, thesis 4.2.11), its cut, and the
+    postoperative head mask (off)."""
 
-    rotation_increment_deg: float = 5.0  # 72 views
-    magnification_range_pct: tuple[float, float] = (5.74, 20.31)  # from the magnification study
-    magnification_step_pct: float = 0.5
-    fixed_magnification_pct: float | None = None  # both radiographs at this M (no scan)
-    clavicle_ratio_range: tuple[float, float] = (0.90, 1.10)
-    clavicle_ratio_step: float = 0.01
-    fixed_clavicle_ratio: float | None = None  # postop -> preop image scale, no scan
-    postop_magnification: str = "clavicle"  # "clavicle" (M_pre and the ratio) | "scan" (independent)
-    postop_head_mask: float = 0.0  # postop fit ignores the projected head disc of this x radius (0: off)
-    postop_model: str = "resected"  # postop fit against the model "full" | "resected" (articular surface removed)
-    articular_tolerance_mm: float = 1.5  # vertices this close to the fitted sphere are articular surface
-    model_resection_depth: float | None = None  # optional model cut perpendicular to the neck axis, x head radius below the centre
-    postop_view_window_deg: float | None = 30.0  # postop views within this of the preop view (None: all)
-    clavicle_refine_step: float | None = 0.001  # refine the clavicle ratio around the best step (None: off)
-    contour_outline: str = "hull"  # humerus contour as "hull" (its convex hull) | "segmented" (as clicked)
-    head_band_mm: float = 25.0
-    distal_band_mm: tuple[float, float] = (10.0, 20.0)
-    mesh_nodes: int | None = 10_000  # decimation of the given mesh (None: as given)
-    eccentric_offset_mm: float = 4.0
-    min_axis_angle_deg: float = 10.0
-    search: str = "pruned"  # | "exhaustive"
-    keep_views: int = 6
-    min_iou_humerus: float = 0.85
-    min_iou_clavicle: float = 0.80
-    min_contour_points: int = 8
+    rotation_increment_deg: float  # 5 = 72 views
+    magnification_range_pct: tuple[float, float]  # the magnification study's observed range
+    magnification_step_pct: float
+    fixed_magnification_pct: float | None  # both radiographs at this M (no scan)
+    clavicle_ratio_range: tuple[float, float]
+    clavicle_ratio_step: float
+    fixed_clavicle_ratio: float | None  # postop -> preop image scale, no scan
+    postop_magnification: str  # "clavicle" (M_pre and the ratio) | "scan" (independent)
+    postop_head_mask: float = 0.0  # not a config key: postop fit ignores the projected head disc of this x radius (0: off)
+    postop_model: str  # postop fit against the model "full" | "resected" (articular surface removed)
+    articular_tolerance_mm: float  # vertices this close to the fitted sphere are articular surface
+    model_resection_depth: float | None  # optional model cut perpendicular to the neck axis, x head radius below the centre
+    postop_view_window_deg: float | None  # postop views within this of the preop view (None: all)
+    clavicle_refine_step: float | None  # refine the clavicle ratio around the best step (None: off)
+    contour_outline: str  # humerus contour as "hull" (its convex hull) | "segmented" (as clicked)
+    head_band_mm: float
+    distal_band_mm: tuple[float, float]
+    mesh_nodes: int | None  # decimation of the given mesh (None: as given)
+    eccentric_offset_mm: float
+    min_axis_angle_deg: float
+    search: str  # "pruned" | "exhaustive"
+    keep_views: int
+    min_iou_humerus: float
+    min_iou_clavicle: float
+    min_contour_points: int
+    # not config keys: the verification stage switches the virtual surgery on (thesis 4.2.11)
     virtual_surgery: bool = False  # postop := preop with the head removed (thesis 4.2.11)
     virtual_resection_mm: float = 0.3  # the cut: this fraction of the head radius from its centre
     virtual_neck_shaft_angle_deg: float = 135.0
@@ -171,7 +177,7 @@ def virtual_postop(pre: RadiographInput, pose_pre: Pose, head_radius: float, sid
 
 
 def measure_shoulder(mesh, preop: RadiographInput, postop: RadiographInput | None, *, side: str,
-                     glenosphere: str, settings: GeometrySettings = GeometrySettings()) -> dict:
+                     glenosphere: str, settings: GeometrySettings) -> dict:
     """Run the method on one shoulder; return a JSON-serialisable dict (see module doc)."""
     if side not in ("L", "R"):
         raise ValueError(f"side must be L or R, got {side!r}")

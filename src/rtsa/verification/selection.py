@@ -59,32 +59,37 @@ def choose_shoulders(sheet: pd.DataFrame, n: int, seed: int, *, path=None) -> pd
     return out[SELECTION_COLUMNS]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class GeometryRun:
     """How the geometry stage runs a shoulder (its rule's settings and reader arguments), so that
     stage 3 runs the same method: ``settings_from_config(cfg, statistics)`` and ``run_shoulder``'s
-    ``threshold_hu`` / ``radiograph_kw``; file columns of the sheet are relative to ``root``."""
+    ``threshold_hu`` / ``radiograph_kw``; file columns of the sheet are relative to ``root``.
+    ``cfg`` is the config's ``geometry`` section, ``statistics`` the magnification study's table
+    (None: the config gives the range)."""
 
     cfg: dict
     statistics: str | None = None
-    threshold_hu: float = 400.0
-    radiograph_kw: dict | None = None
+    threshold_hu: float
+    radiograph_kw: dict
     root: str = "."
 
     def settings(self, **override):
         from rtsa.geometry.pipeline import settings_from_config
 
-        return settings_from_config(dict(self.cfg or {}), self.statistics, **override)
+        return settings_from_config(dict(self.cfg), self.statistics, **override)
 
     def run_kw(self) -> dict:
-        return {"threshold_hu": float(self.threshold_hu), "radiograph_kw": dict(self.radiograph_kw or {})}
+        return {"threshold_hu": float(self.threshold_hu), "radiograph_kw": dict(self.radiograph_kw)}
 
 
-def geometry_run(cfg: dict | None, statistics=None, threshold_hu=None, radiograph_kw=None, root=".") -> GeometryRun:
-    cfg = dict(cfg or {})
-    th = threshold_hu if threshold_hu is not None else cfg.get("bone_threshold_hu", 400.0)
-    return GeometryRun(cfg, None if not statistics else str(statistics), float(th), dict(radiograph_kw or {}),
-                       str(root))
+def geometry_run(cfg: dict, statistics=None, threshold_hu=None, *, radiograph_kw: dict, root=".") -> GeometryRun:
+    """The :class:`GeometryRun` of the rules' parameters; ``threshold_hu`` None = the config's
+    ``bone_threshold_hu``; ``radiograph_kw``: config magnification.spacing_tag, spacing_fallback,
+    device_correction."""
+    cfg = dict(cfg)
+    th = threshold_hu if threshold_hu is not None else cfg["bone_threshold_hu"]
+    return GeometryRun(cfg=cfg, statistics=None if not statistics else str(statistics), threshold_hu=float(th),
+                       radiograph_kw=dict(radiograph_kw), root=str(root))
 
 
 def read_sheet(path):

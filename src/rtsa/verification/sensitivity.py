@@ -166,7 +166,7 @@ class ShoulderInputs:
     preop: object
     postop: object
     ct: str | None = None
-    threshold_hu: float = 400.0
+    threshold_hu: float | None = None  # with ``ct``: config geometry.bone_threshold_hu
     mesh: object = None
     _meshes: dict | None = None
 
@@ -185,13 +185,13 @@ class ShoulderInputs:
         return self._meshes[n_nodes]
 
 
-def load_inputs(row: dict, root, *, min_contour_points: int = 8, threshold_hu: float = 400.0,
-                radiograph_kw: dict | None = None) -> ShoulderInputs:
+def load_inputs(row: dict, root, *, min_contour_points: int, threshold_hu: float,
+                radiograph_kw: dict) -> ShoulderInputs:
     """The geometry stage's readers (:mod:`rtsa.geometry.pipeline`), as ``run_shoulder`` calls them."""
     from rtsa.geometry.pipeline import load_radiograph
 
     root = Path(root)
-    kw = dict(radiograph_kw or {})
+    kw = dict(radiograph_kw)
     pre = load_radiograph(root / row["preop_radiograph"], root / row["preop_segmentation"], postop=False,
                           min_contour_points=min_contour_points, **kw)
     post = load_radiograph(root / row["postop_radiograph"], root / row["postop_segmentation"], postop=True,
@@ -341,7 +341,7 @@ def run_default(inputs: ShoulderInputs, base) -> dict:
 
 
 def run_analysis(inputs: ShoulderInputs, analysis: str, values, base, *, default_result: dict | None = None,
-                 label: str = "", cache: bool = True) -> pd.DataFrame:
+                 label: str = "", cache: bool) -> pd.DataFrame:
     """Every grid value of one analysis on one shoulder -> long table rows (see module doc)."""
     values = [float(v) for v in values]
     for v in values:
@@ -449,8 +449,8 @@ def _inputs_for(sheet_path, shoulder_id: str, run):
     return inputs, base
 
 
-def analysis_job(sheet_path, selection_path, default_path, shoulder_id: str, analysis: str, values, run,
-                 cache: bool = True) -> pd.DataFrame:
+def analysis_job(sheet_path, selection_path, default_path, shoulder_id: str, analysis: str, values, run, *,
+                 cache: bool) -> pd.DataFrame:
     """One analysis on one drawn shoulder -> its long-table rows. ``default_path`` is the geometry
     stage's result of the shoulder (results/geometry/<shoulder>/geometry.json), reused as the
     default fit when it was made with the same settings (else the default is recomputed)."""
