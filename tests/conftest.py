@@ -61,6 +61,13 @@ def geometry_run_kw() -> dict:
                                                                      "device_correction")}}
 
 
+def measure_study_kw() -> dict:
+    """``measure_study``'s keywords as the magnification rule passes them from the config."""
+    m = project_config()["magnification"]
+    return {k: m[k] for k in ("true_diameter_mm", "spacing_tag", "spacing_fallback", "device_correction",
+                              "min_points_per_edge", "max_edge_angle_deg")}
+
+
 def solver_options(**override):
     """``SolverOptions`` of config/config.yaml's ``msk.solver`` (as ``solve_load`` builds them)."""
     from rtsa.msk.solver import SolverOptions

@@ -10,6 +10,7 @@ import pandas as pd
 import pydicom
 import pytest
 
+from conftest import measure_study_kw, project_config
 from rtsa.errors import InputDataError, MissingTagError
 from rtsa.magnification.annotations import read_edge_annotation, write_edge_annotation
 from rtsa.io.dicom import read_radiograph, write_radiograph
@@ -150,8 +151,8 @@ def test_study_with_bad_inputs_records_exclusions(tmp_path):
         [("A", 170), ("B", "")],
         [("A", "main", *good), ("B", "main", *good), ("Z", "main", *good)],
     )
-    sheet_df, per_image, excl = measure_study(sheet, tmp_path, tmp_path / "annotations")
-    cohort, excl = cohort_table(sheet_df, per_image, excl)
+    sheet_df, per_image, excl = measure_study(sheet, tmp_path, tmp_path / "annotations", **measure_study_kw())
+    cohort, excl = cohort_table(sheet_df, per_image, excl, project_config()["magnification"]["main_observer"])
     assert list(cohort["image_id"]) == ["A"]
     assert cohort["magnification_pct"].iloc[0] == pytest.approx(10.0, abs=0.05)
     reasons = dict(zip(excl["image_id"], excl["reason"]))

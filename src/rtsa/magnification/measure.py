@@ -60,12 +60,12 @@ def measure_study(
     images_dir,
     annotations_dir,
     *,
-    true_diameter_mm: float = 36.6,
-    spacing_tag: str = "PixelSpacing",
-    spacing_fallback: bool = True,
-    device_correction: float = 0.143 / 0.136,
-    min_points_per_edge: int = 2,
-    max_edge_angle_deg: float = 5.0,
+    true_diameter_mm: float,
+    spacing_tag: str,
+    spacing_fallback: bool,
+    device_correction: float,
+    min_points_per_edge: int,
+    max_edge_angle_deg: float,
 ):
     """Measure every annotated reading of the study.
 
@@ -160,7 +160,7 @@ def measure_study(
     return sheet, per_image, excl
 
 
-def cohort_table(sheet, per_image, exclusions, main_observer: str = "main"):
+def cohort_table(sheet, per_image, exclusions, main_observer: str):
     """One row per included image: the main observer's reading with the sheet's covariates.
 
     An image whose main reading is missing or excluded is added to the exclusions (returned).

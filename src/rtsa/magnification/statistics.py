@@ -25,7 +25,7 @@ def _pct(x):
     return f"{s.num(x)}%"
 
 
-def study_statistics(cohort: pd.DataFrame, alpha: float = 0.05) -> tuple[pd.DataFrame, pd.DataFrame]:
+def study_statistics(cohort: pd.DataFrame, alpha: float) -> tuple[pd.DataFrame, pd.DataFrame]:
     """Descriptives, Shapiro-Wilk, Welch t-test by sex, OLS M ~ weight + height, Pearson r.
 
     Returns (statistics rows, regression lines with 95 % bands for Fig. 72).
