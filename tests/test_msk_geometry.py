@@ -7,11 +7,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import ROOT
+from conftest import ROOT, project_config
 
 MSK_DIR = (ROOT / "../shared/msk").resolve()
 MODEL = MSK_DIR / "TSM_subject_noWeight.osim"
 TRIAL = MSK_DIR / "kinematics" / "abd01_IK.mot"
+ARM_BODIES = project_config()["msk"]["arm_bodies"]
 
 needs_model = pytest.mark.skipif(not MODEL.is_file(), reason=f"OpenSim model not found at {MODEL}")
 
@@ -20,7 +21,7 @@ needs_model = pytest.mark.skipif(not MODEL.is_file(), reason=f"OpenSim model not
 def poser():
     from rtsa.msk.geometry import Poser
 
-    return Poser(MODEL)
+    return Poser(MODEL, ARM_BODIES)
 
 
 @pytest.fixture(scope="module")
@@ -140,7 +141,8 @@ def test_model_state_edits_are_applied_before_initialisation():
 
     try:
         st = states.ModelState.from_config("weightless", {"weightless": [{"type": "_test_no_gravity"}]})
-        geo = export_state_trial(MODEL, st, TRIAL, x_axis="shoulder_elv", step=1.0, max_frames=2)
+        geo = export_state_trial(MODEL, st, TRIAL, x_axis="shoulder_elv", step=1.0, arm_bodies=ARM_BODIES,
+                                 max_frames=2)
         assert geo.frames["state"].iat[0] == "weightless"
         assert np.all(geo.gravity == 0)
         assert np.abs(geo.moment_arm).max() > 0.01

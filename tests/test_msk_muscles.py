@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import yaml
 
-from conftest import ROOT
+from conftest import ROOT, project_config
 from rtsa.msk import equilibrium, muscles as mu
 
 CONST = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["msk"]["muscle_models"]
@@ -128,7 +128,9 @@ def test_curves_table_for_the_figures():
 
     tab9 = pd.DataFrame({"muscle": ["DeltoideusScapula_M"], "f_max_N": [2597.8], "l_opt_m": [0.0748],
                          "l_slack_m": [0.064], "pennation_deg": [5.0]})
-    c = force_length_curves(tab9, "DeltoideusScapula_M", list(mu.MODEL_NAMES), CONST, points=41)
+    curves = project_config()["msk"]["curves"]
+    c = force_length_curves(tab9, "DeltoideusScapula_M", list(mu.MODEL_NAMES), CONST, curves["l_ce_range"],
+                            curves["strain_max"], points=41)
     assert set(c["element"]) == {"CE", "PEE", "total", "SEE"} and len(c) == 4 * 4 * 41
     for name in mu.MODEL_NAMES:
         d = c[(c.model == name) & (c.element != "SEE")].pivot(index="x", columns="element", values="force_N")

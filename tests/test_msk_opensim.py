@@ -19,11 +19,12 @@ def test_opensim_static_optimisation_agrees_with_ours(tmp_path):
     from rtsa.msk.stage import muscle_parameters, segment_parameters
 
     geo = export_trial(MODEL, MODEL.parent / "kinematics" / "abd01_IK.mot", x_axis="shoulder_elv",
-                       step=1.0, max_frames=6)   # GCV splines of the states need >= 6 rows
+                       step=1.0, arm_bodies=CFG["arm_bodies"], max_frames=6)   # GCV splines of the states need >= 6 rows
     tab9 = muscle_parameters(MODEL, ROOT / "config" / "muscles.tsv", "model")
     tab10 = segment_parameters(MODEL, ROOT / "config" / "segments.tsv", "model")
     table, s = oc.run_comparison(MODEL, geo, tab9, tab10, "thelen", CFG["muscle_models"], CFG["solver"],
-                                 CFG["equilibrium_coordinates"], CFG["arm_bodies"], workdir=tmp_path)
+                                 CFG["equilibrium_coordinates"], CFG["arm_bodies"],
+                                 convergence=CFG["opensim_comparison"]["convergence_tolerance"], workdir=tmp_path)
     assert s["frames"] == 6 and s["ours_converged"] == 6
     assert s["activation_floor"] == pytest.approx(0.01)
     # the load rises with abduction in both and agrees to a few percent of its peak
@@ -33,7 +34,9 @@ def test_opensim_static_optimisation_agrees_with_ours(tmp_path):
     # OpenSim's floor: no activation below min_control
     assert (table["osim_a:DeltoideusScapula_M"] >= 0.01 - 1e-6).all()
     # JointReaction equals the force equilibrium of the arm from OpenSim's own muscle forces
-    theirs, _, _ = oc.run_opensim(MODEL, geo, CFG["equilibrium_coordinates"], workdir=tmp_path / "again")
+    theirs, _, _ = oc.run_opensim(MODEL, geo, CFG["equilibrium_coordinates"],
+                                  convergence=CFG["opensim_comparison"]["convergence_tolerance"],
+                                  workdir=tmp_path / "again")
     F = theirs[[f"F:{m}" for m in geo.muscles]].to_numpy()
     m_arm = geo.model_masses.reindex(CFG["arm_bodies"]).sum()
     R = -(np.einsum("fm,fmk->fk", F, geo.arm_force_dir) + m_arm * geo.gravity_dir)

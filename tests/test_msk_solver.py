@@ -7,7 +7,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from conftest import ROOT
+from conftest import ROOT, solver_options
 from rtsa.msk import muscles as mu, solver as so
 from rtsa.msk.io import Geometry
 
@@ -65,7 +65,7 @@ def test_toy_problem_has_the_analytic_optimum():
     fmax = np.array([1000.0, 500.0, 800.0])
     p = mu.MuscleParams(["m1", "m2", "m3"], fmax, [0.1, 0.1, 0.1], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0])
     model = mu.make_model("thelen", p, CFG["muscle_models"]["thelen"])
-    opts = so.SolverOptions(equilibrium_coordinates=["q"], arm_bodies=["arm"])
+    opts = solver_options(equilibrium_coordinates=["q"], arm_bodies=["arm"])
     t = so.solve_trial(geo, model, pd.Series({"arm": 1.0}), opts, "active").table
     # min sum a^2 s.t. sum r_i F_i a_i = 5 (gravity torque -5 per kg): a_i ~ max(r_i F_i, 0)
     k = np.clip(r * fmax, 0, None)
@@ -84,7 +84,7 @@ def test_infeasible_frame_is_reported_not_dropped():
     geo, _ = _toy_geometry(tau=5000.0)
     p = mu.MuscleParams(["m1", "m2", "m3"], [1000.0, 500.0, 800.0], [0.1] * 3, [0.0] * 3, [0.0] * 3)
     model = mu.make_model("thelen", p, CFG["muscle_models"]["thelen"])
-    opts = so.SolverOptions(equilibrium_coordinates=["q"], arm_bodies=["arm"])
+    opts = solver_options(equilibrium_coordinates=["q"], arm_bodies=["arm"])
     t = so.solve_trial(geo, model, pd.Series({"arm": 1.0}), opts, "active").table
     assert len(t) == 3 and not t["converged"].any()
     assert (t["residual_Nm"] > 1000).all()
@@ -101,7 +101,7 @@ def test_real_geometry_equilibrium_holds(name, tmp_path):
     from rtsa.msk.stage import muscle_parameters, segment_parameters, solve_load
 
     geo = export_trial(MODEL, MODEL.parent / "kinematics" / "abd01_IK.mot", x_axis="shoulder_elv",
-                       step=1.0, max_frames=4)
+                       step=1.0, arm_bodies=CFG["arm_bodies"], max_frames=4)
     tab9 = muscle_parameters(MODEL, ROOT / "config" / "muscles.tsv", "table")
     tab10 = segment_parameters(MODEL, ROOT / "config" / "segments.tsv", "table")
     res = solve_load(geo, tab9, tab10, name, CFG["muscle_models"], CFG["solver"],

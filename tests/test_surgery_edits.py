@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from conftest import ROOT
+from conftest import ROOT, project_config
 
 MSK = ROOT.parent / "shared" / "msk"
 MODEL = MSK / "TSM_subject_noWeight.osim"
@@ -24,7 +24,7 @@ def _geometry(edits, state_apply=None):
     state = ModelState("test", list(edits))
     if state_apply is not None:
         state.apply = state_apply
-    poser = Poser(MODEL, model_state=state)
+    poser = Poser(MODEL, project_config()["msk"]["arm_bodies"], model_state=state)
     return export_trial(MODEL, TRIAL, x_axis="shoulder_elv", step=1.0, at=ANGLES, poser=poser), poser
 
 

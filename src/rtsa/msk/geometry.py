@@ -23,17 +23,15 @@ from rtsa.msk import osim as mo
 from rtsa.msk.io import Geometry, Motion, read_mot
 from rtsa.msk.states import ANATOMICAL, ModelState, build_model
 
-ARM_BODIES_DEFAULT = ("humerus", "ulna", "radius", "hand")
-
-
 def _vec(v) -> np.ndarray:
     return np.asarray(v.to_numpy(), dtype=float)
 
 
 class Poser:
-    """A loaded model with everything needed to evaluate one frame quickly."""
+    """A loaded model with everything needed to evaluate one frame quickly (``arm_bodies``:
+    config msk.arm_bodies)."""
 
-    def __init__(self, model_path: str | Path, arm_bodies=ARM_BODIES_DEFAULT,
+    def __init__(self, model_path: str | Path, arm_bodies,
                  joint: str = "GlenoHumeral", hand: str = "hand",
                  model_state: ModelState = ANATOMICAL):
         self.osim = mo._opensim()
@@ -206,13 +204,17 @@ def interpolate(time: np.ndarray, q: np.ndarray, at: np.ndarray) -> np.ndarray:
 
 # --------------------------------------------------------------------------- export
 def export_trial(model_path: str | Path, mot_path: str | Path, *, x_axis: str, step: float,
-                 at=None, arm_bodies=ARM_BODIES_DEFAULT, assemble: bool = True,
+                 at=None, arm_bodies=None, assemble: bool = True,
                  poser: Poser | None = None, timing: dict | None = None,
                  max_frames: int | None = None) -> Geometry:
     """Geometry of one trial on one model state (see the module docstring).
 
-    ``max_frames`` keeps only that many grid values, evenly spread (tests)."""
-    poser = poser or Poser(model_path, arm_bodies)
+    Without a ``poser`` one is made for ``arm_bodies`` (config msk.arm_bodies), which is then
+    required. ``max_frames`` keeps only that many grid values, evenly spread (tests)."""
+    if poser is None:
+        if arm_bodies is None:
+            raise ValueError("export_trial needs arm_bodies (config msk.arm_bodies) or a poser")
+        poser = Poser(model_path, arm_bodies)
     motion: Motion = read_mot(mot_path)
     q_raw = mo.coordinate_values(motion, poser.idx)
     x = x_values(poser, q_raw, x_axis)
@@ -269,7 +271,7 @@ def export_trial(model_path: str | Path, mot_path: str | Path, *, x_axis: str, s
 
 
 def export_state_trial(model_path: str | Path, state: ModelState, mot_path: str | Path, *,
-                       x_axis: str, step: float, at=None, arm_bodies=ARM_BODIES_DEFAULT,
+                       x_axis: str, step: float, at=None, arm_bodies,
                        assemble: bool = True, max_frames: int | None = None,
                        timing: dict | None = None) -> Geometry:
     """The entry point for every model state (anatomical now; the RTSA states of issue 6).

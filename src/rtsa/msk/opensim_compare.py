@@ -47,7 +47,7 @@ def _prepare_model(model_path, equilibrium_coordinates):
     return model
 
 
-def run_opensim(model_path, geo: Geometry, equilibrium_coordinates, *, convergence: float = 1e-6,
+def run_opensim(model_path, geo: Geometry, equilibrium_coordinates, *, convergence: float,
                 joint: str = "GlenoHumeral", workdir=None) -> tuple[pd.DataFrame, float, float]:
     """StaticOptimization, then JointReaction with its forces, on the geometry's frames.
 
@@ -164,7 +164,7 @@ def compare(ours: pd.DataFrame, theirs: pd.DataFrame, muscle: str = "DeltoideusS
 
 def run_comparison(model_path, geo: Geometry, tab9_model: pd.DataFrame, tab10_model: pd.DataFrame,
                    model_name: str, constants: dict, solver_cfg: dict, equilibrium_coordinates,
-                   arm_bodies, *, convergence: float = 1e-6, workdir=None,
+                   arm_bodies, *, convergence: float, workdir=None,
                    muscle: str = "DeltoideusScapula_M") -> tuple[pd.DataFrame, dict]:
     """OpenSim and our solver on the same frames, ours set up like OpenSim's SO.
 
@@ -207,8 +207,9 @@ def run_comparison(model_path, geo: Geometry, tab9_model: pd.DataFrame, tab10_mo
 
 def comparison_study(model_path, geometry_files: dict, muscle_table, segment_table, model_name,
                      constants, solver_cfg, equilibrium_coordinates, arm_bodies, *,
-                     convergence: float = 1e-6, max_frames: int | None = None, workdir=None):
-    """The comparison on several trials: per-trial frame tables and one summary table."""
+                     convergence: float, max_frames: int | None = None, workdir=None):
+    """The comparison on several trials: per-trial frame tables and one summary table
+    (``convergence``: config msk.opensim_comparison.convergence_tolerance)."""
     from rtsa.msk.io import load_geometry
     from rtsa.msk.stage import muscle_parameters, segment_parameters
 

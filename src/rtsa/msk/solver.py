@@ -111,17 +111,20 @@ def qp_min_norm(A, b, lo, hi, *, mu0=None, weight: float = 1e8, feasible_tol: fl
 # --------------------------------------------------------------------------- setup
 @dataclass
 class SolverOptions:
+    """Config msk.solver (and msk.equilibrium_coordinates, msk.arm_bodies), built with
+    :meth:`from_config`; only the two fields that are not config keys have a value here."""
+
     equilibrium_coordinates: list[str]
     arm_bodies: list[str]
-    activation_min: float = 0.0
-    activation_max: float = 1.0
-    tendon: str = "elastic"          # elastic | rigid
-    passive_fibre: bool = True
-    max_outer_iterations: int = 30
-    activation_tol: float = 1e-6
-    residual_tol_Nm: float = 1e-3
-    qp_weight: float = 1e8           # penalty on the equilibrium residual [1/(N m)^2]
-    exclude_muscles: list[str] = field(default_factory=list)
+    activation_min: float
+    activation_max: float
+    tendon: str                      # elastic | rigid
+    passive_fibre: bool
+    max_outer_iterations: int
+    activation_tol: float
+    residual_tol_Nm: float
+    qp_weight: float = 1e8           # not a config key: penalty on the equilibrium residual [1/(N m)^2]
+    exclude_muscles: list[str] = field(default_factory=list)  # not a config key
 
     @classmethod
     def from_config(cls, cfg: dict, **over) -> SolverOptions:

@@ -122,8 +122,9 @@ def muscle_params(tab9: pd.DataFrame, names=None) -> mu.MuscleParams:
 
 
 def force_length_curves(tab9: pd.DataFrame, muscle: str, models: list[str], constants: dict,
-                        l_range=(0.4, 1.8), strain_max: float = 0.08, points: int = 281) -> pd.DataFrame:
-    """Long table: model, element (CE at 100 % activation, PEE, total, SEE), x and force.
+                        l_range, strain_max: float, points: int) -> pd.DataFrame:
+    """Long table: model, element (CE at 100 % activation, PEE, total, SEE), x and force
+    (``l_range``, ``strain_max``, ``points``: config msk.curves).
 
     CE/PEE/total are over l_CE / l_CE_opt; SEE over tendon strain (l_SEE / l_SEE_slack - 1)."""
     p = muscle_params(tab9, [muscle])
