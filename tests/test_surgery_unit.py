@@ -9,9 +9,11 @@ import pandas as pd
 import pytest
 import yaml
 
+from conftest import project_config
 from rtsa.errors import InputDataError
 from rtsa.surgery import loads as sl, states as ss, targets as st
 
+TOLERANCE = project_config()["surgery"]["safe_zone"]["angle_tolerance_deg"]
 FIXED = {"cor_medial_mm": 19.9, "cor_inferior_mm": 6.2, "prolongation_axial_mm": 15.2,
          "prolongation_lateral_mm": 11.8}
 
@@ -164,11 +166,12 @@ def test_comparison_merges_on_x_and_summarises():
     comp = sl.compare_loads(before, after, "abduction", "rtsa")
     assert len(comp) == len(x) and comp["R_N_after"].isna().sum() == 5
     assert comp["R_ratio"].dropna().to_numpy() == pytest.approx(2.0)
-    summ = sl.comparison_summary(comp, [30, 90, 120]).set_index("at")
+    summ = sl.comparison_summary(comp, [30, 90, 120], TOLERANCE).set_index("at")
     assert summ.loc["x=90", "R_before_N"] == 190 and summ.loc["x=90", "R_after_N"] == 380
     assert summ.loc["x=30", "change_pct"] == pytest.approx(100.0)
     assert "x=120" not in summ.index  # no frame near 120 deg
-    shrug = sl.comparison_summary(sl.compare_loads(before, after, "shrug", "rtsa"), [30]).set_index("at")
+    shrug = sl.comparison_summary(sl.compare_loads(before, after, "shrug", "rtsa"), [30],
+                                  TOLERANCE).set_index("at")
     assert list(shrug.index) == ["peak", "mean"]  # shrug's x is a displacement, not an angle
 
 

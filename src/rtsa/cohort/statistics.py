@@ -169,7 +169,7 @@ def anova_rows(cohort: pd.DataFrame, key: str, spec: dict, outcome: str, alpha: 
     """ANOVA row + Tukey summary row, and the Tukey table, over the groups the rule admits."""
     col = spec["column"]
     data = cohort[[outcome, col]].dropna()
-    kept, left = select_groups(data, col, int(spec["min_group_size"]), spec.get("order"))
+    kept, left = select_groups(data, col, int(spec["min_group_size"]), spec["order"])
     note = (f"groups with fewer than {spec['min_group_size']} shoulder(s) left out: "
             + ", ".join(f"{g} (n = {n})" for g, n in left)) if left else ""
     data = data[data[col].isin(kept)]

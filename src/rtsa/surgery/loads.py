@@ -152,11 +152,12 @@ def compare_loads(before: pd.DataFrame, after: pd.DataFrame, motion: str, state:
     return m.reset_index(drop=True)
 
 
-def comparison_summary(comp: pd.DataFrame, angles, tolerance: float = 1.0,
+def comparison_summary(comp: pd.DataFrame, angles, tolerance: float,
                        angle_motions=("abduction", "flexion")) -> pd.DataFrame:
     """Per state, motion, mode: the peak and mean load over the motion, and for the motions in
     ``angle_motions`` the load before/after at the given angles (nearest frame within
-    ``tolerance``; shrug's x axis is a displacement, not an angle)."""
+    ``tolerance``, config surgery.safe_zone.angle_tolerance_deg; shrug's x axis is a displacement,
+    not an angle)."""
     rows = []
     for (state, motion, trial, mode), sub in comp.groupby(["state", "motion", "trial", "mode"], sort=False):
         both = sub.dropna(subset=["R_N_before", "R_N_after"])

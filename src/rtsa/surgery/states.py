@@ -60,7 +60,7 @@ def rtsa_parameters(cfg: dict, statistics_path: str | Path | None = None) -> tup
     ``cfg`` is ``surgery.parameters``: ``source`` 'cohort' (the statistics file must exist),
     'fixed' (the config's values) or 'auto' (the statistics file when given and present,
     else the fixed values)."""
-    source = cfg.get("source", "auto")
+    source = cfg["source"]
     fixed = {p: float(cfg["fixed"][p]) for p in PARAMETERS}
     if source == "fixed":
         return fixed, "config surgery.parameters.fixed"
@@ -69,7 +69,7 @@ def rtsa_parameters(cfg: dict, statistics_path: str | Path | None = None) -> tup
     if statistics_path and Path(statistics_path).is_file():
         return read_cohort_means(statistics_path), f"cohort means from {statistics_path}"
     if source == "cohort":
-        raise InputDataError(statistics_path or cfg.get("statistics", "?"),
+        raise InputDataError(statistics_path or cfg["statistics"],
                              "surgery.parameters.source is 'cohort' but the statistics table does not exist")
     return fixed, "config surgery.parameters.fixed (cohort statistics not available)"
 
@@ -106,7 +106,7 @@ def grid_spec(cfg: dict) -> tuple[np.ndarray, np.ndarray]:
 def define_states(cfg: dict, params: dict[str, float], source: str) -> dict[str, dict]:
     """Every model state of the stage: name -> row of :data:`STATE_COLUMNS` (edits as a list)."""
     removed = list(cfg["removed_muscles"])
-    carry = list(cfg.get("cor_carry_wraps", []))
+    carry = list(cfg["cor_carry_wraps"])
     cm, ci = params["cor_medial_mm"], params["cor_inferior_mm"]
     pa, pl = params["prolongation_axial_mm"], params["prolongation_lateral_mm"]
 

@@ -32,7 +32,7 @@ def state_config(config: dict) -> dict:
     """The part of the surgery config that defines the states (what states.tsv depends on)."""
     s = config["surgery"]
     return {"parameters": s["parameters"], "removed_muscles": s["removed_muscles"],
-            "cor_carry_wraps": s.get("cor_carry_wraps", []), "fig107": s["fig107"],
+            "cor_carry_wraps": s["cor_carry_wraps"], "fig107": s["fig107"],
             "safe_zone": {k: s["safe_zone"][k] for k in ("prolongation_mm", "lateral_mm")}}
 
 
