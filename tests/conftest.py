@@ -10,6 +10,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
+import pandas as pd
 import pytest
 import yaml
 
@@ -134,3 +136,167 @@ def workflow_copy(tmp_path):
         return copy_workflow(tmp_path / name, config)
 
     return make
+
+
+# ------------------------------------------------------------------------------------------
+# synthetic test data shared by several test files (no test file imports another)
+# ------------------------------------------------------------------------------------------
+# Synthetic shoulders (tests/test_verification_synthetic.py describes them): a humerus surface,
+# its preoperative and postoperative radiographs with known truth, and a sheet of such cases.
+
+SPACING = 0.136
+
+
+def _sdf(p):
+    head = np.linalg.norm(p, axis=-1) - 22.0
+    a, b = np.array([6.0, 0, -10]), np.array([6.0, 0, -150])
+    ab = b - a
+    t = np.clip(((p - a) @ ab) / (ab @ ab), 0, 1)
+    shaft = np.linalg.norm(p - (a + t[..., None] * ab), axis=-1) - 11.0
+    tub = (np.linalg.norm((p - np.array([18.0, 6.0, -8.0])) / np.array([9.0, 8.0, 14.0]), axis=-1) - 1) * 8.0
+    return np.maximum(np.minimum(np.minimum(head, shaft), tub), -140.0 - p[..., 2])
+
+
+def synthetic_mesh(step: float = 2.5):
+    import trimesh
+    from skimage.measure import marching_cubes
+
+    xs, ys, zs = np.arange(-30, 34, step), np.arange(-28, 30, step), np.arange(-144, 28, step)
+    g = np.stack(np.meshgrid(xs, ys, zs, indexing="ij"), -1)
+    v, f, _, _ = marching_cubes(_sdf(g), 0.0, spacing=(step,) * 3)
+    return trimesh.Trimesh(v + [xs[0], ys[0], zs[0]], f, process=True)
+
+
+def _rotz(deg):
+    a = np.radians(deg)
+    return np.array([[np.cos(a), -np.sin(a), 0], [np.sin(a), np.cos(a), 0], [0, 0, 1]])
+
+
+def _sim(p, mag, gamma, t):
+    g = np.radians(gamma)
+    r = np.array([[np.cos(g), -np.sin(g)], [np.sin(g), np.cos(g)]])
+    return (1 + mag / 100) * np.asarray(p) @ r.T + t
+
+
+def _hull(p):
+    import shapely
+
+    return np.asarray(shapely.MultiPoint(p).convex_hull.exterior.coords)[:-1]
+
+
+def _clavicle():
+    s = np.linspace(0, 1, 40)
+    ell = -14.0 - 85 * s  # side L: medial is -x
+    sup = 34 + 6 * np.sin(np.pi * s) - 3 * s
+    w = 11 + 4 * np.sin(np.pi * s * 0.8 + 0.4)
+    return np.vstack([np.column_stack([ell, sup + w / 2]), np.column_stack([ell, sup - w / 2])[::-1]])
+
+
+def synthetic_case(mesh, *, rot_pre=0.0, rot_post=30.0, mpre=12.0, mpost=12.5, gamma=2.0, cor=(-4.0, -3.0),
+                   prolong=20.0, resect_mm=2.0):
+    """(preop, postop, truth) for a left shoulder (lateral = +x, medial = -x), image mm."""
+    from rtsa.geometry.shoulder import RadiographInput
+
+    v = np.asarray(mesh.vertices)
+    clav = _clavicle()
+    t_pre, t_post = np.array([120.0, -80.0]), np.array([110.0, -85.0])
+    pre = RadiographInput(_sim(_hull((v @ _rotz(rot_pre).T)[:, [0, 2]]), mpre, 0, t_pre), _sim(clav, mpre, 0, t_pre))
+    cor = np.asarray(cor, float)
+    red = cor + np.array([0.0, -prolong])
+    # resection: the articular surface (nodes on the head sphere) is gone
+    kept = v[np.linalg.norm(v, axis=1) > 22.0 + resect_mm]
+    post_true = _hull((kept @ _rotz(rot_post).T)[:, [0, 2]] + red)
+    ts = np.linspace(8, 34, 5)[:, None]
+    down, lat = np.array([0.0, -1.0]), np.array([1.0, 0.0])
+    dm = np.array([-1.0, 0.05]) / np.hypot(1.0, 0.05)
+    nm = np.array([-dm[1], dm[0]])
+    t2 = np.linspace(8, 22, 5)[:, None]
+
+    def s(p):
+        return _sim(p, mpost, gamma, t_post)
+
+    post = RadiographInput(s(post_true), s(clav), (s(cor + ts * down + 18.3 * lat), s(cor + ts * down - 18.3 * lat)),
+                           (s(cor + t2 * dm + 4.5 * nm), s(cor + t2 * dm - 4.5 * nm)))
+    truth = {"cor_medial_mm": -cor[0], "cor_inferior_mm": -cor[1], "change_total_mm": float(np.linalg.norm(red))}
+    return pre, post, truth
+
+
+def cheap_settings(**kw):
+    """Few views and magnifications: a test-sized run of the unchanged method (every other
+    setting as in config/config.yaml)."""
+    base = dict(rotation_increment_deg=30.0, magnification_range_pct=(11.0, 13.0), magnification_step_pct=0.5,
+                keep_views=2, mesh_nodes=None)
+    base.update(kw)
+    return geometry_settings(**base)
+
+
+def write_case_files(folder, n_shoulders: int = 3, *, excluded=()):
+    """A geometry sheet with STL 'CT's, DICOM radiographs and Fiji-style CSVs (pixels)."""
+    from rtsa.io.ct import write_stl
+    from rtsa.io.dicom import write_radiograph
+    import datetime as dt
+
+    folder.mkdir(parents=True, exist_ok=True)
+    mesh = synthetic_mesh()
+    rows = []
+    for i in range(n_shoulders):
+        sid = f"T{i + 1:02d}"
+        d = folder / "shoulders" / sid
+        d.mkdir(parents=True, exist_ok=True)
+        write_stl(mesh, d / "humerus.stl")
+        pre, post, _ = synthetic_case(mesh, rot_pre=0.0, rot_post=30.0, prolong=15.0 + 3 * i)
+        for name, r in (("preop", pre), ("postop", post)):
+            write_radiograph(d / f"{name}.dcm", np.zeros((32, 32)), patient_id=f"TP{i + 1}", sex="F", age_years=70,
+                             study_date=dt.date(2016, 1, 1), pixel_spacing_mm=SPACING)
+            parts = [(0, r.humerus), (1, r.clavicle)]
+            if r.component_edges is not None:
+                parts += [(2, r.component_edges[0]), (3, r.component_edges[1]), (4, r.anchor_edges[0]),
+                          (5, r.anchor_edges[1])]
+            pts = np.vstack([p for _, p in parts])
+            ctr = np.concatenate([[k] * len(p) for k, p in parts])
+            pd.DataFrame({" ": np.arange(1, len(pts) + 1), "X": pts[:, 0] / SPACING, "Y": -pts[:, 1] / SPACING,
+                          "Counter": ctr}).to_csv(d / f"{name}.csv", index=False)
+        base = f"shoulders/{sid}"
+        rows.append({"shoulder_id": sid, "patient_id": f"TP{i + 1}", "side": "L", "sex": "F", "age_years": 70,
+                     "height_cm": 165, "weight_kg": 70, "indication": "CTA", "surgeon": "S1",
+                     "glenosphere": "concentric", "ct": f"{base}/humerus.stl", "preop_radiograph": f"{base}/preop.dcm",
+                     "postop_radiograph": f"{base}/postop.dcm", "preop_segmentation": f"{base}/preop.csv",
+                     "postop_segmentation": f"{base}/postop.csv",
+                     "exclude": "yes" if sid in excluded else "no",
+                     "exclusion_reason": "test" if sid in excluded else ""})
+    sheet = folder / "shoulders.tsv"
+    pd.DataFrame(rows).to_csv(sheet, sep="\t", index=False)
+    return sheet
+
+
+# A synthetic results/geometry/cohort.tsv (the cohort stage's input contract).
+
+INDICATIONS = ["CTA"] * 14 + ["OA"] * 8 + ["PTD"] * 4 + ["RA"] * 3 + ["OCD"] * 2 + ["PA"]
+SURGEONS = ["S1"] * 10 + ["S2"] * 9 + ["S3"] * 6 + ["S4"] * 5 + ["S5", "S6"]
+
+
+def make_synthetic_cohort(seed: int = 7, n: int = 32) -> pd.DataFrame:
+    """32 shoulders like thesis 5.2: 6 indications (one with a single shoulder), 6 surgeons of whom
+    two operated once, a few eccentric glenospheres; prolongation depends on sex and surgeon."""
+    rng = np.random.default_rng(seed)
+    sex = np.array(["F"] * 22 + ["M"] * 10)[rng.permutation(n)]
+    side = rng.choice(["L", "R"], n)
+    surgeon = np.array(SURGEONS)[rng.permutation(n)]
+    indication = np.array(INDICATIONS)[rng.permutation(n)]
+    glenosphere = np.array(["concentric"] * 26 + ["eccentric"] * 6)[rng.permutation(n)]
+    height = np.where(sex == "F", rng.normal(161, 6, n), rng.normal(175, 7, n))
+    weight = np.where(sex == "F", rng.normal(74, 12, n), rng.normal(86, 12, n))
+    surgeon_effect = pd.Series({"S1": 3.0, "S2": 0.0, "S3": -4.0, "S4": 1.0, "S5": 0.0, "S6": 0.0})
+    axial = 15.2 + np.where(sex == "F", 1.5, -3.0) + surgeon_effect[surgeon].to_numpy() + rng.normal(0, 4.5, n)
+    lateral = rng.normal(11.8, 4.5, n)
+    cor_m, cor_i = rng.normal(19.9, 7.9, n), rng.normal(6.2, 7.4, n)
+    ch_m, ch_i = rng.normal(4.2, 7.5, n), rng.normal(17.2, 9.8, n)
+    return pd.DataFrame({
+        "shoulder_id": [f"P{i:02d}_{s}" for i, s in enumerate(side)], "patient_id": [f"P{i:02d}" for i in range(n)],
+        "side": side, "sex": sex, "age_years": rng.normal(70, 8, n).round(0), "height_cm": height,
+        "weight_kg": weight, "bmi_kg_m2": weight / (height / 100) ** 2, "indication": indication,
+        "surgeon": surgeon, "glenosphere": glenosphere, "cor_medial_mm": cor_m, "cor_inferior_mm": cor_i,
+        "prolongation_axial_mm": axial, "prolongation_lateral_mm": lateral,
+        "prolongation_total_mm": np.hypot(axial, lateral), "change_medial_mm": ch_m, "change_inferior_mm": ch_i,
+        "change_total_mm": np.hypot(ch_m, ch_i),
+    })

@@ -49,3 +49,11 @@ def test_rules_declare_log_and_benchmark():
         if "log:" not in body or "benchmark:" not in body:
             missing.append(name)
     assert missing == []
+
+
+def test_no_test_file_imports_another():
+    # shared builders live in tests/conftest.py, so that each test file stands on its own
+    tests = {p.stem for p in (ROOT / "tests").glob("test_*.py")}
+    offenders = sorted(f"{p.name} imports {m}" for p in (ROOT / "tests").glob("test_*.py")
+                       for m in _imports(p) if m.split(".")[0] in tests)
+    assert offenders == []

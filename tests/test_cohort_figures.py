@@ -7,7 +7,7 @@ import copy
 import matplotlib.pyplot as plt
 import pytest
 from matplotlib.patches import Ellipse
-from test_cohort_stats import make_synthetic_cohort
+from conftest import make_synthetic_cohort
 
 from rtsa.cohort.statistics import cohort_statistics
 from rtsa.figures import cohort as figs

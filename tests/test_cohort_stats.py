@@ -6,44 +6,13 @@ from __future__ import annotations
 import copy
 
 import numpy as np
-import pandas as pd
 import pytest
 import yaml
 
+from conftest import make_synthetic_cohort
 from rtsa.cohort.statistics import STAT_COLUMNS, cohort_statistics
 from rtsa.errors import InputDataError
 from rtsa.stats.groups import welch_comparison
-
-INDICATIONS = ["CTA"] * 14 + ["OA"] * 8 + ["PTD"] * 4 + ["RA"] * 3 + ["OCD"] * 2 + ["PA"]
-SURGEONS = ["S1"] * 10 + ["S2"] * 9 + ["S3"] * 6 + ["S4"] * 5 + ["S5", "S6"]
-
-
-def make_synthetic_cohort(seed: int = 7, n: int = 32) -> pd.DataFrame:
-    """32 shoulders like thesis 5.2: 6 indications (one with a single shoulder), 6 surgeons of whom
-    two operated once, a few eccentric glenospheres; prolongation depends on sex and surgeon."""
-    rng = np.random.default_rng(seed)
-    sex = np.array(["F"] * 22 + ["M"] * 10)[rng.permutation(n)]
-    side = rng.choice(["L", "R"], n)
-    surgeon = np.array(SURGEONS)[rng.permutation(n)]
-    indication = np.array(INDICATIONS)[rng.permutation(n)]
-    glenosphere = np.array(["concentric"] * 26 + ["eccentric"] * 6)[rng.permutation(n)]
-    height = np.where(sex == "F", rng.normal(161, 6, n), rng.normal(175, 7, n))
-    weight = np.where(sex == "F", rng.normal(74, 12, n), rng.normal(86, 12, n))
-    surgeon_effect = pd.Series({"S1": 3.0, "S2": 0.0, "S3": -4.0, "S4": 1.0, "S5": 0.0, "S6": 0.0})
-    axial = 15.2 + np.where(sex == "F", 1.5, -3.0) + surgeon_effect[surgeon].to_numpy() + rng.normal(0, 4.5, n)
-    lateral = rng.normal(11.8, 4.5, n)
-    cor_m, cor_i = rng.normal(19.9, 7.9, n), rng.normal(6.2, 7.4, n)
-    ch_m, ch_i = rng.normal(4.2, 7.5, n), rng.normal(17.2, 9.8, n)
-    return pd.DataFrame({
-        "shoulder_id": [f"P{i:02d}_{s}" for i, s in enumerate(side)], "patient_id": [f"P{i:02d}" for i in range(n)],
-        "side": side, "sex": sex, "age_years": rng.normal(70, 8, n).round(0), "height_cm": height,
-        "weight_kg": weight, "bmi_kg_m2": weight / (height / 100) ** 2, "indication": indication,
-        "surgeon": surgeon, "glenosphere": glenosphere, "cor_medial_mm": cor_m, "cor_inferior_mm": cor_i,
-        "prolongation_axial_mm": axial, "prolongation_lateral_mm": lateral,
-        "prolongation_total_mm": np.hypot(axial, lateral), "change_medial_mm": ch_m, "change_inferior_mm": ch_i,
-        "change_total_mm": np.hypot(ch_m, ch_i),
-    })
-
 
 @pytest.fixture()
 def cfg(repo_config):

@@ -3,8 +3,7 @@
 from __future__ import annotations
 
 import pytest
-from conftest import run_snakemake
-from test_cohort_stats import make_synthetic_cohort
+from conftest import make_synthetic_cohort, run_snakemake
 
 from rtsa.io.tables import read_tsv, write_tsv
 

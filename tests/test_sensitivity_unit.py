@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 import pytest
-from test_verification_synthetic import cheap_settings, synthetic_case, synthetic_mesh
+from conftest import cheap_settings, synthetic_case, synthetic_mesh
 
 from rtsa.figures.sensitivity import sensitivity_figure
 from rtsa.geometry.fitting import magnification_values

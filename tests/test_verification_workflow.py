@@ -5,8 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import run_snakemake
-from test_verification_synthetic import write_case_files
+from conftest import run_snakemake, write_case_files
 
 from rtsa.io.tables import read_tsv
 from rtsa.io.tables import read_json
