@@ -118,10 +118,9 @@ def test_cor_shift_moves_the_joint_centre_in_the_scapula_frame(anatomical):
 
 
 def test_remove_muscles_leaves_the_other_paths_alone(anatomical):
-    from rtsa.surgery.edits import RC_MUSCLES
-
-    geo, _ = _geometry([{"type": "remove_muscles", "muscles": list(RC_MUSCLES)}])
-    assert set(anatomical.muscles) - set(geo.muscles) == set(RC_MUSCLES)
+    removed = project_config()["surgery"]["removed_muscles"]
+    geo, _ = _geometry([{"type": "remove_muscles", "muscles": list(removed)}])
+    assert set(anatomical.muscles) - set(geo.muscles) == set(removed)
     for j, m in enumerate(geo.muscles):
         k = anatomical.muscles.index(m)
         np.testing.assert_array_equal(geo.length[:, j], anatomical.length[:, k])

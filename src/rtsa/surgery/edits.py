@@ -28,10 +28,6 @@ import numpy as np
 
 from rtsa.msk.states import edit
 
-RC_MUSCLES = ("Subscapularis_S", "Subscapularis_M", "Subscapularis_I",
-              "Supraspinatus_P", "Supraspinatus_A", "BIC_long")
-
-
 def _osim():
     import opensim  # noqa: PLC0415 - heavy import
 
@@ -54,8 +50,8 @@ def _socket_target(component, socket: str) -> str:
 
 # --------------------------------------------------------------------------- muscles
 @edit("remove_muscles")
-def remove_muscles(model, muscles=RC_MUSCLES, missing: str = "error"):
-    """Delete the named muscles from the model's force set.
+def remove_muscles(model, muscles, missing: str = "error"):
+    """Delete the named muscles from the model's force set (RTSA: config surgery.removed_muscles).
 
     ``missing``: 'error' (default) refuses a name the model does not have, 'ignore' skips it."""
     fs = model.updForceSet()
@@ -199,8 +195,9 @@ def _geometry_path(force):
 
 # --------------------------------------------------------------------------- state recipes
 def rtsa_edits(cor_medial_mm: float, cor_inferior_mm: float, axial_mm: float, lateral_mm: float,
-               remove=RC_MUSCLES, carry_wraps=()) -> list[dict]:
-    """The edit list of an RTSA state (config-style dicts, as states.ModelState expects)."""
+               remove, carry_wraps=()) -> list[dict]:
+    """The edit list of an RTSA state (config-style dicts, as states.ModelState expects);
+    ``remove``: the muscles removed (config surgery.removed_muscles)."""
     edits: list[dict] = []
     if remove:
         edits.append({"type": "remove_muscles", "muscles": list(remove)})
