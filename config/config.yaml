@@ -1,8 +1,9 @@
 # Configuration of the RTSA dissertation workflow: the single source of every setting.
-# Every key the workflow and the rtsa library read is here with its value; the library holds no
-# second copy. config/schema/*.schema.yaml describe each key (unit, range, allowed values) and
-# require it: a missing, misspelt or mistyped key stops the run at start with a message naming it
-# (the schemas set no defaults). A config passed with `--configfile` is merged over this file, so
+# Every key the workflow reads is here with its value; the rules pass the values to the rtsa
+# library, whose entry points and settings classes keep no defaults of their own.
+# config/schema/*.schema.yaml describe each key (unit, range, allowed values) and require it: a
+# missing, misspelt or mistyped key stops the run at start with a message naming it (the schemas
+# set no defaults). A config passed with `--configfile` is merged over this file, so
 # it only needs the keys it changes. With `data` left empty the workflow generates the synthetic
 # demo cohort (results/demo/) and runs on it; point `data` at real files to run the same rules on them.
 # The order of the keys in a section is part of the rules' parameters (Snakemake compares them
