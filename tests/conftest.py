@@ -1,4 +1,5 @@
-"""Shared fixtures and helpers: the project root, the repository config, a copy of the workflow in
+"""Shared fixtures and helpers: the project root, the repository config (the single source of every
+setting) and objects built from it, a copy of the workflow in
 a temporary folder for end-to-end runs (so tests never touch the checkout's results/), and the
 synthetic data that several test files build (a cohort table, small synthetic shoulders).
 
@@ -53,6 +54,56 @@ def root() -> Path:
 def repo_config() -> dict:
     """A fresh copy of config/config.yaml as a dict."""
     return load_config()
+
+
+# Observed range of the magnification study (thesis 5.1) [%]: the geometry scan range when
+# config geometry.magnification_range_pct is empty and no statistics table is at hand.
+PUBLISHED_MAGNIFICATION_RANGE_PCT = (5.74, 20.31)
+
+
+def project_config() -> dict:
+    """A fresh copy of config/config.yaml as a dict (every key the code reads is in it)."""
+    return load_config()
+
+
+def geometry_settings(**override):
+    """``GeometrySettings`` of config/config.yaml's ``geometry`` section, built as the geometry
+    rule builds them (``settings_from_config``), with ``override`` applied; the empty
+    magnification range of the config is :data:`PUBLISHED_MAGNIFICATION_RANGE_PCT` unless given."""
+    from rtsa.geometry.pipeline import settings_from_config
+
+    override.setdefault("magnification_range_pct", PUBLISHED_MAGNIFICATION_RANGE_PCT)
+    return settings_from_config(project_config()["geometry"], **override)
+
+
+def geometry_config(**override) -> dict:
+    """config/config.yaml's ``geometry`` section with ``override`` (e.g. for ``geometry_run``)."""
+    return {**project_config()["geometry"], **override}
+
+
+def geometry_run_kw() -> dict:
+    """``run_shoulder``'s reader arguments as the geometry rule passes them from the config."""
+    cfg = project_config()
+    return {"threshold_hu": cfg["geometry"]["bone_threshold_hu"],
+            "radiograph_kw": {k: cfg["magnification"][k] for k in ("spacing_tag", "spacing_fallback",
+                                                                     "device_correction")}}
+
+
+def measure_study_kw() -> dict:
+    """``measure_study``'s keywords as the magnification rule passes them from the config."""
+    m = project_config()["magnification"]
+    return {k: m[k] for k in ("true_diameter_mm", "spacing_tag", "spacing_fallback", "device_correction",
+                              "min_points_per_edge", "max_edge_angle_deg")}
+
+
+def solver_options(**override):
+    """``SolverOptions`` of config/config.yaml's ``msk.solver`` (as ``solve_load`` builds them)."""
+    from rtsa.msk.solver import SolverOptions
+
+    msk = project_config()["msk"]
+    kw = {"equilibrium_coordinates": list(msk["equilibrium_coordinates"]), "arm_bodies": list(msk["arm_bodies"])}
+    kw.update(override)
+    return SolverOptions.from_config(msk["solver"], **kw)
 
 
 def copy_workflow(dest: Path, config: dict | None = None) -> Path:
@@ -233,13 +284,12 @@ def synthetic_case(mesh, *, rot_pre=0.0, rot_post=30.0, mpre=12.0, mpost=12.5, g
 
 
 def cheap_settings(**kw) -> GeometrySettings:
-    """Few views and magnifications: a test-sized run of the unchanged method."""
-    from rtsa.geometry.shoulder import GeometrySettings
-
+    """Few views and magnifications: a test-sized run of the unchanged method (every other
+    setting as in config/config.yaml)."""
     base = dict(rotation_increment_deg=30.0, magnification_range_pct=(11.0, 13.0), magnification_step_pct=0.5,
                 keep_views=2, mesh_nodes=None)
     base.update(kw)
-    return GeometrySettings(**base)
+    return geometry_settings(**base)
 
 
 def write_case_files(folder, n_shoulders: int = 3, *, excluded=()):

@@ -7,16 +7,17 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import MSK_MODEL as MODEL, msk_trial, needs_msk_model
+from conftest import MSK_MODEL as MODEL, msk_trial, needs_msk_model, project_config
 
 TRIAL = msk_trial("abd01")
+ARM_BODIES = project_config()["msk"]["arm_bodies"]
 
 
 @pytest.fixture(scope="module")
 def poser():
     from rtsa.msk.geometry import Poser
 
-    return Poser(MODEL)
+    return Poser(MODEL, ARM_BODIES)
 
 
 @pytest.fixture(scope="module")
@@ -136,7 +137,8 @@ def test_model_state_edits_are_applied_before_initialisation():
 
     try:
         st = states.ModelState.from_config("weightless", {"weightless": [{"type": "_test_no_gravity"}]})
-        geo = export_state_trial(MODEL, st, TRIAL, x_axis="shoulder_elv", step=1.0, max_frames=2)
+        geo = export_state_trial(MODEL, st, TRIAL, x_axis="shoulder_elv", step=1.0, arm_bodies=ARM_BODIES,
+                                 max_frames=2)
         assert geo.frames["state"].iat[0] == "weightless"
         assert np.all(geo.gravity == 0)
         assert np.abs(geo.moment_arm).max() > 0.01

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from conftest import ROOT
+from conftest import ROOT, project_config
 
 MSK = ROOT.parent / "shared" / "msk"
 MODEL = MSK / "TSM_subject_noWeight.osim"
@@ -24,7 +24,7 @@ def _geometry(edits, state_apply=None):
     state = ModelState("test", list(edits))
     if state_apply is not None:
         state.apply = state_apply
-    poser = Poser(MODEL, model_state=state)
+    poser = Poser(MODEL, project_config()["msk"]["arm_bodies"], model_state=state)
     return export_trial(MODEL, TRIAL, x_axis="shoulder_elv", step=1.0, at=ANGLES, poser=poser), poser
 
 
@@ -118,10 +118,9 @@ def test_cor_shift_moves_the_joint_centre_in_the_scapula_frame(anatomical):
 
 
 def test_remove_muscles_leaves_the_other_paths_alone(anatomical):
-    from rtsa.surgery.edits import RC_MUSCLES
-
-    geo, _ = _geometry([{"type": "remove_muscles", "muscles": list(RC_MUSCLES)}])
-    assert set(anatomical.muscles) - set(geo.muscles) == set(RC_MUSCLES)
+    removed = project_config()["surgery"]["removed_muscles"]
+    geo, _ = _geometry([{"type": "remove_muscles", "muscles": list(removed)}])
+    assert set(anatomical.muscles) - set(geo.muscles) == set(removed)
     for j, m in enumerate(geo.muscles):
         k = anatomical.muscles.index(m)
         np.testing.assert_array_equal(geo.length[:, j], anatomical.length[:, k])

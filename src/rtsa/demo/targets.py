@@ -16,8 +16,8 @@ GEOMETRY_TRUTH = f"{GEOMETRY}/ground_truth.tsv"
 
 
 def data_path(config, section: str, key: str) -> str:
-    """``config[data][section][key]``, or "" when not set."""
-    return config.get("data", {}).get(section, {}).get(key, "") or ""
+    """``config[data][section][key]`` ("" selects the demo)."""
+    return config["data"][section][key] or ""
 
 
 def uses_demo(config, section: str) -> bool:

@@ -95,9 +95,9 @@ def _cohort(config) -> list[Figure]:
         Figure(76, "prolongation_by_side", draw=f"{mod}:fig76_side", inputs=common, **kw),
         Figure(77, "prolongation_by_glenosphere", draw=f"{mod}:fig77_glenosphere", inputs=common, **kw),
         Figure(78, "prolongation_by_indication", draw=f"{mod}:fig78_indication", inputs=common,
-               params={"order": c["anova"]["indication"].get("order")}, **kw),
+               params={"order": c["anova"]["indication"]["order"]}, **kw),
         Figure(79, "prolongation_by_surgeon", draw=f"{mod}:fig79_surgeon", inputs=common,
-               params={"order": c["anova"]["surgeon"].get("order")}, **kw),
+               params={"order": c["anova"]["surgeon"]["order"]}, **kw),
         Figure(80, "prolongation_correlations", draw=f"{mod}:fig80_pearson",
                inputs={**common, "lines": cohort.FIT_LINES}, **kw),
         Figure(81, "correlation_matrix", draw=f"{mod}:fig81_correlation_matrix",
@@ -107,7 +107,7 @@ def _cohort(config) -> list[Figure]:
 
 def msk_enabled(config) -> bool:
     """The joint-load and RTSA stages run only with a model directory (data.msk.model_dir)."""
-    return bool(config["data"].get("msk", {}).get("model_dir", ""))
+    return bool(config["data"]["msk"]["model_dir"])
 
 
 def _msk(config) -> list[Figure]:
