@@ -12,11 +12,13 @@ x to the image's right, y up. The postoperative radiograph is brought into it by
 fit (similarity transform postop image -> preop image). Medial = +x for a right shoulder,
 -x for a left one (AP view, patient's right on the image's left); inferior = -y.
 
-* green: preoperative COR = the fitted head centre, mapped by the preoperative humerus fit;
-* blue: postoperative COR = the implant's COR;
-* red: the fitted head centre mapped by the postoperative humerus fit (where the anatomical
-  head centre of the humerus is after surgery);
-* d_COR = blue - green, d_H = red - blue, d_T = red - green = d_COR + d_H.
+* ``cor_preop`` (green in the thesis's figure): preoperative COR = the fitted head centre,
+  mapped by the preoperative humerus fit;
+* ``cor_postop`` (blue): postoperative COR = the implant's COR;
+* ``head_centre_postop`` (red): the fitted head centre mapped by the postoperative humerus fit
+  (where the anatomical head centre of the humerus is after surgery);
+* d_COR = cor_postop - cor_preop, d_H = head_centre_postop - cor_postop,
+  d_T = head_centre_postop - cor_preop = d_COR + d_H.
   d_H is split along the postoperative humeral axis (+ distal: prolongation) and
   perpendicular to it (+ lateral).
 """
@@ -29,12 +31,12 @@ import numpy as np
 import shapely
 
 from rtsa.errors import InputDataError
-from rtsa.geometry.fitting import fit_clavicle, magnification_values, scan_humerus
+from rtsa.geometry.fitting import ClavicleResult, ScanResult, fit_clavicle, magnification_values, scan_humerus
 from rtsa.geometry.implant import intersect, midline, offset_inferior
 from rtsa.geometry.mesh import decimate
 from rtsa.geometry.overlap import Pose, check_contour
-from rtsa.geometry.projection import view_angles, view_hulls
-from rtsa.geometry.sphere import humerus_axis
+from rtsa.geometry.projection import View, view_angles, view_hulls
+from rtsa.geometry.sphere import HumerusAxis, humerus_axis
 from rtsa.lines import Line
 
 OUTPUT_COLUMNS = ["cor_medial_mm", "cor_inferior_mm", "prolongation_axial_mm", "prolongation_lateral_mm",
@@ -170,37 +172,54 @@ def virtual_postop(pre: RadiographInput, pose_pre: Pose, head_radius: float, sid
     return RadiographInput(ring, pre.clavicle.copy(), None, None, pre.path)
 
 
-def measure_shoulder(mesh, preop: RadiographInput, postop: RadiographInput | None, *, side: str,
-                     glenosphere: str, settings: GeometrySettings = GeometrySettings()) -> dict:
-    """Run the method on one shoulder; return a JSON-serialisable dict (see module doc)."""
-    if side not in ("L", "R"):
-        raise ValueError(f"side must be L or R, got {side!r}")
-    if glenosphere not in ("concentric", "eccentric"):
-        raise ValueError(f"glenosphere must be concentric or eccentric, got {glenosphere!r}")
-    s = settings
+@dataclass
+class _Model:
+    """The humerus model as the fits use it: nodes, sphere and axis, and its views."""
+
+    mesh: object  # the (decimated) mesh
+    verts: np.ndarray
+    axis: HumerusAxis
+    angles: np.ndarray  # view angles, deg
+    views: list[View]
+    hulls: list[np.ndarray]  # the views' convex hulls (model frame)
+
+
+def _model(mesh, s: GeometrySettings) -> _Model:
+    """Decimate the mesh to ``mesh_nodes``, fit sphere and axis, project the views."""
     if s.mesh_nodes is not None and len(mesh.vertices) > s.mesh_nodes:
         mesh = decimate(mesh, s.mesh_nodes)
     verts = np.asarray(mesh.vertices)
     axis = humerus_axis(verts, s.head_band_mm, tuple(s.distal_band_mm))
     angles = view_angles(s.rotation_increment_deg)
     views = view_hulls(verts, axis, s.rotation_increment_deg)
-    hulls = [v.hull for v in views]
+    return _Model(mesh, verts, axis, angles, views, [v.hull for v in views])
+
+
+def _magnifications(s: GeometrySettings) -> np.ndarray:
+    """The magnifications the humerus scan tries, in %: the fixed one or the configured range."""
     if s.fixed_magnification_pct is not None:
-        mags = np.array([float(s.fixed_magnification_pct)])
-    else:
-        mags = magnification_values(*s.magnification_range_pct, s.magnification_step_pct)
+        return np.array([float(s.fixed_magnification_pct)])
+    return magnification_values(*s.magnification_range_pct, s.magnification_step_pct)
+
+
+def _check_contours(preop: RadiographInput, postop: RadiographInput | None, s: GeometrySettings) -> None:
+    """Every given humerus and clavicle contour has enough points (an input error otherwise)."""
     for name, r in (("preoperative", preop), ("postoperative", postop)):
         if r is not None:
             check_contour(r.humerus, r.path, f"{name} humerus", s.min_contour_points)
             check_contour(r.clavicle, r.path, f"{name} clavicle", s.min_contour_points)
-    pre_fit = scan_humerus(_outline(preop.humerus, s), hulls, angles, mags, search=s.search, keep_views=s.keep_views,
-                           min_iou=s.min_iou_humerus)
-    pose_pre = pre_fit.fit.pose
-    if s.virtual_surgery:
-        postop = virtual_postop(preop, pose_pre, axis.sphere.radius, side, s)
-    elif postop is None:
-        raise ValueError("postop segmentation is required unless virtual_surgery is set")
-    # clavicle: postop image -> preop image
+
+
+def _fit_preop(preop: RadiographInput, model: _Model, mags: np.ndarray, s: GeometrySettings) -> ScanResult:
+    """Preoperative humerus fit (4.2.7): best view, magnification and pose over every view."""
+    return scan_humerus(_outline(preop.humerus, s), model.hulls, model.angles, mags, search=s.search,
+                        keep_views=s.keep_views, min_iou=s.min_iou_humerus)
+
+
+def _fit_clavicle(preop: RadiographInput, postop: RadiographInput, s: GeometrySettings) -> ClavicleResult:
+    """Clavicle fit (4.2.8): the postoperative onto the preoperative clavicle over the mutual
+    magnifications (postop image -> preop image), refined in ``clavicle_refine_step`` steps
+    around the best one when that is at least as good."""
     if s.fixed_clavicle_ratio is not None:
         ratios = np.array([float(s.fixed_clavicle_ratio)])
     else:
@@ -213,107 +232,194 @@ def measure_shoulder(mesh, preop: RadiographInput, postop: RadiographInput | Non
         cl2 = fit_clavicle(postop.clavicle, preop.clavicle, fine, min_iou=s.min_iou_clavicle)
         if cl2.fit.iou >= cl.fit.iou:
             cl = cl2
+    return cl
+
+
+def _postop_magnifications(pre_fit: ScanResult, cl: ClavicleResult, mags: np.ndarray,
+                           s: GeometrySettings) -> list[float] | np.ndarray:
+    """The postoperative scan's magnifications: from M_pre and the clavicle ratio, or ``mags``."""
     if s.postop_magnification == "clavicle":
-        m_post = [(1 + pre_fit.magnification_pct / 100.0) / cl.ratio * 100.0 - 100.0]
-    elif s.postop_magnification == "scan":
-        m_post = mags
-    else:
-        raise ValueError(f"postop_magnification must be 'scan' or 'clavicle', got {s.postop_magnification!r}")
+        return [(1 + pre_fit.magnification_pct / 100.0) / cl.ratio * 100.0 - 100.0]
+    if s.postop_magnification == "scan":
+        return mags
+    raise ValueError(f"postop_magnification must be 'scan' or 'clavicle', got {s.postop_magnification!r}")
+
+
+def _fit_postop(postop: RadiographInput, model: _Model, pre_fit: ScanResult, m_post,
+                s: GeometrySettings) -> tuple[ScanResult, list[np.ndarray]]:
+    """Postoperative humerus fit (4.2.7): against the resected (or full) model's views, within
+    ``postop_view_window_deg`` of the preoperative view, with the projected head masked if set.
+
+    Returns the fit and the model views it was fitted against."""
+    axis = model.axis
     mask = (shapely.Point(0.0, 0.0).buffer(s.postop_head_mask * axis.sphere.radius, quad_segs=16)
             if s.postop_head_mask > 0 else None)
     window = None
     if s.postop_view_window_deg is not None and s.postop_view_window_deg < 180:
-        diff = (angles - pre_fit.angle_deg + 180.0) % 360.0 - 180.0
+        diff = (model.angles - pre_fit.angle_deg + 180.0) % 360.0 - 180.0
         window = np.flatnonzero(np.abs(diff) <= s.postop_view_window_deg + 1e-9)
     if s.postop_model == "resected":
-        post_hulls = [v.hull for v in view_hulls(resected_nodes(verts, axis, s), axis, s.rotation_increment_deg)]
+        post_hulls = [v.hull for v in view_hulls(resected_nodes(model.verts, axis, s), axis, s.rotation_increment_deg)]
     elif s.postop_model == "full":
-        post_hulls = hulls
+        post_hulls = model.hulls
     else:
         raise ValueError(f"postop_model must be 'full' or 'resected', got {s.postop_model!r}")
-    post_fit = scan_humerus(_outline(postop.humerus, s), post_hulls, angles, m_post, search=s.search, keep_views=s.keep_views,
-                            min_iou=s.min_iou_humerus, mask=mask, views=window)
-    pose_post, pose_cl = post_fit.fit.pose, cl.fit.pose
-    k = pose_pre.scale  # preop image mm -> true mm
+    post_fit = scan_humerus(_outline(postop.humerus, s), post_hulls, model.angles, m_post, search=s.search,
+                            keep_views=s.keep_views, min_iou=s.min_iou_humerus, mask=mask, views=window)
+    return post_fit, post_hulls
 
-    def pre_to_c(p):
-        return k * np.atleast_2d(p)
 
-    def post_to_c(p):
-        return k * pose_cl.apply(np.atleast_2d(p))
+@dataclass(frozen=True)
+class _CommonFrame:
+    """Image mm -> the common frame (module doc): the preoperative radiograph at true size."""
 
-    model_pts = np.array([[0.0, 0.0], [0.0, axis.length]])
-    green = pre_to_c(pose_pre.inverse(model_pts[:1]))[0]
-    post_axis_pts = post_to_c(pose_post.inverse(model_pts))
-    red = post_axis_pts[0]
+    scale: float  # preop image mm -> true mm (the preoperative fit's scale)
+    clavicle: Pose  # postop image -> preop image (the clavicle fit)
+
+    def from_preop(self, p) -> np.ndarray:
+        return self.scale * np.atleast_2d(p)
+
+    def from_postop(self, p) -> np.ndarray:
+        return self.scale * self.clavicle.apply(np.atleast_2d(p))
+
+
+@dataclass
+class _HumerusPoints:
+    """The fitted humerus in the common frame."""
+
+    cor_preop: np.ndarray  # the fitted head centre through the preoperative fit (preoperative COR)
+    head_centre_postop: np.ndarray  # the fitted head centre through the postoperative fit
+    axis_postop: np.ndarray  # unit direction of the postoperative humeral axis (+ distal)
+    preop_axis: np.ndarray  # head centre and distal axis point, preoperative (2 x 2)
+    postop_axis: np.ndarray  # the same, postoperative
+
+
+def _humerus_points(model: _Model, pose_pre: Pose, pose_post: Pose, frame: _CommonFrame) -> _HumerusPoints:
+    """Head centre and axis of the model (origin and (0, axis length) in its views' frame)
+    mapped by the two humerus fits into the common frame."""
+    model_pts = np.array([[0.0, 0.0], [0.0, model.axis.length]])
+    cor_preop = frame.from_preop(pose_pre.inverse(model_pts[:1]))[0]
+    post_axis_pts = frame.from_postop(pose_post.inverse(model_pts))
     a_post = post_axis_pts[1] - post_axis_pts[0]
     a_post /= np.linalg.norm(a_post)
-    pre_axis_pts = pre_to_c(pose_pre.inverse(model_pts))
-    # implant COR
+    pre_axis_pts = frame.from_preop(pose_pre.inverse(model_pts))
+    return _HumerusPoints(cor_preop, post_axis_pts[0], a_post, pre_axis_pts, post_axis_pts)
+
+
+def _implant_cor(postop: RadiographInput, glenosphere: str, frame: _CommonFrame, cor_preop: np.ndarray,
+                 s: GeometrySettings) -> tuple[np.ndarray, Line | None, Line | None]:
+    """Postoperative COR: the intersection of the humeral component's and the anchor's
+    midlines in the common frame (the anchor axis shifted inferiorly for an eccentric glenosphere).
+
+    Returns (COR, component axis, anchor axis); a virtual surgery has no implant and keeps the
+    preoperative COR (axes None)."""
     if s.virtual_surgery:
-        blue = green.copy()  # no implant: the COR stays
-        comp_c = anchor_c = None
-    else:
-        if postop.component_edges is None or postop.anchor_edges is None:
-            raise InputDataError(postop.path, "postoperative segmentation lacks the implant edge points (Counter 2-5)")
-        comp = midline(*postop.component_edges)
-        anch = midline(*postop.anchor_edges)
-        comp_c = _line_map(comp, post_to_c)
-        anchor_c = _line_map(anch, post_to_c)
-        if glenosphere == "eccentric":
-            anchor_c = offset_inferior(anchor_c, s.eccentric_offset_mm)
-        blue = intersect(comp_c, anchor_c, min_angle_deg=s.min_axis_angle_deg, path=postop.path)
-    medial = np.array([1.0, 0.0]) if side == "R" else np.array([-1.0, 0.0])
+        return cor_preop.copy(), None, None  # no implant: the COR stays
+    if postop.component_edges is None or postop.anchor_edges is None:
+        raise InputDataError(postop.path, "postoperative segmentation lacks the implant edge points (Counter 2-5)")
+    comp = midline(*postop.component_edges)
+    anch = midline(*postop.anchor_edges)
+    comp_c = _line_map(comp, frame.from_postop)
+    anchor_c = _line_map(anch, frame.from_postop)
+    if glenosphere == "eccentric":
+        anchor_c = offset_inferior(anchor_c, s.eccentric_offset_mm)
+    cor_postop = intersect(comp_c, anchor_c, min_angle_deg=s.min_axis_angle_deg, path=postop.path)
+    return cor_postop, comp_c, anchor_c
+
+
+def _medial_direction(side: str) -> np.ndarray:
+    """Medial in the common frame: +x for a right shoulder, -x for a left one."""
+    return np.array([1.0, 0.0]) if side == "R" else np.array([-1.0, 0.0])
+
+
+def _decomposition(cor_preop: np.ndarray, cor_postop: np.ndarray, head_centre_postop: np.ndarray,
+                   axis_postop: np.ndarray, side: str) -> dict:
+    """The eight outputs: d_COR = cor_postop - cor_preop, d_H = head_centre_postop -
+    cor_postop (along the postoperative axis and perpendicular to it, + lateral) and
+    d_T = d_COR + d_H, in medial / inferior components and as lengths."""
+    medial = _medial_direction(side)
     inferior = np.array([0.0, -1.0])
-    n_lat = np.array([-a_post[1], a_post[0]])
+    n_lat = np.array([-axis_postop[1], axis_postop[0]])
     if n_lat @ medial > 0:
         n_lat = -n_lat
-    d_cor, d_h = blue - green, red - blue
+    d_cor, d_h = cor_postop - cor_preop, head_centre_postop - cor_postop
     d_t = d_cor + d_h
-    out = {
+    return {
         "cor_medial_mm": float(d_cor @ medial), "cor_inferior_mm": float(d_cor @ inferior),
-        "prolongation_axial_mm": float(d_h @ a_post), "prolongation_lateral_mm": float(d_h @ n_lat),
+        "prolongation_axial_mm": float(d_h @ axis_postop), "prolongation_lateral_mm": float(d_h @ n_lat),
         "prolongation_total_mm": float(np.linalg.norm(d_h)),
         "change_medial_mm": float(d_t @ medial), "change_inferior_mm": float(d_t @ inferior),
         "change_total_mm": float(np.linalg.norm(d_t)),
     }
+
+
+def _closed_outline(points, fn) -> list:
+    """An outline mapped by ``fn`` into the common frame, closed, rounded to 4 decimals (for the figure)."""
+    return fn(np.vstack([points, points[:1]])).round(4).tolist()
+
+
+def measure_shoulder(mesh, preop: RadiographInput, postop: RadiographInput | None, *, side: str,
+                     glenosphere: str, settings: GeometrySettings = GeometrySettings()) -> dict:
+    """Run the method on one shoulder; return a JSON-serialisable dict (see module doc)."""
+    if side not in ("L", "R"):
+        raise ValueError(f"side must be L or R, got {side!r}")
+    if glenosphere not in ("concentric", "eccentric"):
+        raise ValueError(f"glenosphere must be concentric or eccentric, got {glenosphere!r}")
+    s = settings
+    model = _model(mesh, s)
+    mags = _magnifications(s)
+    _check_contours(preop, postop, s)
+    pre_fit = _fit_preop(preop, model, mags, s)
+    pose_pre = pre_fit.fit.pose
+    if s.virtual_surgery:
+        postop = virtual_postop(preop, pose_pre, model.axis.sphere.radius, side, s)
+    elif postop is None:
+        raise ValueError("postop segmentation is required unless virtual_surgery is set")
+    cl = _fit_clavicle(preop, postop, s)
+    m_post = _postop_magnifications(pre_fit, cl, mags, s)
+    post_fit, post_hulls = _fit_postop(postop, model, pre_fit, m_post, s)
+    pose_post = post_fit.fit.pose
+    frame = _CommonFrame(pose_pre.scale, cl.fit.pose)
+    hp = _humerus_points(model, pose_pre, pose_post, frame)
+    cor_postop, comp_c, anchor_c = _implant_cor(postop, glenosphere, frame, hp.cor_preop, s)
+    out = _decomposition(hp.cor_preop, cor_postop, hp.head_centre_postop, hp.axis_postop, side)
     converged = bool(pre_fit.converged and post_fit.converged and cl.converged)
-    problems = [w for w, f in (("preoperative humerus", pre_fit.converged), ("postoperative humerus", post_fit.converged),
-                               ("clavicle", cl.converged)) if not f]
-
-    def outline_c(points, fn):
-        return fn(np.vstack([points, points[:1]])).round(4).tolist()
-
-    hull_pre = pose_pre.inverse(hulls[pre_fit.view_index])
+    problems = [w for w, f in (("preoperative humerus", pre_fit.converged),
+                               ("postoperative humerus", post_fit.converged), ("clavicle", cl.converged)) if not f]
+    scanned = m_post if s.postop_magnification == "clavicle" else mags
+    axis, verts = model.axis, model.verts
+    hull_pre = pose_pre.inverse(model.hulls[pre_fit.view_index])
     hull_post = pose_post.inverse(post_hulls[post_fit.view_index])
     return {
         "results": out,
         "converged": converged,
         "not_converged": problems,
-        "settings": {k2: (list(v) if isinstance(v, tuple) else v) for k2, v in asdict(s).items()},
+        "settings": {k: (list(v) if isinstance(v, tuple) else v) for k, v in asdict(s).items()},
         "side": side,
         "glenosphere": glenosphere,
-        "mesh": {"n_nodes": int(len(verts)), "n_faces": int(len(mesh.faces))},
+        "mesh": {"n_nodes": int(len(verts)), "n_faces": int(len(model.mesh.faces))},
         "sphere": {"centre_mm": axis.sphere.centre.tolist(), "radius_mm": axis.sphere.radius,
                    "rms_residual_mm": axis.sphere.rms_residual, "n_points": axis.sphere.n_points},
         "axis": {"distal_point_mm": axis.distal.tolist(), "direction": axis.direction.tolist(),
                  "length_mm": axis.length},
-        "n_views": int(len(views)),
-        "magnifications_scanned_pct": [float(m) for m in np.atleast_1d(m_post if s.postop_magnification == "clavicle" else mags)],
+        "n_views": int(len(model.views)),
+        "magnifications_scanned_pct": [float(m) for m in np.atleast_1d(scanned)],
         "preop_fit": pre_fit.as_dict(),
         "postop_fit": post_fit.as_dict(),
         "clavicle_fit": cl.as_dict(),
-        "points_mm": {"cor_preop": green.tolist(), "cor_postop": blue.tolist(), "head_centre_postop": red.tolist(),
-                      "axis_postop_direction": a_post.tolist(), "medial_direction": medial.tolist()},
+        "points_mm": {"cor_preop": hp.cor_preop.tolist(), "cor_postop": cor_postop.tolist(),
+                      "head_centre_postop": hp.head_centre_postop.tolist(),
+                      "axis_postop_direction": hp.axis_postop.tolist(),
+                      "medial_direction": _medial_direction(side).tolist()},
         "outlines_mm": {
-            "preop_humerus": outline_c(preop.humerus, pre_to_c),
-            "preop_model": outline_c(hull_pre, pre_to_c),
-            "postop_humerus": outline_c(postop.humerus, post_to_c),
-            "postop_model": outline_c(hull_post, post_to_c),
-            "preop_clavicle": outline_c(preop.clavicle, pre_to_c),
-            "postop_clavicle": outline_c(postop.clavicle, post_to_c),
-            "preop_axis": pre_axis_pts.tolist(),
-            "postop_axis": post_axis_pts.tolist(),
+            "preop_humerus": _closed_outline(preop.humerus, frame.from_preop),
+            "preop_model": _closed_outline(hull_pre, frame.from_preop),
+            "postop_humerus": _closed_outline(postop.humerus, frame.from_postop),
+            "postop_model": _closed_outline(hull_post, frame.from_postop),
+            "preop_clavicle": _closed_outline(preop.clavicle, frame.from_preop),
+            "postop_clavicle": _closed_outline(postop.clavicle, frame.from_postop),
+            "preop_axis": hp.preop_axis.tolist(),
+            "postop_axis": hp.postop_axis.tolist(),
             "component_axis": None if comp_c is None else [comp_c.point.tolist(), comp_c.direction.tolist()],
             "anchor_axis": None if anchor_c is None else [anchor_c.point.tolist(), anchor_c.direction.tolist()],
         },
