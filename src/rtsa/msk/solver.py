@@ -147,9 +147,24 @@ class TrialResult:
     frames: int
 
 
-def solve_trial(geo: Geometry, model: HillModel, masses: pd.Series, opts: SolverOptions,
-                mode: str = "active") -> TrialResult:
-    """Solve every frame of one trial; return the per-frame table (see the module docstring)."""
+@dataclass
+class _Trial:
+    """One trial's set-up: the model's muscles, the equilibrium coordinates and bodies in the
+    geometry's order, the segment masses and the activation bounds."""
+
+    names: list[str]  # the model's muscles
+    mpos: np.ndarray  # their columns in the geometry
+    E: np.ndarray  # the equilibrium coordinates' columns in the geometry
+    mass: np.ndarray  # kg, per body of the geometry
+    m_arm: float  # kg, the arm's bodies
+    lo: np.ndarray  # activation bounds (0 for excluded muscles and in the passive analysis)
+    hi: np.ndarray
+    active: bool
+    rigid: bool
+
+
+def _setup(geo: Geometry, model: HillModel, masses: pd.Series, opts: SolverOptions, mode: str) -> _Trial:
+    """Check that the geometry has the model's muscles, the coordinates and a mass per body."""
     if mode not in ("active", "passive"):
         raise ValueError(f"mode must be 'active' or 'passive', not {mode!r}")
     names = model.p.names
@@ -174,74 +189,103 @@ def solve_trial(geo: Geometry, model: HillModel, masses: pd.Series, opts: Solver
     M = len(names)
     lo = np.where(active_mask, opts.activation_min, 0.0) if active else np.zeros(M)
     hi = np.where(active_mask, opts.activation_max, 0.0) if active else np.zeros(M)
+    return _Trial(names, mpos, E, mass, m_arm, lo, hi, active, rigid)
 
+
+@dataclass
+class _WarmStart:
+    """What a frame hands on to the next: activations, the QP's dual and the fibre lengths."""
+
+    a: np.ndarray
+    mu: np.ndarray | None = None
+    l_guess: np.ndarray | None = None
+
+
+def _activations(model: HillModel, lmtc: np.ndarray, PR: np.ndarray, b0: np.ndarray, t: _Trial,
+                 opts: SolverOptions, warm: _WarmStart) -> tuple[int, bool]:
+    """The sequential QP of one frame (module docstring), from and into ``warm``.
+
+    Returns (outer iterations, whether the last QP was feasible)."""
+    outer = 0
+    qp_ok = True
+    a = np.clip(warm.a, t.lo, t.hi)
+    relax, last_step = 1.0, np.inf
+    for outer in range(1, opts.max_outer_iterations + 1):
+        eq = equilibrium.solve(model, lmtc, a, passive=opts.passive_fibre, rigid=t.rigid,
+                               l_guess=warm.l_guess)
+        warm.l_guess = eq.l_ce
+        D = eq.dforce_da
+        A = PR * D
+        b = b0 - PR @ (eq.force - D * a)
+        qp = qp_min_norm(A, b, t.lo, t.hi, mu0=warm.mu, weight=opts.qp_weight)
+        qp_ok = qp.feasible
+        warm.mu = qp.mu
+        step = np.max(np.abs(qp.a - a))
+        if step <= opts.activation_tol:
+            a = qp.a
+            break
+        # a step that does not shrink (the fixed-point iteration cycling on a strongly
+        # non-linear tendon) is relaxed; the QP's mu no longer matches, so restart it
+        if outer > 1 and step >= 0.9 * last_step:
+            relax = max(0.5 * relax, 0.125)
+            warm.mu = None
+        a = a + relax * (qp.a - a)
+        last_step = step
+    warm.a = a
+    return outer, qp_ok
+
+
+def _solve_frame(geo: Geometry, f: int, model: HillModel, t: _Trial, opts: SolverOptions,
+                 warm: _WarmStart) -> dict:
+    """One frame: activations (active analysis), forces, residual and reaction; its table row."""
+    R = geo.moment_arm[f][np.ix_(t.E, t.mpos)]              # (nE, M)
+    P = constraint_projection(geo.constraint_jac[f][:, t.E])
+    PR = P @ R
+    tau_g = geo.gravity[f][t.E] @ t.mass if t.active else np.zeros(len(t.E))
+    b0 = -P @ tau_g
+    lmtc = geo.length[f, t.mpos]
+    outer, qp_ok = _activations(model, lmtc, PR, b0, t, opts, warm) if t.active else (0, True)
+    a = warm.a
+    # the passive analysis always has the parallel elastic element
+    eq = equilibrium.solve(model, lmtc, a, passive=opts.passive_fibre or not t.active,
+                           rigid=t.rigid, l_guess=warm.l_guess)
+    warm.l_guess = eq.l_ce
+    F = eq.force
+    resid_vec = PR @ F - b0
+    residual = float(np.max(np.abs(resid_vec))) if resid_vec.size else 0.0
+    d = geo.arm_force_dir[f][t.mpos]                       # (M, 3) humerus frame
+    Rf = -(F @ d)
+    if t.active:
+        Rf = Rf - t.m_arm * geo.gravity_dir[f]
+        ok = bool(qp_ok and outer < opts.max_outer_iterations and residual <= opts.residual_tol_Nm
+                  and np.all(eq.converged))
+    else:
+        ok = bool(np.all(eq.converged))
+    row = {
+        "frame": f,
+        "x": geo.frames["x"].iat[f],
+        "shoulder_elv_deg": geo.frames["shoulder_elv_deg"].iat[f],
+        "arm_elevation_deg": geo.frames["arm_elevation_deg"].iat[f],
+        "cor_displacement_mm": geo.frames["cor_displacement_mm"].iat[f],
+        "R_N": float(np.linalg.norm(Rf)), "Rx_N": Rf[0], "Ry_N": Rf[1], "Rz_N": Rf[2],
+        "converged": ok, "residual_Nm": residual, "iterations": outer,
+    }
+    row.update({f"a:{m}": a[j] for j, m in enumerate(t.names)})
+    row.update({f"F:{m}": F[j] for j, m in enumerate(t.names)})
+    return row
+
+
+def solve_trial(geo: Geometry, model: HillModel, masses: pd.Series, opts: SolverOptions,
+                mode: str = "active") -> TrialResult:
+    """Solve every frame of one trial; return the per-frame table (see the module docstring)."""
+    t = _setup(geo, model, masses, opts, mode)
+    warm = _WarmStart(t.lo.copy())
     rows = []
-    a = lo.copy()
-    mu = None
-    l_guess = None
     t0 = _time.perf_counter()
     for f in range(geo.n_frames):
         tf = _time.perf_counter()
         cf = _time.process_time()
-        R = geo.moment_arm[f][np.ix_(E, mpos)]              # (nE, M)
-        P = constraint_projection(geo.constraint_jac[f][:, E])
-        PR = P @ R
-        tau_g = geo.gravity[f][E] @ mass if active else np.zeros(len(E))
-        b0 = -P @ tau_g
-        lmtc = geo.length[f, mpos]
-        outer = 0
-        qp_ok = True
-        if active:
-            a = np.clip(a, lo, hi)
-            relax, last_step = 1.0, np.inf
-            for outer in range(1, opts.max_outer_iterations + 1):
-                eq = equilibrium.solve(model, lmtc, a, passive=opts.passive_fibre, rigid=rigid,
-                                       l_guess=l_guess)
-                l_guess = eq.l_ce
-                D = eq.dforce_da
-                A = PR * D
-                b = b0 - PR @ (eq.force - D * a)
-                qp = qp_min_norm(A, b, lo, hi, mu0=mu, weight=opts.qp_weight)
-                qp_ok = qp.feasible
-                mu = qp.mu
-                step = np.max(np.abs(qp.a - a))
-                if step <= opts.activation_tol:
-                    a = qp.a
-                    break
-                # a step that does not shrink (the fixed-point iteration cycling on a strongly
-                # non-linear tendon) is relaxed; the QP's mu no longer matches, so restart it
-                if outer > 1 and step >= 0.9 * last_step:
-                    relax = max(0.5 * relax, 0.125)
-                    mu = None
-                a = a + relax * (qp.a - a)
-                last_step = step
-        # the passive analysis always has the parallel elastic element
-        eq = equilibrium.solve(model, lmtc, a, passive=opts.passive_fibre or not active,
-                               rigid=rigid, l_guess=l_guess)
-        l_guess = eq.l_ce
-        F = eq.force
-        resid_vec = PR @ F - b0
-        residual = float(np.max(np.abs(resid_vec))) if resid_vec.size else 0.0
-        d = geo.arm_force_dir[f][mpos]                       # (M, 3) humerus frame
-        Rf = -(F @ d)
-        if active:
-            Rf = Rf - m_arm * geo.gravity_dir[f]
-        if active:
-            ok = bool(qp_ok and outer < opts.max_outer_iterations and residual <= opts.residual_tol_Nm
-                      and np.all(eq.converged))
-        else:
-            ok = bool(np.all(eq.converged))
-        row = {
-            "frame": f,
-            "x": geo.frames["x"].iat[f],
-            "shoulder_elv_deg": geo.frames["shoulder_elv_deg"].iat[f],
-            "arm_elevation_deg": geo.frames["arm_elevation_deg"].iat[f],
-            "cor_displacement_mm": geo.frames["cor_displacement_mm"].iat[f],
-            "R_N": float(np.linalg.norm(Rf)), "Rx_N": Rf[0], "Ry_N": Rf[1], "Rz_N": Rf[2],
-            "converged": ok, "residual_Nm": residual, "iterations": outer,
-        }
-        row.update({f"a:{m}": a[j] for j, m in enumerate(names)})
-        row.update({f"F:{m}": F[j] for j, m in enumerate(names)})
+        row = _solve_frame(geo, f, model, t, opts, warm)
         row["solve_ms"] = (_time.perf_counter() - tf) * 1000.0       # wall clock
         row["solve_cpu_ms"] = (_time.process_time() - cf) * 1000.0  # CPU time of this process
         rows.append(row)
