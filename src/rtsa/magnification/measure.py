@@ -55,6 +55,104 @@ def pixels_to_mm(points_px, spacing_mm: tuple[float, float]) -> np.ndarray:
 # --------------------------------------------------------------------------------------
 
 
+def _exclusion(image_id, reason, observer="") -> dict:
+    """A row of the exclusions table (observer "" for the whole image)."""
+    return {"image_id": image_id, "observer": observer, "reason": reason}
+
+
+def _image_spacings(sheet: pd.DataFrame, images_dir: Path, exclusions: list[dict], *, spacing_tag: str,
+                    spacing_fallback: bool, device_correction: float) -> dict[str, tuple[tuple[float, float], str]]:
+    """Pixel spacing (row, column mm) and its source of every image that stays in the study.
+
+    An image flagged in the sheet, with a covariate missing (height, weight, age) or whose DICOM
+    cannot be read or lacks the spacing is added to ``exclusions`` instead."""
+    spacing: dict[str, tuple[tuple[float, float], str]] = {}
+    for row in sheet.itertuples(index=False):
+        if row.exclude:
+            exclusions.append(_exclusion(row.image_id, f"flagged in the sheet: {row.exclusion_reason or 'excluded'}"))
+            continue
+        for col, label in (("height_cm", "height"), ("weight_kg", "weight"), ("age", "age")):
+            if pd.isna(getattr(row, col)):
+                exclusions.append(_exclusion(row.image_id, f"{label} not documented in the sheet"))
+                break
+        else:
+            try:
+                rg = read_radiograph(
+                    images_dir / row.file,
+                    spacing_tag=spacing_tag,
+                    fallback=spacing_fallback,
+                    device_correction=device_correction,
+                )
+            except InputDataError as exc:
+                exclusions.append(_exclusion(row.image_id, str(exc)))
+                continue
+            spacing[row.image_id] = (rg.spacing_mm, rg.spacing_source)
+    return spacing
+
+
+def _reading(path: Path, image_id: str, observer: str, spacing: tuple[tuple[float, float], str], *,
+             true_diameter_mm: float, min_points_per_edge: int,
+             max_edge_angle_deg: float) -> tuple[dict | None, str | None]:
+    """One observer's reading of one image: (reading, None), or (None, why it is excluded)."""
+    try:
+        ann = read_edge_annotation(path, min_points=min_points_per_edge)
+    except InputDataError as exc:
+        return None, str(exc)
+    sp, source = spacing
+    lat_mm, med_mm = pixels_to_mm(ann.lateral_px, sp), pixels_to_mm(ann.medial_px, sp)
+    try:
+        diameter, angle = edge_diameter(lat_mm, med_mm)
+    except ValueError as exc:
+        return None, f"{path}: {exc}"
+    if angle > max_edge_angle_deg:
+        return None, f"{path}: the edges are {angle:.1f} deg from parallel (limit {max_edge_angle_deg} deg)"
+    return {
+        "image_id": image_id,
+        "observer": observer,
+        "diameter_mm": diameter,
+        "magnification_pct": float(magnification_pct(diameter, true_diameter_mm)),
+        "edge_angle_deg": angle,
+        "spacing_mm": sp[1],
+        "spacing_source": source,
+    }, None
+
+
+def _readings(sheet: pd.DataFrame, annotations_dir, spacing: dict, exclusions: list[dict], **reading_kw) -> list[dict]:
+    """Every annotation's reading (see :func:`_reading`), in the annotations' sorted order.
+
+    Annotations of an image that is not in the sheet and bad readings go to ``exclusions``;
+    those of an excluded image (no spacing) are skipped."""
+    known = set(sheet["image_id"])
+    readings = []
+    for path in list_annotations(annotations_dir):
+        image_id, observer = path.parent.name, path.stem
+        if image_id not in known:
+            why = f"{path}: annotation of an image that is not in the sheet"
+            exclusions.append(_exclusion(image_id, why, observer))
+            continue
+        if image_id not in spacing:
+            continue  # the image itself is excluded
+        reading, why = _reading(path, image_id, observer, spacing[image_id], **reading_kw)
+        if why is not None:
+            exclusions.append(_exclusion(image_id, why, observer))
+            continue
+        readings.append(reading)
+    return readings
+
+
+def _per_image_table(readings: list[dict], sheet: pd.DataFrame) -> pd.DataFrame:
+    """The readings with the sheet's patient_id, sorted by image and observer."""
+    per_image = pd.DataFrame(
+        readings,
+        columns=["image_id", "observer", "diameter_mm", "magnification_pct", "edge_angle_deg",
+                 "spacing_mm", "spacing_source"],
+    )
+    per_image = per_image.merge(sheet[["image_id", "patient_id"]], on="image_id", how="left")
+    per_image = per_image[["image_id", "patient_id", "observer", "diameter_mm", "magnification_pct",
+                           "edge_angle_deg", "spacing_mm", "spacing_source"]]
+    return per_image.sort_values(["image_id", "observer"]).reset_index(drop=True)
+
+
 def measure_study(
     sheet_path,
     images_dir,
@@ -80,82 +178,12 @@ def measure_study(
     The cohort (main observer, included images) is :func:`cohort_table`.
     """
     sheet = read_radiograph_sheet(sheet_path)
-    images_dir = Path(images_dir)
     exclusions: list[dict] = []
-    spacing: dict[str, tuple[tuple[float, float], str]] = {}
-
-    def exclude(image_id, reason, observer=""):
-        exclusions.append({"image_id": image_id, "observer": observer, "reason": reason})
-
-    for row in sheet.itertuples(index=False):
-        if row.exclude:
-            exclude(row.image_id, f"flagged in the sheet: {row.exclusion_reason or 'excluded'}")
-            continue
-        for col, label in (("height_cm", "height"), ("weight_kg", "weight"), ("age", "age")):
-            if pd.isna(getattr(row, col)):
-                exclude(row.image_id, f"{label} not documented in the sheet")
-                break
-        else:
-            try:
-                rg = read_radiograph(
-                    images_dir / row.file,
-                    spacing_tag=spacing_tag,
-                    fallback=spacing_fallback,
-                    device_correction=device_correction,
-                )
-            except InputDataError as exc:
-                exclude(row.image_id, str(exc))
-                continue
-            spacing[row.image_id] = (rg.spacing_mm, rg.spacing_source)
-
-    known = set(sheet["image_id"])
-    readings = []
-    for path in list_annotations(annotations_dir):
-        image_id, observer = path.parent.name, path.stem
-        if image_id not in known:
-            exclude(image_id, f"{path}: annotation of an image that is not in the sheet", observer)
-            continue
-        if image_id not in spacing:
-            continue  # the image itself is excluded
-        try:
-            ann = read_edge_annotation(path, min_points=min_points_per_edge)
-        except InputDataError as exc:
-            exclude(image_id, str(exc), observer)
-            continue
-        sp, source = spacing[image_id]
-        lat_mm, med_mm = pixels_to_mm(ann.lateral_px, sp), pixels_to_mm(ann.medial_px, sp)
-        try:
-            diameter, angle = edge_diameter(lat_mm, med_mm)
-        except ValueError as exc:
-            exclude(image_id, f"{path}: {exc}", observer)
-            continue
-        if angle > max_edge_angle_deg:
-            exclude(
-                image_id,
-                f"{path}: the edges are {angle:.1f} deg from parallel (limit {max_edge_angle_deg} deg)",
-                observer,
-            )
-            continue
-        readings.append(
-            {
-                "image_id": image_id,
-                "observer": observer,
-                "diameter_mm": diameter,
-                "magnification_pct": float(magnification_pct(diameter, true_diameter_mm)),
-                "edge_angle_deg": angle,
-                "spacing_mm": sp[1],
-                "spacing_source": source,
-            }
-        )
-    per_image = pd.DataFrame(
-        readings,
-        columns=["image_id", "observer", "diameter_mm", "magnification_pct", "edge_angle_deg",
-                 "spacing_mm", "spacing_source"],
-    )
-    per_image = per_image.merge(sheet[["image_id", "patient_id"]], on="image_id", how="left")
-    per_image = per_image[["image_id", "patient_id", "observer", "diameter_mm", "magnification_pct",
-                           "edge_angle_deg", "spacing_mm", "spacing_source"]]
-    per_image = per_image.sort_values(["image_id", "observer"]).reset_index(drop=True)
+    spacing = _image_spacings(sheet, Path(images_dir), exclusions, spacing_tag=spacing_tag,
+                              spacing_fallback=spacing_fallback, device_correction=device_correction)
+    readings = _readings(sheet, annotations_dir, spacing, exclusions, true_diameter_mm=true_diameter_mm,
+                         min_points_per_edge=min_points_per_edge, max_edge_angle_deg=max_edge_angle_deg)
+    per_image = _per_image_table(readings, sheet)
     excl = pd.DataFrame(exclusions, columns=["image_id", "observer", "reason"])
     return sheet, per_image, excl
 
