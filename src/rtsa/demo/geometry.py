@@ -274,28 +274,31 @@ def _standardise(x, mask, mean, sd):
     return mean + sd * (x - x[mask].mean()) / x[mask].std(ddof=1)
 
 
-def draw_cohort(cfg: Mapping, rng: np.random.Generator) -> pd.DataFrame:
-    n_pat = int(cfg["n_patients"])
-    n_sh = n_pat + 1  # one patient operated on both sides
-    n_flag = int(cfg["n_flagged"])
-    pid = np.array([f"GP{i + 1:02d}" for i in range(n_pat)] + ["GP01"])
-    bilateral = pid == "GP01"
-    # Indications per patient (34 listed counts), the bilateral patient has CTA on both sides.
+def _indications(cfg: Mapping, rng: np.random.Generator, n_pat: int) -> np.ndarray:
+    """Indication per shoulder: the configured counts per patient, GP01 (bilateral) CTA on both
+    sides (first and last row), the others shuffled."""
     counts = dict(cfg["indication_counts"])
     ind_pat = np.array([k for k in INDICATIONS for _ in range(int(counts.get(k, 0)))], dtype=object)
     if len(ind_pat) != n_pat:
         raise ValueError(f"demo.geometry: indication counts add up to {len(ind_pat)}, not {n_pat} patients")
-    # GP01 (bilateral) gets CTA; the others are shuffled.
     rest = ind_pat.copy()
     rest = np.delete(rest, int(np.flatnonzero(rest == "CTA")[0]))
     rng.shuffle(rest)
-    ind = np.concatenate([["CTA"], rest, ["CTA"]])
-    # Flagged (excluded) patients: among CTA/OA, never the bilateral one.
+    return np.concatenate([["CTA"], rest, ["CTA"]])
+
+
+def _flagged(cfg: Mapping, rng: np.random.Generator, ind: np.ndarray, n_pat: int, n_flag: int) -> np.ndarray:
+    """Flagged (excluded) shoulders: n_flag patients with a ``flag_indications`` indication, never
+    the bilateral one."""
     cand = [i for i in range(1, n_pat) if ind[i] in cfg["flag_indications"]]
-    flagged = np.zeros(n_sh, bool)
+    flagged = np.zeros(n_pat + 1, bool)
     flagged[rng.choice(cand, n_flag, replace=False)] = True
-    inc = ~flagged
-    # Sex by patient: the included patients have exactly n_female women.
+    return flagged
+
+
+def _sexes(cfg: Mapping, rng: np.random.Generator, flagged: np.ndarray, n_pat: int) -> np.ndarray:
+    """Sex by patient: the included patients have exactly ``n_female_included`` women (GP01 one of
+    them), the flagged ones are drawn; the bilateral patient's second shoulder (last row) repeats GP01."""
     n_female = int(cfg["n_female_included"])
     sex_pat = np.empty(n_pat, dtype=object)
     inc_pat = [i for i in range(n_pat) if not flagged[i]]
@@ -304,28 +307,50 @@ def draw_cohort(cfg: Mapping, rng: np.random.Generator) -> pd.DataFrame:
     sex_pat[women] = "F"
     fl_idx = np.flatnonzero(flagged[:n_pat])
     sex_pat[fl_idx] = np.where(rng.random(len(fl_idx)) < 0.6, "F", "M")
-    sex = np.concatenate([sex_pat, [sex_pat[0]]])
-    # Side: the bilateral patient R (row 0) and L (last row); n_left included left shoulders.
+    return np.concatenate([sex_pat, [sex_pat[0]]])
+
+
+def _sides(cfg: Mapping, rng: np.random.Generator, flagged: np.ndarray, n_flag: int) -> np.ndarray:
+    """Side: the bilateral patient R (row 0) and L (last row); ``n_left_included`` included left shoulders."""
+    n_sh, inc = len(flagged), ~flagged
     side = np.full(n_sh, "R", dtype=object)
     side[-1] = "L"
     inc_idx = [i for i in range(1, n_sh - 1) if inc[i]]
     side[rng.choice(inc_idx, int(cfg["n_left_included"]) - 1, replace=False)] = "L"
     side[np.flatnonzero(flagged)] = rng.choice(["L", "R"], n_flag)
-    # Glenosphere
-    glen = np.full(n_sh, "concentric", dtype=object)
-    glen[rng.choice(np.flatnonzero(inc), int(cfg["n_eccentric_included"]), replace=False)] = "eccentric"
-    # Surgeons: included counts per surgeon as configured (S5, S6 operate rarely).
-    surg = np.empty(n_sh, dtype=object)
+    return side
+
+
+def _glenospheres(cfg: Mapping, rng: np.random.Generator, flagged: np.ndarray) -> np.ndarray:
+    """Glenosphere: ``n_eccentric_included`` included shoulders eccentric, the rest concentric."""
+    glen = np.full(len(flagged), "concentric", dtype=object)
+    glen[rng.choice(np.flatnonzero(~flagged), int(cfg["n_eccentric_included"]), replace=False)] = "eccentric"
+    return glen
+
+
+def _surgeons(cfg: Mapping, rng: np.random.Generator, flagged: np.ndarray, n_flag: int) -> np.ndarray:
+    """Surgeons: included counts per surgeon as configured (S5, S6 operate rarely), flagged ones drawn."""
+    inc = ~flagged
+    surg = np.empty(len(flagged), dtype=object)
     pool = [s for s, k in cfg["surgeon_counts_included"].items() for _ in range(int(k))]
     if len(pool) != int(inc.sum()):
-        raise ValueError(f"demo.geometry: surgeon counts add up to {len(pool)}, not {int(inc.sum())} included shoulders")
+        raise ValueError(f"demo.geometry: surgeon counts add up to {len(pool)}, "
+                         f"not {int(inc.sum())} included shoulders")
     pool = np.array(pool, dtype=object)
     rng.shuffle(pool)
     surg[inc] = pool
     surg[flagged] = rng.choice(list(cfg["surgeon_counts_included"]), n_flag)
-    # Age, BMI (per patient; the bilateral patient's second surgery 1 year later)
+    return surg
+
+
+def _body(cfg: Mapping, rng: np.random.Generator, sex: np.ndarray, inc: np.ndarray,
+          bilateral: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Age, height, weight and BMI per shoulder; the bilateral patient's second surgery (last
+    row) 1 year later, same height, BMI + 0.3."""
+    n_sh = len(sex)
     age = rng.normal(size=n_sh)
-    age = _standardise(age, inc & ~(bilateral & (np.arange(n_sh) == n_sh - 1)), cfg["age_mean_years"], cfg["age_sd_years"])
+    first_surgery = inc & ~(bilateral & (np.arange(n_sh) == n_sh - 1))
+    age = _standardise(age, first_surgery, cfg["age_mean_years"], cfg["age_sd_years"])
     age = np.clip(np.round(age), cfg["age_min_years"], cfg["age_max_years"])
     age[-1] = age[0] + 1
     male = sex == "M"
@@ -336,19 +361,21 @@ def draw_cohort(cfg: Mapping, rng: np.random.Generator) -> pd.DataFrame:
     bmi[-1] = bmi[0] + 0.3
     weight = np.round(bmi * (height / 100) ** 2, 1)
     bmi = weight / (height / 100) ** 2
+    return age, height, weight, bmi
 
-    # True changes: COR shift, standardised to the published mean and SD.
+
+def _true_changes(cfg: Mapping, rng: np.random.Generator, inc: np.ndarray,
+                  groups: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """True COR shift (medial, inferior) and prolongation (axial, lateral) per shoulder.
+
+    The COR shift is standardised to the published mean and SD. The axial prolongation gets
+    group effects: the smallest correction (least squares over the constraints) that gives the
+    configured group means (``groups``: name -> mask) exactly."""
+    n_sh = len(inc)
     cor_med = _standardise(rng.normal(size=n_sh), inc, cfg["cor_medial_mean_mm"], cfg["cor_medial_sd_mm"])
     cor_inf = _standardise(rng.normal(size=n_sh), inc, cfg["cor_inferior_mean_mm"], cfg["cor_inferior_sd_mm"])
-    # Prolongation along the axis: group effects, then the smallest correction that gives the
-    # configured group means exactly (least squares over the constraints).
     eff = cfg["prolongation_group_means_mm"]
     x = (float(cfg["prolongation_mean_mm"]) + rng.normal(0, float(cfg["prolongation_residual_sd_mm"]), n_sh))
-    groups = {
-        "F": sex == "F", "M": sex == "M", "L": side == "L", "R": side == "R",
-        "eccentric": glen == "eccentric", "concentric": glen == "concentric",
-        **{s: surg == s for s in ("S1", "S2", "S3", "S4")},
-    }
     rows, targets = [], []
     for g, mask in groups.items():
         if g in eff:
@@ -361,6 +388,33 @@ def draw_cohort(cfg: Mapping, rng: np.random.Generator) -> pd.DataFrame:
     x = np.clip(x, 1.5, 31.0)
     lat = _standardise(-rng.gamma(4.0, 1.0, n_sh), inc, cfg["lateral_mean_mm"], cfg["lateral_sd_mm"])
     lat = np.clip(lat, 1.0, 19.0)
+    return cor_med, cor_inf, x, lat
+
+
+def draw_cohort(cfg: Mapping, rng: np.random.Generator) -> pd.DataFrame:
+    """The cohort's shoulders: ids, covariates, exclusion flags and true changes (one row per shoulder).
+
+    The helpers draw from ``rng`` in this order (indications, flags, sex, side, glenosphere,
+    surgeon, body, true changes, operator): changing it changes every demo file."""
+    n_pat = int(cfg["n_patients"])
+    n_sh = n_pat + 1  # one patient operated on both sides
+    n_flag = int(cfg["n_flagged"])
+    pid = np.array([f"GP{i + 1:02d}" for i in range(n_pat)] + ["GP01"])
+    bilateral = pid == "GP01"
+    ind = _indications(cfg, rng, n_pat)
+    flagged = _flagged(cfg, rng, ind, n_pat, n_flag)
+    inc = ~flagged
+    sex = _sexes(cfg, rng, flagged, n_pat)
+    side = _sides(cfg, rng, flagged, n_flag)
+    glen = _glenospheres(cfg, rng, flagged)
+    surg = _surgeons(cfg, rng, flagged, n_flag)
+    age, height, weight, bmi = _body(cfg, rng, sex, inc, bilateral)
+    groups = {
+        "F": sex == "F", "M": sex == "M", "L": side == "L", "R": side == "R",
+        "eccentric": glen == "eccentric", "concentric": glen == "concentric",
+        **{s: surg == s for s in ("S1", "S2", "S3", "S4")},
+    }
+    cor_med, cor_inf, x, lat = _true_changes(cfg, rng, inc, groups)
 
     ids = [f"G{i + 1:02d}" for i in range(n_sh)]
     # the bilateral patient's left shoulder is the last row; reorder so that it follows GP01
@@ -417,13 +471,12 @@ def _write_points(path, groups):
     df.to_csv(path, index=False)
 
 
-def make_shoulder(row, cfg: Mapping, rng: np.random.Generator, outdir: Path, seed: int, mag_range) -> dict:
-    """Write one shoulder's raw data; return its ground-truth record."""
-    sid = row.shoulder_id
-    sdir = outdir / "shoulders" / sid
-    hum = make_humerus(rng, cfg)
+def _write_ct(ct_dir: Path, hum: Humerus, row, cfg: Mapping, rng: np.random.Generator, seed: int) -> np.ndarray:
+    """The preoperative CT series: HU from the signed distance of the humerus and of part of the
+    glenoid (a separate bone), with noise, on the demo's grid in a box around the humerus.
+
+    Returns the head centre (the local origin) in patient LPS mm."""
     side = row.side
-    # --- CT ------------------------------------------------------------------------
     px, sl = float(cfg["ct_pixel_mm"]), float(cfg["ct_slice_mm"])
     R = hum.head_radius
     glenoid = Primitive("ellipsoid", np.array([-(R + 3.5 + 9.0), 0.0, -0.1 * R]), np.array([9.0, 14.0, 18.0]))
@@ -448,12 +501,29 @@ def make_shoulder(row, cfg: Mapping, rng: np.random.Generator, outdir: Path, see
         x0 = xs[0]
     vol = vol[:, ::-1, :]  # y_LPS = -y_local ascending
     y0 = -ys[-1]
-    ct_dir = sdir / "ct"
     write_ct_series(ct_dir, vol, origin=(x0, y0, zs[0] + table_z), pixel_mm=px, slice_mm=sl,
                     patient_id=row.patient_id, sex=row.sex, age_years=int(row.age_years),
-                    uid_seed=f"{seed}/geometry/{sid}/ct")
-    head_lps = np.array([0.0, 0.0, table_z])  # head centre (local origin) in LPS
-    # --- radiograph poses ---------------------------------------------------------
+                    uid_seed=f"{seed}/geometry/{row.shoulder_id}/ct")
+    return np.array([0.0, 0.0, table_z])  # head centre (local origin) in LPS
+
+
+@dataclass
+class _Poses:
+    """The two radiographs' true poses (thesis 4.2.2; module doc)."""
+
+    mpre: float  # magnification, %
+    mpost: float
+    rot_pre: float  # arm rotation about the humeral axis, deg
+    rot_post: float
+    abd_pre: float  # abduction, deg
+    abd_post: float
+    gamma_post: float  # in-plane (trunk) rotation of the postoperative radiograph, deg
+    t_pre: np.ndarray  # placement on the detector, image mm
+    t_post: np.ndarray
+
+
+def _radiograph_poses(cfg: Mapping, rng: np.random.Generator, side: str, mag_range) -> _Poses:
+    """Draw both radiographs' magnification, arm rotation, abduction, trunk rotation and placement."""
     mpre = float(np.clip(rng.normal(cfg["magnification_mean_pct"], cfg["magnification_sd_pct"]), *mag_range))
     ratio = rng.uniform(*cfg["postop_ratio_range"])
     mpost = float(np.clip((1 + mpre / 100) * ratio * 100 - 100, *mag_range))
@@ -472,25 +542,81 @@ def make_shoulder(row, cfg: Mapping, rng: np.random.Generator, outdir: Path, see
         return fov / 2 - c + rng.uniform(-8, 8, 2)
 
     t_pre, t_post = placement(mpre, 0.0), placement(mpost, gamma_post)
-    clav = clavicle_shape(rng)
-    noise = float(cfg["operator_noise_mm"][row.operator])
-    n_hum, n_clav = int(cfg["contour_points_humerus"]), int(cfg["contour_points_clavicle"])
+    return _Poses(mpre, mpost, rot_pre, rot_post, abd_pre, abd_post, gamma_post, t_pre, t_post)
 
-    # preop
-    rot_m_pre = pose_matrix(hum, rot_pre, abd_pre)
-    hum_pre = silhouette(hum, rot_m_pre, np.zeros(2))
-    # postop: COR and the humerus displacement
+
+@dataclass(frozen=True)
+class _Projection:
+    """True (lateral, superior) mm -> one radiograph's pixels (:func:`_to_px`)."""
+
+    side: str
+    mag: float
+    gamma_deg: float
+    t_mm: np.ndarray
+    spacing: float
+
+    def px(self, p) -> np.ndarray:
+        return _to_px(p, self.side, self.mag, self.gamma_deg, self.t_mm, self.spacing)
+
+    def outline_px(self, poly: shapely.Polygon) -> np.ndarray:
+        return self.px(np.asarray(poly.exterior.coords))
+
+
+@dataclass
+class _PostopHumerus:
+    """The humerus after surgery (true mm, preoperative COR at the origin)."""
+
+    cor: np.ndarray  # postoperative COR = preoperative COR + d_COR
+    axis: np.ndarray  # distal direction of the postoperative humeral axis
+    d_h: np.ndarray  # humerus displacement: along the axis and perpendicular to it (lateral)
+    head_centre: np.ndarray  # where the head centre of the humerus is: cor + d_h
+    resection_mm: float  # depth of the resection at the anatomical neck
+    outline: shapely.Polygon  # silhouette of the resected humerus
+
+
+def _postop_humerus(hum: Humerus, row, poses: _Poses, cfg: Mapping, rng: np.random.Generator) -> _PostopHumerus:
+    """Place the resected humerus: COR shifted by the true d_COR, head centre at COR + d_H."""
     cor_post = np.array([-row.true_cor_medial_mm, -row.true_cor_inferior_mm])
-    b = np.radians(abd_post)
+    b = np.radians(poses.abd_post)
     a_post = np.array([np.sin(b), -np.cos(b)])  # distal direction of the humeral axis
     n_lat = np.array([np.cos(b), np.sin(b)])  # perpendicular, lateral
     d_h = row.true_prolongation_axial_mm * a_post + row.true_prolongation_lateral_mm * n_lat
-    red = cor_post + d_h
-    rot_m_post = pose_matrix(hum, rot_post, abd_post)
-    h_res = rng.uniform(*cfg["resection_depth"]) * R
+    head_centre_post = cor_post + d_h
+    rot_m_post = pose_matrix(hum, poses.rot_post, poses.abd_post)
+    h_res = rng.uniform(*cfg["resection_depth"]) * hum.head_radius
     resected = hum.clipped(hum.neck_normal, -h_res)
-    hum_post = silhouette(resected, rot_m_post, red)
-    # implant (true mm, lateral/superior)
+    outline = silhouette(resected, rot_m_post, head_centre_post)
+    return _PostopHumerus(cor_post, a_post, d_h, head_centre_post, h_res, outline)
+
+
+@dataclass
+class _Implant:
+    """The implant (true mm, lateral/superior) and the operator's clicks on its edges."""
+
+    cor: np.ndarray  # centre of the glenosphere = postoperative COR
+    comp_dir: np.ndarray  # axis of the humeral component (distal)
+    anchor_pt: np.ndarray  # start of the anchor axis (shifted superiorly for an eccentric glenosphere)
+    anchor_dir: np.ndarray  # axis of the anchor (medial)
+    lat_e: np.ndarray  # clicks on the lateral / medial edge of the component's cylinder
+    med_e: np.ndarray
+    sup_e: np.ndarray  # clicks on the superior / inferior edge of the anchor
+    inf_e: np.ndarray
+
+    def outlines(self) -> list:
+        """Glenosphere disc, cylindrical body, stem and anchor."""
+        cor, comp_dir, anchor_pt, anchor_dir = self.cor, self.comp_dir, self.anchor_pt, self.anchor_dir
+        glen_disc = shapely.Point(*cor).buffer(GLENOSPHERE_RADIUS_MM)
+        body = shapely.LineString([cor + 4 * comp_dir, cor + 38 * comp_dir]).buffer(HUMERAL_BODY_DIAMETER_MM / 2,
+                                                                                   cap_style="flat")
+        stem = shapely.LineString([cor + 38 * comp_dir, cor + 110 * comp_dir]).buffer(6.0)
+        anchor = shapely.LineString([anchor_pt, anchor_pt + 24 * anchor_dir]).buffer(ANCHOR_DIAMETER_MM / 2,
+                                                                                     cap_style="flat")
+        return [glen_disc, body, stem, anchor]
+
+
+def _implant(row, post: _PostopHumerus, noise: float, cfg: Mapping, rng: np.random.Generator) -> _Implant:
+    """Draw the component's tilt and the anchor's tilt, and the operator's edge clicks."""
+    cor_post, a_post = post.cor, post.axis
     dc = np.radians(rng.normal(0.0, float(cfg["component_tilt_sd_deg"])))
     comp_dir = np.array([[np.cos(dc), -np.sin(dc)], [np.sin(dc), np.cos(dc)]]) @ a_post
     lat_e, med_e, _ = edge_points(cor_post, comp_dir, HUMERAL_BODY_DIAMETER_MM / 2, (8.0, 34.0), 5, noise, rng)
@@ -506,59 +632,83 @@ def make_shoulder(row, cfg: Mapping, rng: np.random.Generator, outdir: Path, see
     anchor_pt = cor_post + (ECCENTRIC_OFFSET_MM * anchor_n_sup if ecc else 0.0)
     e1, e2, _ = edge_points(anchor_pt, anchor_dir, ANCHOR_DIAMETER_MM / 2, (8.0, 22.0), 5, noise, rng)
     sup_e, inf_e = (e1, e2) if e1[:, 1].mean() > e2[:, 1].mean() else (e2, e1)
+    return _Implant(cor_post, comp_dir, anchor_pt, anchor_dir, lat_e, med_e, sup_e, inf_e)
 
-    def poly_px(poly, mag, gamma, t):
-        return _to_px(np.asarray(poly.exterior.coords), side, mag, gamma, t, sp)
 
-    # images
+def _write_radiographs(sdir: Path, row, cfg: Mapping, rng: np.random.Generator, seed: int, pre: _Projection,
+                       post: _Projection, hum_pre, hum_post, clav, implant: list) -> None:
+    """Render and write both radiographs (bone, clavicle; the postoperative one with the implant)."""
+    rows_px, cols_px = int(cfg["rows"]), int(cfg["columns"])
     bright = [900.0, 700.0]
-    img_pre = _render(rows_px, cols_px, [poly_px(hum_pre, mpre, 0, t_pre), poly_px(clav, mpre, 0, t_pre)], rng, bright)
-    glen_disc = shapely.Point(*cor_post).buffer(GLENOSPHERE_RADIUS_MM)
-    body = shapely.LineString([cor_post + 4 * comp_dir, cor_post + 38 * comp_dir]).buffer(HUMERAL_BODY_DIAMETER_MM / 2, cap_style="flat")
-    stem = shapely.LineString([cor_post + 38 * comp_dir, cor_post + 110 * comp_dir]).buffer(6.0)
-    anchor = shapely.LineString([anchor_pt, anchor_pt + 24 * anchor_dir]).buffer(ANCHOR_DIAMETER_MM / 2, cap_style="flat")
-    implant = [glen_disc, body, stem, anchor]
+    img_pre = _render(rows_px, cols_px, [pre.outline_px(hum_pre), pre.outline_px(clav)], rng, bright)
     img_post = _render(rows_px, cols_px,
-                       [poly_px(hum_post, mpost, gamma_post, t_post), poly_px(clav, mpost, gamma_post, t_post)]
-                       + [poly_px(p, mpost, gamma_post, t_post) for p in implant], rng,
+                       [post.outline_px(hum_post), post.outline_px(clav)] + [post.outline_px(p) for p in implant], rng,
                        bright + [1800.0, 1800.0, 1500.0, 1800.0])
     for name, img in (("preop", img_pre), ("postop", img_post)):
         write_radiograph(sdir / f"{name}.dcm", img, patient_id=row.patient_id, sex=row.sex,
                          age_years=int(row.age_years), study_date=dt.date(2016, 1, 1),
-                         pixel_spacing_mm=sp, imager_pixel_spacing_mm=float(cfg["imager_pixel_spacing_mm"]),
-                         laterality=side, uid_seed=f"{seed}/geometry/{sid}/{name}")
-    # segmentations (pixels)
-    nmm = noise  # operator noise in mm at the object; clicks in the image get (1+M) of it
+                         pixel_spacing_mm=pre.spacing, imager_pixel_spacing_mm=float(cfg["imager_pixel_spacing_mm"]),
+                         laterality=row.side, uid_seed=f"{seed}/geometry/{row.shoulder_id}/{name}")
 
-    def seg(poly, n, mag, gamma, t):
-        pts = operator_points(poly, n, nmm, rng)
-        return _to_px(pts, side, mag, gamma, t, sp)
 
-    _write_points(sdir / "preop.csv", [(0, seg(hum_pre, n_hum, mpre, 0, t_pre)),
-                                       (1, seg(clav, n_clav, mpre, 0, t_pre))])
+def _write_segmentations(sdir: Path, cfg: Mapping, rng: np.random.Generator, noise: float, pre: _Projection,
+                         post: _Projection, hum_pre, hum_post, clav, imp: _Implant) -> None:
+    """The operator's Fiji exports (pixels): contours with click noise, the implant's edges."""
+    n_hum, n_clav = int(cfg["contour_points_humerus"]), int(cfg["contour_points_clavicle"])
+
+    def seg(poly, n, proj):
+        # operator noise in mm at the object; clicks in the image get (1+M) of it
+        return proj.px(operator_points(poly, n, noise, rng))
+
+    _write_points(sdir / "preop.csv", [(0, seg(hum_pre, n_hum, pre)), (1, seg(clav, n_clav, pre))])
     _write_points(sdir / "postop.csv", [
-        (0, seg(hum_post, n_hum, mpost, gamma_post, t_post)), (1, seg(clav, n_clav, mpost, gamma_post, t_post)),
-        (2, _to_px(lat_e, side, mpost, gamma_post, t_post, sp)), (3, _to_px(med_e, side, mpost, gamma_post, t_post, sp)),
-        (4, _to_px(sup_e, side, mpost, gamma_post, t_post, sp)), (5, _to_px(inf_e, side, mpost, gamma_post, t_post, sp)),
+        (0, seg(hum_post, n_hum, post)), (1, seg(clav, n_clav, post)),
+        (2, post.px(imp.lat_e)), (3, post.px(imp.med_e)), (4, post.px(imp.sup_e)), (5, post.px(imp.inf_e)),
     ])
-    d_t = (cor_post - 0.0) + d_h
-    truth = {
-        "shoulder_id": sid, "flagged": bool(row.flagged),
+
+
+def _truth(row, poses: _Poses, post: _PostopHumerus, head_lps: np.ndarray, noise: float, hum: Humerus) -> dict:
+    """The shoulder's ground-truth record (a row of ground_truth.tsv)."""
+    d_t = (post.cor - 0.0) + post.d_h
+    return {
+        "shoulder_id": row.shoulder_id, "flagged": bool(row.flagged),
         "cor_medial_mm": row.true_cor_medial_mm, "cor_inferior_mm": row.true_cor_inferior_mm,
         "prolongation_axial_mm": row.true_prolongation_axial_mm,
         "prolongation_lateral_mm": row.true_prolongation_lateral_mm,
-        "prolongation_total_mm": float(np.linalg.norm(d_h)),
+        "prolongation_total_mm": float(np.linalg.norm(post.d_h)),
         "change_medial_mm": float(-d_t[0]), "change_inferior_mm": float(-d_t[1]),
         "change_total_mm": float(np.linalg.norm(d_t)),
-        "magnification_preop_pct": mpre, "magnification_postop_pct": mpost,
-        "clavicle_ratio": (1 + mpre / 100) / (1 + mpost / 100),
-        "arm_rotation_preop_deg": rot_pre, "arm_rotation_postop_deg": rot_post,
-        "abduction_preop_deg": abd_pre, "abduction_postop_deg": abd_post,
-        "trunk_rotation_postop_deg": gamma_post, "resection_depth_mm": h_res,
+        "magnification_preop_pct": poses.mpre, "magnification_postop_pct": poses.mpost,
+        "clavicle_ratio": (1 + poses.mpre / 100) / (1 + poses.mpost / 100),
+        "arm_rotation_preop_deg": poses.rot_pre, "arm_rotation_postop_deg": poses.rot_post,
+        "abduction_preop_deg": poses.abd_pre, "abduction_postop_deg": poses.abd_post,
+        "trunk_rotation_postop_deg": poses.gamma_post, "resection_depth_mm": post.resection_mm,
         "head_centre_x_mm": head_lps[0], "head_centre_y_mm": head_lps[1], "head_centre_z_mm": head_lps[2],
         "operator_noise_mm": noise, **hum.params,
     }
-    return truth
+
+
+def make_shoulder(row, cfg: Mapping, rng: np.random.Generator, outdir: Path, seed: int, mag_range) -> dict:
+    """Write one shoulder's raw data; return its ground-truth record.
+
+    The random draws come in a fixed order (humerus, CT noise and table height, poses,
+    clavicle, resection, implant, image noise, clicks), so a shoulder's files depend on its
+    own seed only."""
+    sdir = outdir / "shoulders" / row.shoulder_id
+    hum = make_humerus(rng, cfg)
+    head_lps = _write_ct(sdir / "ct", hum, row, cfg, rng, seed)
+    poses = _radiograph_poses(cfg, rng, row.side, mag_range)
+    clav = clavicle_shape(rng)
+    noise = float(cfg["operator_noise_mm"][row.operator])
+    sp = float(cfg["pixel_spacing_mm"])
+    pre = _Projection(row.side, poses.mpre, 0.0, poses.t_pre, sp)
+    post = _Projection(row.side, poses.mpost, poses.gamma_post, poses.t_post, sp)
+    hum_pre = silhouette(hum, pose_matrix(hum, poses.rot_pre, poses.abd_pre), np.zeros(2))
+    hum_post = _postop_humerus(hum, row, poses, cfg, rng)
+    imp = _implant(row, hum_post, noise, cfg, rng)
+    _write_radiographs(sdir, row, cfg, rng, seed, pre, post, hum_pre, hum_post.outline, clav, imp.outlines())
+    _write_segmentations(sdir, cfg, rng, noise, pre, post, hum_pre, hum_post.outline, clav, imp)
+    return _truth(row, poses, hum_post, head_lps, noise, hum)
 
 
 def generate(cfg: Mapping, seed: int, outdir: str | Path, magnification_range_pct=None) -> dict[str, Path]:
