@@ -51,9 +51,8 @@ def _calibrated(rng, draw, included, mean, sd, lo, hi, what, tries=10_000):
     raise ValueError(f"demo.magnification: cannot draw {what} with mean {mean}, SD {sd} inside [{lo}, {hi}]")
 
 
-def draw_cohort(cfg: Mapping, rng: np.random.Generator) -> pd.DataFrame:
-    """Patients, exclusions and true magnification (one image per patient)."""
-    n = int(cfg["n_images"])
+def _statuses(cfg: Mapping, rng: np.random.Generator, n: int) -> np.ndarray:
+    """Per image "included", "rotation" (flagged in the sheet) or "missing_spacing" (no spacing tags)."""
     n_rot, n_spacing = int(cfg["n_rotation_flagged"]), int(cfg["n_missing_spacing"])
     n_excl = n_rot + n_spacing
     if n_excl >= n - 4:
@@ -62,7 +61,12 @@ def draw_cohort(cfg: Mapping, rng: np.random.Generator) -> pd.DataFrame:
     status = np.array(["included"] * n, dtype=object)
     status[order[:n_rot]] = "rotation"
     status[order[n_rot:n_excl]] = "missing_spacing"
-    included = status == "included"
+    return status
+
+
+def _sexes(cfg: Mapping, rng: np.random.Generator, included: np.ndarray) -> np.ndarray:
+    """Sex: exactly round(female_fraction x included) women among the included, the excluded drawn."""
+    n = len(included)
     n_incl = int(included.sum())
     n_female = int(round(n_incl * float(cfg["female_fraction"])))
     sex = np.empty(n, dtype=object)
@@ -71,8 +75,13 @@ def draw_cohort(cfg: Mapping, rng: np.random.Generator) -> pd.DataFrame:
     sex[rng.choice(incl_idx, n_female, replace=False)] = "F"
     excl_idx = np.flatnonzero(~included)
     sex[excl_idx] = np.where(rng.random(len(excl_idx)) < float(cfg["female_fraction"]), "F", "M")
-    male = sex == "M"
+    return sex
 
+
+def _body(cfg: Mapping, rng: np.random.Generator, included: np.ndarray,
+          male: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Age, height and weight (rounded)."""
+    n = len(included)
     # Age: normal, rescaled so that the included patients match mean and SD; redrawn until
     # every included patient lies in the published range.
     age = _calibrated(
@@ -87,10 +96,15 @@ def draw_cohort(cfg: Mapping, rng: np.random.Generator) -> pd.DataFrame:
     height = np.where(male, 175.0 + 7.0 * z1, 161.0 + 6.5 * z1)
     weight = np.where(male, 88.0 + 15.0 * z2, 74.0 + 14.0 * z2)
     height, weight = np.round(height), np.round(np.clip(weight, 40, 160))
+    return age, height, weight
 
-    # Magnification: linear in BMI and sex, plus individual variability, then rescaled
-    # so that the included images have the calibrated mean and SD (rescaling keeps the
-    # correlation structure).
+
+def _true_magnification(cfg: Mapping, rng: np.random.Generator, included: np.ndarray, male: np.ndarray,
+                        height: np.ndarray, weight: np.ndarray) -> np.ndarray:
+    """True magnification, %: linear in BMI and sex, plus individual variability, then rescaled
+    so that the included images have the calibrated mean and SD (rescaling keeps the
+    correlation structure)."""
+    n = len(included)
     # Magnification grows with the body's thickness (object-detector distance), modelled by
     # the BMI, so it rises with weight but hardly with height.
     slope = float(cfg["bmi_slope_pct_per_kg_m2"])
@@ -98,11 +112,25 @@ def draw_cohort(cfg: Mapping, rng: np.random.Generator) -> pd.DataFrame:
     bmi = weight / (height / 100.0) ** 2
     lin = slope * (bmi - bmi[included].mean()) + float(cfg["male_excess_pct"]) * male
     resid_sd = np.sqrt(max(raw_sd**2 - lin[included].var(ddof=1), (0.5 * raw_sd) ** 2))
-    mag = _calibrated(
+    return _calibrated(
         rng, lambda: lin + rng.normal(0.0, resid_sd, n), included,
         float(cfg["magnification_mean_pct"]), raw_sd,
         float(cfg["magnification_min_pct"]), float(cfg["magnification_max_pct"]), "magnification",
     )
+
+
+def draw_cohort(cfg: Mapping, rng: np.random.Generator) -> pd.DataFrame:
+    """Patients, exclusions and true magnification (one image per patient).
+
+    The helpers draw from ``rng`` in this order (status, sex, age, height and weight,
+    magnification): changing it changes every demo file."""
+    n = int(cfg["n_images"])
+    status = _statuses(cfg, rng, n)
+    included = status == "included"
+    sex = _sexes(cfg, rng, included)
+    male = sex == "M"
+    age, height, weight = _body(cfg, rng, included, male)
+    mag = _true_magnification(cfg, rng, included, male, height, weight)
 
     ids = [f"R{i + 1:03d}" for i in range(n)]
     return pd.DataFrame(
