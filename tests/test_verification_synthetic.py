@@ -80,10 +80,10 @@ def synthetic_case(mesh, *, rot_pre=0.0, rot_post=30.0, mpre=12.0, mpost=12.5, g
     t_pre, t_post = np.array([120.0, -80.0]), np.array([110.0, -85.0])
     pre = RadiographInput(_sim(_hull((v @ _rotz(rot_pre).T)[:, [0, 2]]), mpre, 0, t_pre), _sim(clav, mpre, 0, t_pre))
     cor = np.asarray(cor, float)
-    red = cor + np.array([0.0, -prolong])
+    head_centre_post = cor + np.array([0.0, -prolong])  # where the head centre is after surgery
     # resection: the articular surface (nodes on the head sphere) is gone
     kept = v[np.linalg.norm(v, axis=1) > 22.0 + resect_mm]
-    post_true = _hull((kept @ _rotz(rot_post).T)[:, [0, 2]] + red)
+    post_true = _hull((kept @ _rotz(rot_post).T)[:, [0, 2]] + head_centre_post)
     ts = np.linspace(8, 34, 5)[:, None]
     down, lat = np.array([0.0, -1.0]), np.array([1.0, 0.0])
     dm = np.array([-1.0, 0.05]) / np.hypot(1.0, 0.05)
@@ -95,7 +95,8 @@ def synthetic_case(mesh, *, rot_pre=0.0, rot_post=30.0, mpre=12.0, mpost=12.5, g
 
     post = RadiographInput(s(post_true), s(clav), (s(cor + ts * down + 18.3 * lat), s(cor + ts * down - 18.3 * lat)),
                            (s(cor + t2 * dm + 4.5 * nm), s(cor + t2 * dm - 4.5 * nm)))
-    truth = {"cor_medial_mm": -cor[0], "cor_inferior_mm": -cor[1], "change_total_mm": float(np.linalg.norm(red))}
+    truth = {"cor_medial_mm": -cor[0], "cor_inferior_mm": -cor[1],
+             "change_total_mm": float(np.linalg.norm(head_centre_post))}
     return pre, post, truth
 
 
