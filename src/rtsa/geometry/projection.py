@@ -64,8 +64,3 @@ def view_hulls(vertices: np.ndarray, axis: HumerusAxis, increment_deg: float) ->
         h = ConvexHull(p)
         views.append(View(float(a), p[h.vertices]))  # scipy: counter-clockwise in 2D
     return views
-
-
-def axis_end_2d(axis: HumerusAxis) -> tuple[np.ndarray, np.ndarray]:
-    """Head centre and distal point in the model frame (view independent)."""
-    return np.zeros(2), np.array([0.0, axis.length])

@@ -95,10 +95,6 @@ class RadiographInput:
     path: str | None = None
 
 
-def _sim_apply(pose: Pose, p):
-    return pose.apply(np.atleast_2d(p))
-
-
 def _line_map(line: Line, fn) -> Line:
     a, b = fn(np.vstack([line.point, line.point + 10.0 * line.direction]))
     d = b - a

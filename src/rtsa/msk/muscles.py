@@ -21,12 +21,6 @@ from dataclasses import dataclass
 import numpy as np
 
 MODEL_NAMES = ("haeufle", "thelen", "mclean", "geyer")
-MODEL_LABELS = {
-    "haeufle": "Haeufle 2014",
-    "thelen": "Thelen 2003",
-    "mclean": "McLean 2003",
-    "geyer": "Geyer 2003/2010",
-}
 
 
 @dataclass

@@ -9,7 +9,6 @@ constraint Jacobian are taken in speed (u) space through the system Jacobian (J^
 from __future__ import annotations
 
 import contextlib
-import os
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -150,21 +149,3 @@ def set_coordinates(model, state, idx: ModelIndex, q: np.ndarray, assemble: bool
             model.realizePosition(state)
     return np.array([cs.get(c).getValue(state) for c in idx.coordinates])
 
-
-def write_states(path: str | Path, model, idx: ModelIndex, time: np.ndarray, q: np.ndarray) -> None:
-    """A states file of the given (assembled) frames with every speed zero (quasi-static)."""
-    from rtsa.msk.io import write_sto
-
-    cs = model.getCoordinateSet()
-    cols, data = [], []
-    for k, c in enumerate(idx.coordinates):
-        base = cs.get(c).getAbsolutePathString()
-        cols += [f"{base}/value", f"{base}/speed"]
-        data += [q[:, k], np.zeros(len(time))]
-    write_sto(path, time, cols, np.column_stack(data), name="states", in_degrees=False)
-
-
-def cpu_threads_one() -> None:
-    """Keep BLAS single-threaded (the per-frame problems are tiny)."""
-    for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
-        os.environ.setdefault(var, "1")

@@ -26,11 +26,6 @@ MOTION_DESCRIPTION = {
     "shrug": ("Starting from neutral position, shoulder raise; elbow fully extended",
               "Translation in +y axis"),
 }
-X_LABEL = {
-    "shoulder_elv": "Elevation (shoulder_elv) [deg]",
-    "arm_elevation": "Elevation (vertical to GH centre-hand line) [deg]",
-    "cor_displacement": "Vertical displacement of the GH centre [mm]",
-}
 X_COLUMN = {"shoulder_elv": "shoulder_elv_deg", "arm_elevation": "arm_elevation_deg",
             "cor_displacement": "cor_displacement_mm"}
 

@@ -1,14 +1,13 @@
 """Numbers and words of result sentences, in the style of the thesis (R's `report` package).
 
-Interpretation thresholds (documented in docs/methods.md, so that a word can be traced):
+Interpretation thresholds, so that a word can be traced:
 
-* p-values: "statistically significant" when p < alpha (0.05).
-* Cohen's d (Cohen 1988, as `effectsize::interpret_cohens_d` default): |d| < 0.2 very small,
-  < 0.5 small, < 0.8 medium, otherwise large.
-* R^2 of a linear model (Cohen 1988, as `effectsize::interpret_r2` default): < 0.02 very weak,
-  < 0.13 weak, < 0.26 moderate, otherwise substantial.
-* Pearson r (Funder & Ozer 2019 would be an alternative; we use Cohen 1988 as `report`
-  does): |r| < 0.1 very small, < 0.3 small, < 0.5 moderate, otherwise large.
+* p-values: "statistically significant" when p < alpha (the caller's, from the config; default 0.05).
+* Cohen's d and Pearson r: :func:`magnitude` with the thresholds of the config's
+  ``cohort.effect_sizes`` (Cohen 1988, as `effectsize::interpret_cohens_d` / `interpret_r`;
+  docs/cohort.md).
+* R^2 of a linear model (Cohen 1988, as `effectsize::interpret_r2` default; :func:`r2_power`):
+  < 0.02 very weak, < 0.13 weak, < 0.26 moderate, otherwise substantial.
 """
 
 from __future__ import annotations
@@ -41,18 +40,8 @@ def direction(estimate: float) -> str:
     return "positive" if estimate > 0 else ("negative" if estimate < 0 else "null")
 
 
-def cohens_d_size(d: float) -> str:
-    a = abs(d)
-    return "very small" if a < 0.2 else "small" if a < 0.5 else "medium" if a < 0.8 else "large"
-
-
 def r2_power(r2: float) -> str:
     return "very weak" if r2 < 0.02 else "weak" if r2 < 0.13 else "moderate" if r2 < 0.26 else "substantial"
-
-
-def r_size(r: float) -> str:
-    a = abs(r)
-    return "very small" if a < 0.1 else "small" if a < 0.3 else "moderate" if a < 0.5 else "large"
 
 
 def ci(lo: float, hi: float, digits: int = 2, level: int = 95) -> str:
