@@ -25,7 +25,7 @@ fit (similarity transform postop image -> preop image). Medial = +x for a right 
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field, replace
+from dataclasses import asdict, dataclass
 
 import numpy as np
 import shapely
@@ -422,5 +422,4 @@ def measure_shoulder(mesh, preop: RadiographInput, postop: RadiographInput | Non
     }
 
 
-__all__ = ["GeometrySettings", "RadiographInput", "measure_shoulder", "virtual_postop", "OUTPUT_COLUMNS",
-           "replace", "field"]
+__all__ = ["GeometrySettings", "RadiographInput", "measure_shoulder", "virtual_postop", "OUTPUT_COLUMNS"]
