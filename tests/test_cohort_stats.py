@@ -8,7 +8,6 @@ import copy
 import numpy as np
 import pandas as pd
 import pytest
-import yaml
 
 from rtsa.cohort.statistics import STAT_COLUMNS, cohort_statistics
 from rtsa.errors import InputDataError
