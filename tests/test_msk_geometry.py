@@ -40,7 +40,7 @@ def test_export_shapes_and_grid(geo):
     assert np.allclose(x, np.round(x))
     assert np.allclose(geo.frames["shoulder_elv_deg"], x, atol=0.05)
     assert (geo.frames["assembly_change"] < 1e-3).all()
-    # arm elevation (vertical vs GH centre -> hand) exceeds shoulder_elv at the top (opensim-notes)
+    # arm elevation (vertical vs GH centre -> hand) exceeds shoulder_elv at the top (../shared/spec/opensim-notes.md)
     assert geo.frames["arm_elevation_deg"].iat[-1] > geo.frames["shoulder_elv_deg"].iat[-1] + 30
 
 

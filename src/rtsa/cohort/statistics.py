@@ -1,7 +1,7 @@
 """Cohort statistics of the change in musculoskeletal geometry (thesis 4.7, 5.2, Fig. 73-81).
 
 Input: the geometry stage's ``results/geometry/cohort.tsv`` (one row per included shoulder;
-columns in /work/helpers/CONVENTIONS.md and docs/cohort.md). Output tables:
+columns as :func:`rtsa.geometry.pipeline.cohort_tables` writes them, docs/cohort.md). Output tables:
 
 * ``statistics``: one row per result, columns :data:`STAT_COLUMNS`. ``name`` is the kind of
   result (descriptive, shapiro_wilk, welch_t_<test>, anova_<factor>, tukey_<factor>,

@@ -1,6 +1,6 @@
 """Reading and writing projection radiographs (DX/CR) as DICOM.
 
-Pixel spacing rule (documented in docs/methods.md, chosen in the config as
+Pixel spacing rule (documented in docs/magnification.md, chosen in the config as
 ``spacing_tag``):
 
 * ``PixelSpacing`` (0028,0030) is the spacing the device reports *in the patient plane*:
