@@ -3,7 +3,7 @@
 Each model gives the force-length relations of the contractile element (CE, at full
 activation), the parallel elastic element (PEE) and the serial elastic element (SEE), with
 their derivatives, as vectorised functions of length over any array shape whose last axis is
-the muscle. Common to all (muscle-constants.md): no velocity terms, l_PEE = l_CE,
+the muscle. Common to all (../shared/spec/muscle-constants.md): no velocity terms, l_PEE = l_CE,
 l_MTC = l_CE + l_SEE, F_CE + F_PEE = F_SEE; pennation enters as the constant factor
 cos(alpha_opt) on the resultant force (see equilibrium.py).
 
@@ -21,12 +21,6 @@ from dataclasses import dataclass
 import numpy as np
 
 MODEL_NAMES = ("haeufle", "thelen", "mclean", "geyer")
-MODEL_LABELS = {
-    "haeufle": "Haeufle 2014",
-    "thelen": "Thelen 2003",
-    "mclean": "McLean 2003",
-    "geyer": "Geyer 2003/2010",
-}
 
 
 @dataclass
