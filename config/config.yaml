@@ -312,6 +312,7 @@ figures:                         # style shared by every figure
   aspect: 0.62                   # height / width [-]
   dpi: 300                       # raster resolution [dots per inch]
   formats: [pdf, png]            # pdf | png | svg; png is required (the report embeds it)
+  palette: ["#1f4e79", "#c0504d", "#4f8a3c", "#e69f00", "#7f5fa8", "#56b4e9", "#6b6b6b", "#d55e00"]  # colour cycle (hex)
 
 report:                          # stage 7: the dissertation document (docs/report.md)
   pdf: true                      # also write results/report/dissertation.pdf (WeasyPrint)

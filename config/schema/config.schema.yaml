@@ -99,7 +99,7 @@ properties:
     type: object
     additionalProperties: false
     description: Figure style shared by every figure.
-    required: [preset, presets, aspect, dpi, formats]
+    required: [preset, presets, aspect, dpi, formats, palette]
     properties:
       preset: {type: string, description: "Name of the preset in presets that sets width and font size."}
       presets:
@@ -120,6 +120,11 @@ properties:
         contains: {const: png}
         uniqueItems: true
         description: File formats written for each figure (png is required; the report embeds it).
+      palette:
+        type: array
+        minItems: 2
+        items: {type: string, pattern: "^#[0-9a-fA-F]{6}$"}
+        description: Colour cycle of the figures' lines and groups (hex RGB).
 patternProperties:
   "^(geometry|cohort|verification|sensitivity|msk|surgery|report)$":
     type: object

@@ -33,6 +33,8 @@ import pandas as pd
 from rtsa.magnification.annotations import write_edge_annotation
 from rtsa.io.dicom import write_radiograph
 
+# the demo's implant is the thesis's (its true body diameter, config magnification.true_diameter_mm,
+# which a test keeps equal)
 TRUE_DIAMETER_MM = 36.6
 MAIN_OBSERVER = "main"
 

@@ -18,6 +18,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 MM_PER_INCH = 25.4
 
+# The style for library use with a partial or no style (tests, notebooks); the workflow always
+# passes config/config.yaml's `figures` section, and a test keeps these values equal to it.
 DEFAULT_STYLE = {
     "preset": "double_column",
     "presets": {
