@@ -7,7 +7,7 @@ from rtsa.verification.selection import drawn_ids, geometry_run
 
 with logged(snakemake.log[0]) as log:
     p = snakemake.params
-    run = geometry_run(p.settings, (snakemake.input.statistics or [None])[0], p.threshold_hu, p.radiograph)
+    run = geometry_run(p.settings, (snakemake.input.statistics or [None])[0], p.threshold_hu, radiograph_kw=p.radiograph)
     sid = drawn_ids(snakemake.input.selection)[0]
     rows = []
     for analysis, cells in zip(snakemake.params.analyses, snakemake.input.cells):
