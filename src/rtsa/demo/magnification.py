@@ -29,6 +29,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+from scipy import ndimage
 
 from rtsa.magnification.annotations import write_edge_annotation
 from rtsa.io.dicom import write_radiograph
@@ -149,6 +150,23 @@ def draw_cohort(cfg: Mapping, rng: np.random.Generator) -> pd.DataFrame:
     )
 
 
+def _logistic(z):
+    return 0.5 * (1.0 + np.tanh(0.5 * z))
+
+
+def _marker(x, y, centre, size, letter):
+    """A lead side marker ("L" or "R") drawn from bars: 1 inside, 0 outside."""
+    u, v = (x - centre[0]) / size, (y - centre[1]) / size  # letter box [0, 0.7] x [0, 1]
+    bar = lambda x0, x1, y0, y1: (u >= x0) & (u <= x1) & (v >= y0) & (v <= y1)  # noqa: E731
+    mask = bar(0.0, 0.16, 0.0, 1.0)
+    if letter == "L":
+        mask |= bar(0.0, 0.6, 0.84, 1.0)
+    else:
+        mask |= bar(0.0, 0.6, 0.0, 0.16) | bar(0.44, 0.6, 0.0, 0.5) | bar(0.0, 0.6, 0.42, 0.56)
+        mask |= (np.abs(u - 0.16 - (v - 0.5) * 0.9) < 0.09) & (v >= 0.5) & (v <= 1.0)
+    return mask.astype(np.float32)
+
+
 def render_radiograph(
     rng: np.random.Generator,
     rows: int,
@@ -157,36 +175,89 @@ def render_radiograph(
     angle_rad: float,
     centre: tuple[float, float],
 ) -> np.ndarray:
-    """A 12-bit image: soft tissue, humeral shaft and the implant's bright cylindrical body.
+    """A 12-bit AP radiograph of the implanted shoulder (MONOCHROME2: bright = attenuating).
 
     ``angle_rad`` is the angle of the cylinder axis from the image's vertical; ``centre`` is
-    (x, y) in pixels. Edges have a 1-pixel blur (detector and display).
+    (x, y) of the cylinder's axis in pixels, and its edges lie exactly ``width_px / 2`` either
+    side of the axis. Drawn: soft tissue; the humerus (cortical walls, metaphysis flaring
+    proximally) around the implant, slightly tilted to it; the scapula's lateral border
+    overlapping it in some images; the implant's metal: the cylindrical body (path length
+    through a cylinder, saturating), its proximal end with the wider metaphyseal cup, the
+    glenosphere, and the stem below a conical taper; optionally a collimation edge (unexposed,
+    white) and a lead side marker; then the focal spot's blur and quantum and electronic noise.
     """
     y, x = np.mgrid[0:rows, 0:cols].astype(np.float32)
-    ux, uy = np.sin(angle_rad), np.cos(angle_rad)  # axis direction (x right, y down)
+    ux, uy = np.sin(angle_rad), np.cos(angle_rad)  # axis direction (x right, y down = distal)
     dx, dy = x - centre[0], y - centre[1]
     along = dx * ux + dy * uy
     across = dx * uy - dy * ux
-
-    def band(half_width, blur=1.0):
-        return 1.0 / (1.0 + np.exp((np.abs(across) - half_width) / blur))
+    r = width_px / 2.0
 
     # Soft tissue: smooth gradient and a few broad blobs.
-    img = 700 + 250 * (x / cols) + 120 * np.sin(y / rows * np.pi)
+    img = 650 + 250 * (x / cols) + 120 * np.sin(y / rows * np.pi)
     for _ in range(4):
         bx, by = rng.uniform(0, cols), rng.uniform(0, rows)
         s = rng.uniform(0.15, 0.35) * min(rows, cols)
         img += rng.uniform(80, 200) * np.exp(-((x - bx) ** 2 + (y - by) ** 2) / (2 * s * s))
-    # Humeral shaft (cortical walls brighter) around the implant.
-    shaft = width_px * rng.uniform(0.62, 0.72)
-    img += 600 * band(shaft, 2.0) + 350 * (band(shaft, 2.0) - band(shaft - 0.12 * width_px, 2.0))
-    # Metal: the cylindrical body along a stretch of the axis, tapered stem below it.
+
+    # Body of the implant: from the proximal end a0 to the taper at a1 (centre at along 0).
     length = rng.uniform(0.45, 0.6) * rows
-    in_body = 1.0 / (1.0 + np.exp((np.abs(along) - length / 2) / 1.5))
-    img += 2000 * band(width_px / 2.0) * in_body
-    below = 1.0 / (1.0 + np.exp(-(along - length / 2) / 1.5))
-    img += 1700 * band(0.22 * width_px) * below
-    img += rng.normal(0.0, 25.0, size=img.shape)
+    a0, a1 = -length / 2, length / 2
+    taper = rng.uniform(0.10, 0.18) * width_px  # length of the conical transition to the stem
+    stem0, stem_slope = rng.uniform(0.40, 0.50) * r, rng.uniform(0.05, 0.12)
+    half = np.where(along <= a1, r, np.where(along <= a1 + taper, r + (stem0 - r) * (along - a1) / taper,
+                                             np.maximum(stem0 - stem_slope * (along - a1 - taper), 0.2 * stem0)))
+    # humerus: cortical walls around the implant, the metaphysis flaring proximally; its axis
+    # tilted by up to 3 deg from the component's
+    tilt = np.radians(rng.uniform(-3, 3))
+    b_across = across * np.cos(tilt) - along * np.sin(tilt)
+    b_along = along * np.cos(tilt) + across * np.sin(tilt)
+    outer = r * rng.uniform(1.08, 1.3) * (1 + 0.45 * _logistic(-(b_along - a0 - 0.2 * length) / (0.1 * length)))
+    outer = outer - 0.1 * r * _logistic((b_along - a1) / (0.1 * length))
+    cortex = rng.uniform(0.10, 0.16) * r
+    bone = _logistic((outer - np.abs(b_across)) / 1.5)
+    wall = bone - _logistic((outer - cortex - np.abs(b_across)) / 1.5)
+    head = _logistic(-(b_along - a0 + 0.1 * length) / 3.0)  # the resected head ends the bone proximally
+    img += (rng.uniform(350, 550) * bone + rng.uniform(250, 450) * wall) * (1 - head)
+    # scapula: lateral border of the scapula overlapping the medial side in some images
+    if rng.random() < 0.5:
+        phi = angle_rad + np.radians(rng.uniform(15, 40)) * rng.choice([-1, 1])
+        off = rng.uniform(0.3, 1.1) * r * rng.choice([-1, 1])
+        img += rng.uniform(150, 300) * _logistic(((dx * np.cos(phi) - dy * np.sin(phi)) - off) / 4.0)
+
+    # Metal: the cylinder's path length (2 sqrt(r^2 - across^2)) through the attenuating body
+    # saturates within a pixel of its edge; the edge itself is area-weighted (anti-aliased).
+    inside = _logistic((half - np.abs(across)) / 0.3)
+    path = np.sqrt(np.clip(1.0 - (across / np.maximum(half, 1.0)) ** 2, 0.0, 1.0))
+    mu_r = rng.uniform(4.0, 10.0)  # attenuation x radius: titanium alloy of this size in the display window
+    metal = inside * (1 - np.exp(-mu_r * path)) * (0.88 + 0.12 * path)
+    body = _logistic(-(a0 - along) / 0.5)  # distal of the proximal end
+    # proximal end: the metaphyseal cup, wider than the body, narrowing to it over 0.12 w
+    cup_len = rng.uniform(0.10, 0.16) * width_px
+    cup_half = r * (1.0 + 0.12 * np.clip((a0 + cup_len - along) / cup_len, 0, 1))
+    cup = _logistic((cup_half - np.abs(across)) / 0.3) * _logistic((along - a0 + cup_len * 0.6) / 0.5) \
+        * _logistic(-(along - a0 - cup_len) / 0.5)
+    metal = np.maximum(metal * body, cup)
+    # glenosphere: a metal hemisphere above and medial to the cup
+    gx = centre[0] - ux * (-a0 + 0.75 * width_px) + uy * rng.uniform(-0.3, 0.3) * width_px
+    gy = centre[1] - uy * (-a0 + 0.75 * width_px) - ux * rng.uniform(-0.3, 0.3) * width_px
+    metal = np.maximum(metal, _logistic((0.8 * r * rng.uniform(0.9, 1.1) - np.hypot(x - gx, y - gy)) / 0.5))
+    img += rng.uniform(1800, 2200) * metal
+
+    # collimation: outside a straight edge near the border nothing is exposed (white)
+    if rng.random() < 0.3:
+        psi = rng.uniform(0, 2 * np.pi)
+        d = rng.uniform(0.32, 0.5) * min(rows, cols)
+        img = np.where((dx * np.cos(psi) + dy * np.sin(psi)) > d, rng.uniform(3300, 3700), img)
+    # lead side marker (L/R), brighter than the implant
+    if rng.random() < 0.3:
+        size = rng.uniform(0.10, 0.16) * min(rows, cols)
+        mc = (rng.uniform(0.05, 0.8) * cols, rng.uniform(0.05, 0.8) * rows)
+        img = np.where(_marker(x, y, mc, size, rng.choice(["L", "R"])) > 0, rng.uniform(3700, 3900), img)
+
+    # focal-spot blur, then quantum (signal-dependent) and electronic noise at the detector
+    img = ndimage.gaussian_filter(img, rng.uniform(0.7, 1.6))
+    img = img + rng.normal(0.0, 1.0, size=img.shape) * np.sqrt(rng.uniform(0.4, 0.9) * img + 15.0 ** 2)
     return np.clip(img, 0, 4095)
 
 
@@ -232,13 +303,15 @@ def generate(cfg: Mapping, seed: int, outdir: str | Path) -> dict[str, Path]:
     dicom_dir, ann_dir = outdir / "dicom", outdir / "annotations"
     truth_rows, sheet_rows = [], []
     base_date = dt.date(2014, 1, 1)
-    for row in cohort.itertuples(index=False):
+    for i, row in enumerate(cohort.itertuples(index=False)):
         width_px = (1 + row.true_magnification_pct / 100.0) * TRUE_DIAMETER_MM / ps
         if width_px > 0.85 * min(rows, cols):
             raise ValueError("demo.magnification: image too small for the implant; raise rows/columns")
         angle = np.radians(rng.uniform(-20, 20))
         centre = (cols / 2 + rng.uniform(-0.05, 0.05) * cols, rows / 2 + rng.uniform(-0.05, 0.05) * rows)
-        pixels = render_radiograph(rng, rows, cols, width_px, angle, centre)
+        # each image's pixels from its own stream: the cohort and the clicks do not depend on
+        # how the image is drawn
+        pixels = render_radiograph(np.random.default_rng([seed, 1, i]), rows, cols, width_px, angle, centre)
         study_date = base_date + dt.timedelta(days=int(rng.integers(0, 4 * 365)))
         missing = row.status == "missing_spacing"
         fname = f"{row.image_id}.dcm"
