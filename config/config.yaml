@@ -119,6 +119,19 @@ magnification:                   # stage 1: radiographic magnification (thesis 4
   min_points_per_edge: 2         # fewest points that define an edge line
   max_edge_angle_deg: 5.0        # edges further from parallel than this are an exclusion
   alpha: 0.05                    # significance level [-]
+  readings: manual               # the cohort's reading per image: manual (the main observer, as the thesis) | auto (the detector) | auto_where_missing (the main observer, else the detector)
+  auto_observer: auto            # observer name of the automatic reading in per_image.tsv
+  autoread:                      # automatic reading of the implant's edges (docs/magnification.md)
+    magnification_range_pct: [-5.0, 40.0]  # magnifications the edge pair's width may correspond to [%]
+    coarse_size_px: 512          # the Hough search runs on the image reduced to at most this size [pixels]
+    profile_step_mm: 0.5         # spacing of the edge profiles along the edges [mm]
+    smoothing_px: 1.0            # Gaussian smoothing of each profile [pixels]
+    ransac_residual_px: 0.7      # largest distance of an inlier from the parallel pair [pixels]
+    ransac_trials: 300           # random samples of the parallel-pair RANSAC
+    min_edge_length_mm: 15.0     # shortest straight stretch of each edge [mm]
+    max_rms_px: 0.5              # largest RMS distance of the inliers from their edge line [pixels]
+    min_contrast: 5.0            # smallest step of each edge, in pixel-noise SDs [-]
+    min_confidence: 0.5          # below it the image is left to the manual readers [-]
 
 msk:                             # stage 5: muscle geometry, Hill-type models, GH joint load (docs/msk.md)
   trials:                        # trial id -> motion (files: data.msk.trial_pattern)

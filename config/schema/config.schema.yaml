@@ -81,7 +81,8 @@ properties:
     additionalProperties: false
     description: Radiographic magnification study (thesis 4.1).
     required: [true_diameter_mm, spacing_tag, spacing_fallback, device_correction, main_observer,
-               icc_include_main_observer, min_points_per_edge, max_edge_angle_deg, alpha]
+               icc_include_main_observer, min_points_per_edge, max_edge_angle_deg, alpha, readings,
+               auto_observer, autoread]
     properties:
       true_diameter_mm: {type: number, exclusiveMinimum: 0, description: "True diameter of the humeral body [mm]."}
       spacing_tag:
@@ -95,6 +96,28 @@ properties:
       min_points_per_edge: {type: integer, minimum: 2, description: "Fewest points that define an edge line."}
       max_edge_angle_deg: {type: number, exclusiveMinimum: 0, description: "Largest angle between the two edge lines of a reading [deg]; above it the reading is excluded."}
       alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: "Significance level."}
+      readings:
+        type: string
+        enum: [manual, auto, auto_where_missing]
+        description: "Reading of each image in the cohort: the main observer's (manual, the thesis), the detector's (auto), or the main observer's and the detector's where the main one is missing or excluded (auto_where_missing)."
+      auto_observer: {type: string, description: "Observer name of the automatic reading in per_image.tsv (must differ from the manual observers)."}
+      autoread:
+        type: object
+        additionalProperties: false
+        description: Automatic reading of the implant's edges (rtsa.magnification.autoread, docs/magnification.md).
+        required: [magnification_range_pct, coarse_size_px, profile_step_mm, smoothing_px, ransac_residual_px,
+                   ransac_trials, min_edge_length_mm, max_rms_px, min_contrast, min_confidence]
+        properties:
+          magnification_range_pct: {type: array, items: {type: number}, minItems: 2, maxItems: 2, description: "Magnifications [%] the width of a candidate edge pair may correspond to."}
+          coarse_size_px: {type: integer, minimum: 64, description: "Largest size of the reduced image of the Hough search [pixels]."}
+          profile_step_mm: {type: number, exclusiveMinimum: 0, description: "Spacing of the edge profiles along the edges [mm]."}
+          smoothing_px: {type: number, exclusiveMinimum: 0, description: "SD of the Gaussian smoothing of each profile [pixels]."}
+          ransac_residual_px: {type: number, exclusiveMinimum: 0, description: "Inlier distance of the parallel-pair RANSAC [pixels]."}
+          ransac_trials: {type: integer, minimum: 1, description: "Random samples of the RANSAC."}
+          min_edge_length_mm: {type: number, exclusiveMinimum: 0, description: "Shortest straight stretch of each edge [mm]."}
+          max_rms_px: {type: number, exclusiveMinimum: 0, description: "Largest RMS distance of the inliers from their line [pixels]."}
+          min_contrast: {type: number, minimum: 0, description: "Smallest step of each edge in pixel-noise SDs [-]."}
+          min_confidence: {type: number, minimum: 0, maximum: 1, description: "Smallest confidence of a reading; below it the image is refused [-]."}
   figures:
     type: object
     additionalProperties: false

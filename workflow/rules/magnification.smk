@@ -8,11 +8,30 @@ except FileNotFoundError as exc:
 MAG_CFG = config["magnification"]
 
 
+rule magnification_autoread:
+    input:
+        sheet=MAG_IN["sheet"],
+        images=MAG_IN["images"],
+    output:
+        table=report(MAG.AUTOREAD, caption="../report/magnification_autoread.rst", category="5.1 Magnification"),
+        annotations=directory(MAG.AUTO_ANNOTATIONS),
+    params:
+        images_root=lambda wc, input: MAG.images_root(config, input.sheet, input.images),
+        cfg=MAG_CFG,
+    log:
+        "logs/magnification/autoread.log",
+    benchmark:
+        "benchmarks/magnification/autoread.tsv"
+    script:
+        "../scripts/magnification_autoread.py"
+
+
 rule magnification_measure:
     input:
         sheet=MAG_IN["sheet"],
         images=MAG_IN["images"],
         annotations=MAG_IN["annotations"],
+        auto_annotations=MAG.AUTO_ANNOTATIONS,
     output:
         per_image=MAG.PER_IMAGE,
         exclusions=MAG.EXCLUSIONS,
@@ -27,6 +46,8 @@ rule magnification_measure:
         min_points_per_edge=MAG_CFG["min_points_per_edge"],
         max_edge_angle_deg=MAG_CFG["max_edge_angle_deg"],
         main_observer=MAG_CFG["main_observer"],
+        readings=MAG_CFG["readings"],
+        auto_observer=MAG_CFG["auto_observer"],
     log:
         "logs/magnification/measure.log",
     benchmark:
@@ -43,12 +64,29 @@ rule magnification_icc:
     params:
         main_observer=MAG_CFG["main_observer"],
         include_main=MAG_CFG["icc_include_main_observer"],
+        auto_observer=MAG_CFG["auto_observer"],
     log:
         "logs/magnification/icc.log",
     benchmark:
         "benchmarks/magnification/icc.tsv"
     script:
         "../scripts/magnification_icc.py"
+
+
+rule magnification_agreement_auto:
+    input:
+        per_image=MAG.PER_IMAGE,
+    output:
+        report(MAG.AGREEMENT_AUTO, caption="../report/magnification_agreement_auto.rst", category="5.1 Magnification"),
+    params:
+        main_observer=MAG_CFG["main_observer"],
+        auto_observer=MAG_CFG["auto_observer"],
+    log:
+        "logs/magnification/agreement_auto.log",
+    benchmark:
+        "benchmarks/magnification/agreement_auto.tsv"
+    script:
+        "../scripts/magnification_agreement_auto.py"
 
 
 rule magnification_statistics:

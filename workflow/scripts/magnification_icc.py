@@ -4,6 +4,7 @@ from rtsa.runlog import logged
 
 with logged(snakemake.log[0]) as log:
     per_image = read_tsv(snakemake.input.per_image, dtype={"image_id": str, "observer": str})
-    table = icc_table(per_image, snakemake.params.main_observer, snakemake.params.include_main)
+    table = icc_table(per_image, snakemake.params.main_observer, snakemake.params.include_main,
+                      not_raters=(snakemake.params.auto_observer,))
     log.info("%s", table.iloc[0]["sentence"])
     write_tsv(table, snakemake.output[0])

@@ -7,7 +7,7 @@ with logged(snakemake.log[0]) as log:
     sheet, per_image, exclusions = measure_study(
         snakemake.input.sheet,
         p.images_root,
-        snakemake.input.annotations,
+        [snakemake.input.annotations, snakemake.input.auto_annotations],
         true_diameter_mm=p.true_diameter_mm,
         spacing_tag=p.spacing_tag,
         spacing_fallback=p.spacing_fallback,
@@ -15,7 +15,8 @@ with logged(snakemake.log[0]) as log:
         min_points_per_edge=p.min_points_per_edge,
         max_edge_angle_deg=p.max_edge_angle_deg,
     )
-    cohort, exclusions = cohort_table(sheet, per_image, exclusions, p.main_observer)
+    cohort, exclusions = cohort_table(sheet, per_image, exclusions, p.main_observer, readings=p.readings,
+                                      auto_observer=p.auto_observer)
     log.info("%d readings, %d images in the cohort, %d exclusions", len(per_image), len(cohort), len(exclusions))
     write_tsv(per_image, snakemake.output.per_image)
     write_tsv(exclusions, snakemake.output.exclusions)

@@ -57,3 +57,32 @@ def fig72_regression(cohort: pd.DataFrame, statistics: pd.DataFrame, lines: pd.D
     axes[0].set_ylabel("Radiographic magnification M [%]")
     axes[1].legend(loc="lower right")
     return save(fig, stem, style)
+
+
+def fig108_auto_bland_altman(per_image: pd.DataFrame, agreement: pd.DataFrame, main_observer: str,
+                             auto_observer: str, stem, style=None):
+    """Bland-Altman plots of the automatic reading: against the main observer (every image both
+    read) and against the independent observers' mean (the images they all read)."""
+    fig, axes = new_figure(style, 1, 2, aspect=0.42, sharey=True)
+    wide = per_image.pivot_table(index="image_id", columns="observer", values="magnification_pct")
+    independent = [o for o in wide.columns if o not in (main_observer, auto_observer)]
+    panels = [("bland_altman_auto_main", wide[main_observer], f"main observer ({main_observer})")]
+    if independent:
+        panels.append(("bland_altman_auto_independent", wide[independent].dropna().mean(axis=1).reindex(wide.index),
+                       "independent observers' mean"))
+    for ax, (name, ref, label) in zip(axes, panels):
+        ok = wide[auto_observer].notna() & ref.notna()
+        a, b = wide.loc[ok, auto_observer], ref[ok]
+        ax.scatter((a + b) / 2, a - b, s=9, color=GROUP_COLOURS["all"], alpha=0.75, linewidths=0)
+        r = agreement[agreement["name"] == name].iloc[0]
+        for y, ls, txt in ((r["bias"], "-", "bias"), (r["loa_low"], "--", "-1.96 SD"), (r["loa_high"], "--", "+1.96 SD")):
+            ax.axhline(y, color="#1f4e79", linestyle=ls, linewidth=0.8)
+            ax.text(1.0, y, f" {txt} {y:+.2f}", transform=ax.get_yaxis_transform(), va="center", ha="left",
+                    fontsize="small")
+        ax.axhline(0.0, color="0.6", linewidth=0.5)
+        ax.set_xlabel(f"Mean of automatic and {label} M [%]")
+        ax.set_title(f"n = {int(r['n_targets'])}", fontsize="small")
+    axes[0].set_ylabel("Automatic minus manual M [percentage points]")
+    for ax in axes[len(panels):]:
+        ax.set_visible(False)
+    return save(fig, stem, style)

@@ -69,6 +69,13 @@ def _magnification(config) -> list[Figure]:
         Figure(71, "magnification_histogram", draw="rtsa.figures.magnification:fig71_histogram", inputs=common, **kw),
         Figure(72, "magnification_regression", draw="rtsa.figures.magnification:fig72_regression",
                inputs={**common, "lines": magnification.FIT_LINES}, **kw),
+        # beyond the thesis: the automatic reading of the implant's edges
+        Figure(108, "magnification_auto_bland_altman", draw="rtsa.figures.magnification:fig108_auto_bland_altman",
+               inputs={"per_image": magnification.PER_IMAGE, "agreement": magnification.AGREEMENT_AUTO},
+               params={"main_observer": config["magnification"]["main_observer"],
+                       "auto_observer": config["magnification"]["auto_observer"]},
+               stage="magnification", category="5.1 Magnification",
+               dtypes={"per_image": {"image_id": "str", "observer": "str"}}),
     ]
 
 

@@ -124,7 +124,8 @@ def _readings(sheet: pd.DataFrame, annotations_dir, spacing: dict, exclusions: l
     those of an excluded image (no spacing) are skipped."""
     known = set(sheet["image_id"])
     readings = []
-    for path in list_annotations(annotations_dir):
+    dirs = [annotations_dir] if isinstance(annotations_dir, (str, Path)) else list(annotations_dir)
+    for path in sorted((p for d in dirs for p in list_annotations(d)), key=lambda p: (p.parent.name, p.stem)):
         image_id, observer = path.parent.name, path.stem
         if image_id not in known:
             why = f"{path}: annotation of an image that is not in the sheet"
@@ -167,6 +168,9 @@ def measure_study(
 ):
     """Measure every annotated reading of the study.
 
+    ``annotations_dir`` is one folder of ``<image_id>/<observer>.csv`` or a list of them (the
+    manual observers' and the automatic reading's, :mod:`rtsa.magnification.autoread`).
+
     Returns ``(sheet, per_image, exclusions)``:
 
     * sheet: the typed radiograph sheet;
@@ -188,26 +192,56 @@ def measure_study(
     return sheet, per_image, excl
 
 
-def cohort_table(sheet, per_image, exclusions, main_observer: str):
-    """One row per included image: the main observer's reading with the sheet's covariates.
-
-    An image whose main reading is missing or excluded is added to the exclusions (returned).
-    """
+def _chosen_readings(per_image, main_observer: str, readings: str, auto_observer: str | None) -> pd.DataFrame:
+    """The reading of each image the cohort uses (config ``magnification.readings``)."""
+    if readings not in ("manual", "auto", "auto_where_missing"):
+        raise ValueError(f"readings must be manual, auto or auto_where_missing, got {readings!r}")
+    if readings != "manual" and not auto_observer:
+        raise ValueError(f"readings = {readings} needs the automatic reading's observer name")
     main = per_image[per_image["observer"] == main_observer]
+    auto = per_image[per_image["observer"] == auto_observer] if auto_observer else main.iloc[:0]
+    if readings == "manual":
+        return main
+    if readings == "auto":
+        return auto
+    return pd.concat([main, auto[~auto["image_id"].isin(main["image_id"])]], ignore_index=True)
+
+
+def cohort_table(sheet, per_image, exclusions, main_observer: str, *, readings: str = "manual",
+                 auto_observer: str | None = None):
+    """One row per included image: its reading (``readings``: the main observer's, as the thesis;
+    ``auto``: the detector's; ``auto_where_missing``: the main observer's, else the detector's)
+    with the sheet's covariates and the ``observer`` whose reading it is.
+
+    An image without a valid chosen reading is added to the exclusions (returned) with the reason.
+    """
+    main = _chosen_readings(per_image, main_observer, readings, auto_observer)
+    readers = {"manual": [main_observer], "auto": [auto_observer],
+               "auto_where_missing": [main_observer, auto_observer]}[readings]
     excluded_images = set(exclusions.loc[exclusions["observer"] == "", "image_id"])
     extra = []
     for image_id in sheet["image_id"]:
         if image_id in excluded_images or image_id in set(main["image_id"]):
             continue
-        why = exclusions[(exclusions["image_id"] == image_id) & (exclusions["observer"] == main_observer)]
-        reason = (
-            f"no valid reading of the main observer ({why['reason'].iloc[0]})"
-            if len(why)
-            else f"not annotated by the main observer '{main_observer}'"
-        )
+        whys = []
+        for who in readers:
+            why = exclusions[(exclusions["image_id"] == image_id) & (exclusions["observer"] == who)]
+            whys.append(f"no valid reading of '{who}' ({why['reason'].iloc[0]})" if len(why)
+                        else f"not annotated by '{who}'")
+        if readings == "manual":
+            why = exclusions[(exclusions["image_id"] == image_id) & (exclusions["observer"] == main_observer)]
+            reason = (
+                f"no valid reading of the main observer ({why['reason'].iloc[0]})"
+                if len(why)
+                else f"not annotated by the main observer '{main_observer}'"
+            )
+        else:
+            reason = "; ".join(whys)
         extra.append({"image_id": image_id, "observer": "", "reason": reason})
     exclusions = pd.concat([exclusions, pd.DataFrame(extra, columns=exclusions.columns)], ignore_index=True)
     cohort = sheet[["image_id", "patient_id", "sex", "age", "height_cm", "weight_kg"]].merge(
         main[["image_id", "diameter_mm", "magnification_pct"]], on="image_id", how="inner"
     )
+    if readings != "manual":  # which reading each row is (the thesis's cohort has one reader)
+        cohort = cohort.merge(main[["image_id", "observer"]], on="image_id", how="left")
     return cohort.reset_index(drop=True), exclusions

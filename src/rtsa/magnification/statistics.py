@@ -111,8 +111,11 @@ def study_statistics(cohort: pd.DataFrame, alpha: float) -> tuple[pd.DataFrame, 
     return table, pd.concat(lines, ignore_index=True)
 
 
-def icc_table(per_image: pd.DataFrame, main_observer: str, include_main: bool) -> pd.DataFrame:
-    """ICC(2,1) over the images read by every independent observer (and the main one if asked)."""
+def icc_table(per_image: pd.DataFrame, main_observer: str, include_main: bool,
+              not_raters: tuple[str, ...] = ()) -> pd.DataFrame:
+    """ICC(2,1) over the images read by every independent observer (and the main one if asked);
+    the observers ``not_raters`` (the automatic reading) are left out."""
+    per_image = per_image[~per_image.observer.isin(not_raters)]
     others = per_image[per_image.observer != main_observer]
     subset = others["image_id"].unique()
     data = per_image[per_image.image_id.isin(subset)]
@@ -151,3 +154,57 @@ def validation_table(per_image: pd.DataFrame, truth: pd.DataFrame) -> pd.DataFra
                           "mean_error_pct": e.mean(), "sd_error_pct": e.std(ddof=1),
                           "mae_pct": e.abs().mean(), "max_abs_error_pct": e.abs().max()})
     return pd.concat([rows, pd.DataFrame(summaries)], ignore_index=True)
+
+
+def bland_altman(a, b) -> dict:
+    """Bland-Altman of a - b: bias, SD of the differences and the 95 % limits of agreement."""
+    d = np.asarray(a, float) - np.asarray(b, float)
+    bias, sd = float(d.mean()), float(d.std(ddof=1))
+    return {"n_targets": len(d), "bias": bias, "sd": sd, "loa_low": bias - 1.96 * sd, "loa_high": bias + 1.96 * sd}
+
+
+def auto_agreement_table(per_image: pd.DataFrame, main_observer: str, auto_observer: str) -> pd.DataFrame:
+    """Agreement of the automatic reading with the observers, in percentage points of M.
+
+    Rows: ICC(2,1) of main and auto (every image both read); ICC(2,1) of the independent
+    observers without and with auto as one more rater (the images all of them read);
+    Bland-Altman of auto - main and of auto - the independent observers' mean."""
+    wide = per_image.pivot_table(index="image_id", columns="observer", values="magnification_pct")
+    independent = sorted(o for o in wide.columns if o not in (main_observer, auto_observer))
+    rows = []
+
+    def icc_row(name, raters, what):
+        d = wide[raters].dropna()
+        long = d.reset_index().melt(id_vars="image_id", var_name="observer", value_name="magnification_pct")
+        res = icc21(long, "image_id", "observer", "magnification_pct")
+        rows.append({"name": name, "raters": ",".join(raters), "n_targets": res["n_targets"],
+                     "n_raters": res["n_raters"], "icc": res["icc"], "ci_low": res["ci_low"],
+                     "ci_high": res["ci_high"],
+                     "sentence": f"The agreement {what} was {icc_words(res['icc'])} (ICC(2,1) = "
+                                 f"{s.num(res['icc'], 3)}, 95% confidence interval {s.num(res['ci_low'], 3)}-"
+                                 f"{s.num(res['ci_high'], 3)}; {res['n_raters']} raters, {res['n_targets']} radiographs)."})
+
+    def ba_row(name, a, b, what):
+        ok = a.notna() & b.notna()
+        r = bland_altman(a[ok], b[ok])
+        rows.append({"name": name, "raters": what[0], **r,
+                     "sentence": f"The automatic reading differed from {what[1]} by {s.num(r['bias'], 3)} percentage "
+                                 f"points on average (limits of agreement {s.num(r['loa_low'], 3)} to "
+                                 f"{s.num(r['loa_high'], 3)}, n = {r['n_targets']})."})
+
+    if auto_observer not in wide.columns:
+        raise ValueError(f"no reading of the automatic observer '{auto_observer}' in the per-image table")
+    icc_row("icc_auto_main", [main_observer, auto_observer], "between the automatic reading and the main observer")
+    if len(independent) >= 2:
+        icc_row("icc_independent", independent, "between the independent observers")
+        icc_row("icc_independent_auto", [*independent, auto_observer],
+                "between the independent observers and the automatic reading as one more rater")
+    ba_row("bland_altman_auto_main", wide[auto_observer], wide[main_observer],
+           (f"{auto_observer}-{main_observer}", "the main observer"))
+    if independent:
+        mean_ind = wide[independent].dropna().mean(axis=1).reindex(wide.index)
+        ba_row("bland_altman_auto_independent", wide[auto_observer], mean_ind,
+               (f"{auto_observer}-mean({','.join(independent)})", "the independent observers' mean"))
+    cols = ["name", "raters", "n_targets", "n_raters", "icc", "ci_low", "ci_high", "bias", "sd", "loa_low",
+            "loa_high", "sentence"]
+    return pd.DataFrame(rows).reindex(columns=cols)

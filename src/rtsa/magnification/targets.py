@@ -14,6 +14,9 @@ ICC = f"{DIR}/icc.tsv"
 STATISTICS = f"{DIR}/statistics.tsv"
 FIT_LINES = f"{DIR}/fit_lines.tsv"
 VALIDATION = f"{DIR}/validation.tsv"
+AUTOREAD = f"{DIR}/autoread.tsv"  # the detector's result per image (read or refused, why)
+AUTO_ANNOTATIONS = f"{DIR}/auto_annotations"  # <image_id>/<auto_observer>.csv of the images read
+AGREEMENT_AUTO = f"{DIR}/agreement_auto.tsv"  # ICC and Bland-Altman of the automatic reading
 
 
 def inputs(config) -> dict[str, str]:
@@ -39,5 +42,5 @@ def images_root(config, sheet: str, images: str) -> str:
 
 def outputs(config) -> list[str]:
     """The stage's tables in `all` (the validation against the ground truth on the demo only)."""
-    out = [PER_IMAGE, COHORT, EXCLUSIONS, ICC, STATISTICS]
+    out = [PER_IMAGE, COHORT, EXCLUSIONS, ICC, STATISTICS, AUTOREAD, AGREEMENT_AUTO]
     return out + ([VALIDATION] if demo.uses_demo(config, "magnification") else [])
