@@ -40,6 +40,8 @@ chapters:
       - magnification.min_points_per_edge
       - magnification.max_edge_angle_deg
       - magnification.alpha
+      - magnification.readings
+      - magnification.auto_observer
     flows:
       - cohort: results/magnification/cohort.tsv
         exclusions: results/magnification/exclusions.tsv
@@ -58,6 +60,10 @@ chapters:
       - title: Statistics of the radiographic magnification
         file: results/magnification/statistics.tsv
         columns: [name, groups, n, estimate, sd, min, max, statistic, df1, p, ci_low, ci_high]
+      - title: "Automatic reading of the implant's edges: agreement with the observers [percentage points] (beyond the thesis)"
+        file: results/magnification/agreement_auto.tsv
+        optional: true
+        columns: [name, raters, n_targets, icc, ci_low, ci_high, bias, loa_low, loa_high]
       - title: "Validation on the demo cohort: measured minus true magnification [percentage points]"
         file: results/magnification/validation.tsv
         optional: true
