@@ -1,7 +1,5 @@
-import json
-
 from rtsa.geometry.pipeline import cohort_tables
-from rtsa.io.tables import read_tsv, write_tsv
+from rtsa.io.tables import read_json, read_tsv, write_tsv
 from rtsa.runlog import logged
 
 with logged(snakemake.log[0]) as log:
@@ -12,8 +10,7 @@ with logged(snakemake.log[0]) as log:
     sheet["exclusion_reason"] = sheet["exclusion_reason"].fillna("")
     results = {}
     for path in snakemake.input.results:
-        with open(path) as fh:
-            res = json.load(fh)
+        res = read_json(path)
         results[res["shoulder_id"]] = res
     cohort, exclusions = cohort_tables(sheet, results)
     log.info("%d shoulders in the cohort, %d exclusions", len(cohort), len(exclusions))

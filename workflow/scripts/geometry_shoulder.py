@@ -1,7 +1,6 @@
-import json
-
 from rtsa.geometry.pipeline import job_arguments, run_shoulder
 from rtsa.io.ct import write_stl
+from rtsa.io.tables import write_json
 from rtsa.runlog import logged
 
 with logged(snakemake.log[0]) as log:
@@ -9,5 +8,4 @@ with logged(snakemake.log[0]) as log:
     result, mesh = run_shoulder(row, ".", settings, **kw)
     log.info("%s: %s (converged: %s)", row["shoulder_id"], result["results"], result["converged"])
     write_stl(mesh, snakemake.output.stl)
-    with open(snakemake.output.json, "w") as fh:
-        json.dump(result, fh, indent=1)
+    write_json(result, snakemake.output.json)

@@ -15,6 +15,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from rtsa.io.tables import atomic_path  # noqa: E402
 
 MM_PER_INCH = 25.4
 
@@ -98,7 +99,8 @@ def save(fig, stem: str | Path, style: Mapping | None = None) -> list[Path]:
     written = []
     for fmt in s["formats"]:
         out = stem.with_suffix(f".{fmt}")
-        fig.savefig(out, dpi=int(s["dpi"]), metadata=_metadata(fmt))
+        with atomic_path(out) as tmp:
+            fig.savefig(tmp, format=fmt, dpi=int(s["dpi"]), metadata=_metadata(fmt))
         written.append(out)
     plt.close(fig)
     return written

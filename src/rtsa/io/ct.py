@@ -181,7 +181,10 @@ def check_mesh(mesh, path) -> None:
 
 
 def write_stl(mesh, path) -> Path:
+    """Write the mesh as binary STL, atomically (a temporary file renamed on success)."""
+    from rtsa.io.tables import atomic_path
+
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    mesh.export(path, file_type="stl")
+    with atomic_path(path) as tmp:
+        mesh.export(tmp, file_type="stl")
     return path

@@ -1,23 +1,63 @@
-"""Result files: tab-separated tables (fixed float format) and JSON records, created with their folder."""
+"""Result files: tab-separated tables (fixed float format) and JSON records, created with their folder.
+
+Every output is written atomically (:func:`atomic_path`): to a temporary file in the same
+folder, renamed onto the final name only when complete, so a job killed while writing leaves
+no truncated file under the output's name. Readers of intermediate files name the file when
+it cannot be parsed (:class:`rtsa.errors.InputDataError`).
+"""
 
 from __future__ import annotations
 
 import json
+import os
+import tempfile
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
+from rtsa.errors import InputDataError
+
+
+@contextmanager
+def atomic_path(path: str | Path):
+    """Yield a temporary path beside ``path`` (same folder, same suffix) to write to; on success
+    it is renamed onto ``path`` (an atomic replace), on any error it is removed."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=f".part{path.suffix}", dir=path.parent)
+    os.close(fd)
+    tmp = Path(tmp)
+    try:
+        yield tmp
+        os.chmod(tmp, 0o666 & ~_umask())
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
 
 def write_tsv(df: pd.DataFrame, path: str | Path, float_format: str = "%.6g") -> Path:
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    df.to_csv(path, sep="\t", index=False, float_format=float_format)
+    with atomic_path(path) as tmp:
+        df.to_csv(tmp, sep="\t", index=False, float_format=float_format)
     return path
 
 
 def read_tsv(path: str | Path, **kwargs) -> pd.DataFrame:
-    return pd.read_csv(path, sep="\t", keep_default_na=True, **kwargs)
+    """A tab-separated table; a missing or unparsable file is an InputDataError naming it."""
+    try:
+        return pd.read_csv(path, sep="\t", keep_default_na=True, **kwargs)
+    except FileNotFoundError as exc:
+        raise InputDataError(path, "table not found") from exc
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
+        raise InputDataError(path, f"not a readable tab-separated table ({exc.__class__.__name__}: {exc})") from exc
 
 
 def _jsonable(obj):
@@ -33,11 +73,19 @@ def _jsonable(obj):
 
 
 def write_json(obj, path) -> None:
-    p = Path(path)
-    p.parent.mkdir(parents=True, exist_ok=True)
-    p.write_text(json.dumps(_jsonable(obj), indent=1, allow_nan=True))
+    text = json.dumps(_jsonable(obj), indent=1, allow_nan=True)
+    with atomic_path(path) as tmp:
+        tmp.write_text(text)
 
 
 def read_json(path):
-    return json.loads(Path(path).read_text())
+    """A JSON record; a missing, truncated or otherwise unparsable file is an InputDataError naming it."""
+    path = Path(path)
+    try:
+        return json.loads(path.read_text())
+    except FileNotFoundError as exc:
+        raise InputDataError(path, "JSON file not found") from exc
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise InputDataError(path, f"not a readable JSON file, truncated or corrupt ({exc}); "
+                                   "delete it and run the job that writes it again") from exc
 

@@ -103,7 +103,9 @@ def write_sto(path: str | Path, time: np.ndarray, columns: list[str], data: np.n
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     data = np.asarray(data, dtype=float)
-    with path.open("w") as fh:
+    from rtsa.io.tables import atomic_path
+
+    with atomic_path(path) as tmp, tmp.open("w") as fh:
         fh.write(f"{name}\nversion=1\nnRows={len(time)}\nnColumns={len(columns) + 1}\n")
         fh.write(f"inDegrees={'yes' if in_degrees else 'no'}\nendheader\n")
         fh.write("\t".join(["time", *columns]) + "\n")
@@ -224,7 +226,10 @@ def save_geometry(geo: Geometry, path: str | Path) -> None:
     meta[b"rtsa.coordinates"] = ",".join(geo.coordinates).encode()
     meta[b"rtsa.muscles"] = ",".join(geo.muscles).encode()
     meta[b"rtsa.bodies"] = ",".join(geo.bodies).encode()
-    pq.write_table(t.replace_schema_metadata(meta), path)
+    from rtsa.io.tables import atomic_path
+
+    with atomic_path(path) as tmp:
+        pq.write_table(t.replace_schema_metadata(meta), tmp)
 
 
 def load_geometry(path: str | Path) -> Geometry:
@@ -235,7 +240,11 @@ def load_geometry(path: str | Path) -> Geometry:
     path = Path(path)
     if not path.is_file():
         raise InputDataError(path, "geometry file does not exist")
-    t = pq.read_table(path)
+    try:
+        t = pq.read_table(path)
+    except Exception as exc:  # pyarrow raises ArrowInvalid/OSError for truncated or foreign files
+        raise InputDataError(path, f"not a readable parquet file ({exc.__class__.__name__}: {exc}); "
+                                   "delete it and run the job that writes it again") from exc
     meta = t.schema.metadata or {}
     for key in (b"rtsa.coordinates", b"rtsa.muscles", b"rtsa.bodies", b"rtsa.model_muscles"):
         if key not in meta:

@@ -343,5 +343,8 @@ def write_pdf(html_text: str, path: str | Path) -> str:
             "the PDF needs WeasyPrint and its system libraries (pango); install them "
             f"(Debian: apt install libpango-1.0-0 libpangoft2-1.0-0) or set report.pdf: false ({exc})"
         ) from exc
-    weasyprint.HTML(string=html_text).write_pdf(str(path))
+    from rtsa.io.tables import atomic_path
+
+    with atomic_path(path) as tmp:
+        weasyprint.HTML(string=html_text).write_pdf(str(tmp))
     return str(path)
