@@ -25,6 +25,7 @@ from pathlib import Path
 
 import numpy as np
 import pydicom
+import pydicom.errors
 from pydicom.dataset import FileDataset, FileMetaDataset
 from pydicom.uid import ExplicitVRLittleEndian, generate_uid
 
@@ -111,6 +112,53 @@ def _age(ds: pydicom.Dataset) -> float | None:
     return None
 
 
+PIXEL_DATA = 0x7FE00010
+_UNDEFINED_LENGTH = 0xFFFFFFFF
+
+
+def open_dicom(path: str | Path, *, with_pixels: bool = False) -> pydicom.Dataset:
+    """Read a DICOM file; the pixel data are deferred (not read) unless ``with_pixels``.
+
+    An unreadable file is an :class:`InputDataError` naming it, with the reason in plain words
+    (pydicom's own hints, such as "Use force=True", do not apply to a clinical file)."""
+    try:
+        return pydicom.dcmread(path, defer_size=None if with_pixels else 1024)
+    except pydicom.errors.InvalidDicomError as exc:
+        raise InputDataError(path, "not a DICOM file (no DICOM file meta information / 'DICM' prefix)") from exc
+    except Exception as exc:  # pydicom raises several types for unreadable files
+        problem = str(exc).split(". Use force=True")[0]
+        raise InputDataError(path, f"not a readable DICOM file ({exc.__class__.__name__}: {problem})") from exc
+
+
+def check_pixel_data(ds: pydicom.Dataset, path: str | Path) -> None:
+    """The file holds its whole pixel data, checked without decoding it: the PixelData element is
+    there, it ends inside the file, and (uncompressed) it is as long as Rows x Columns x samples x
+    frames x BitsAllocated / 8. A truncated file is an :class:`InputDataError`."""
+    if PIXEL_DATA not in ds:
+        raise InputDataError(path, "no pixel data (PixelData element missing)")
+    raw = ds._dict[PIXEL_DATA]
+    length = getattr(raw, "length", None)
+    value_tell = getattr(raw, "value_tell", None)
+    if length is None or value_tell is None:  # already read in full (with_pixels)
+        data = ds.PixelData
+        length, end_ok = len(data or b""), True
+    elif length == _UNDEFINED_LENGTH:  # encapsulated (compressed): the decoder checks the fragments
+        return
+    else:
+        end_ok = value_tell + length <= Path(path).stat().st_size
+    if not end_ok:
+        raise InputDataError(path, f"truncated file: its pixel data need {value_tell + length} bytes, "
+                                   f"the file has {Path(path).stat().st_size}")
+    try:
+        expected = (int(ds.Rows) * int(ds.Columns) * int(ds.get("SamplesPerPixel", 1))
+                    * int(ds.get("NumberOfFrames", 1) or 1) * int(ds.get("BitsAllocated", 16))) // 8
+    except (TypeError, ValueError):
+        return
+    if length < expected:
+        raise InputDataError(path, f"incomplete pixel data: {length} bytes, {ds.Rows} x {ds.Columns} pixels "
+                                   f"need {expected}")
+
+
 def read_radiograph(
     path: str | Path,
     spacing_tag: str = "PixelSpacing",
@@ -122,13 +170,11 @@ def read_radiograph(
     path = Path(path)
     if not path.is_file():
         raise InputDataError(path, "DICOM file not found")
-    try:
-        ds = pydicom.dcmread(path, stop_before_pixels=not with_pixels)
-    except Exception as exc:  # pydicom raises several types for unreadable files
-        raise InputDataError(path, f"not a readable DICOM file ({exc.__class__.__name__}: {exc})") from exc
+    ds = open_dicom(path, with_pixels=with_pixels)
     for tag in ("Rows", "Columns"):
         if tag not in ds:
             raise MissingTagError(path, [tag])
+    check_pixel_data(ds, path)
     spacing, source = pixel_spacing(ds, path, spacing_tag, fallback, device_correction)
     pixels = None
     if with_pixels:
