@@ -2,8 +2,10 @@
 
 Format (docs/data-formats.md): one CSV per image and observer,
 ``<annotations_dir>/<image_id>/<observer>.csv``, a Fiji multi-point CSV (:mod:`rtsa.io.fiji`)
-whose ``Counter`` is 0 = lateral edge, 1 = medial edge. An ``Edge`` column with the words lateral/medial may replace ``Counter``; with neither,
-the first half of the points is the lateral edge and the second half the medial edge.
+whose ``Counter`` is 0 = lateral edge, 1 = medial edge. An ``Edge`` column with the words
+lateral/medial may replace ``Counter``. A file with neither is an error naming it: the points
+are never assigned to an edge by their order (clicked alternately, a split by order makes two
+parallel pseudo-edges and a wrong magnification that passes every check).
 """
 
 from __future__ import annotations
@@ -42,9 +44,8 @@ def read_edge_annotation(path: str | Path, min_points: int = 2) -> EdgeAnnotatio
         if not edge.isin(["lateral", "medial"]).all():
             raise InputDataError(path, "Edge must be 'lateral' or 'medial'")
     else:
-        if len(pts) % 2:
-            raise InputDataError(path, f"{len(pts)} points without a Counter column: cannot split into two edges")
-        edge = pd.Series(["lateral"] * (len(pts) // 2) + ["medial"] * (len(pts) // 2))
+        raise InputDataError(path, "no Counter column (0 = lateral, 1 = medial edge) and no Edge column "
+                                   "(lateral/medial): the points cannot be assigned to the edges")
     edge = edge.to_numpy()
     lateral, medial = pts[edge == "lateral"], pts[edge == "medial"]
     for name, side in (("lateral", lateral), ("medial", medial)):
