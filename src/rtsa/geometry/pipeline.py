@@ -76,7 +76,7 @@ def load_radiograph(dicom_path, segmentation_path, *, postop: bool, spacing_tag:
         humerus=seg.mm(0, sp), clavicle=seg.mm(1, sp),
         component_edges=(seg.mm(2, sp), seg.mm(3, sp)) if postop else None,
         anchor_edges=(seg.mm(4, sp), seg.mm(5, sp)) if postop else None,
-        path=str(segmentation_path),
+        path=str(segmentation_path), spacing_mm=tuple(sp), spacing_source=rad.spacing_source,
     )
 
 
@@ -97,6 +97,8 @@ def run_shoulder(row: dict, root, settings: GeometrySettings, *, threshold_hu: f
     res = measure_shoulder(mesh, pre, post, side=row["side"], glenosphere=row["glenosphere"], settings=settings)
     res["shoulder_id"] = row["shoulder_id"]
     res["patient_id"] = row["patient_id"]
+    res["pixel_spacing"] = {name: {"spacing_mm": list(r.spacing_mm), "source": r.spacing_source}
+                            for name, r in (("preop", pre), ("postop", post)) if r is not None}
     return res, mesh
 
 

@@ -99,6 +99,8 @@ class RadiographInput:
     component_edges: tuple[np.ndarray, np.ndarray] | None = None
     anchor_edges: tuple[np.ndarray, np.ndarray] | None = None
     path: str | None = None
+    spacing_mm: tuple[float, float] | None = None  # (row, column) pixel spacing the points were scaled with
+    spacing_source: str | None = None  # the DICOM tag (or fallback conversion) it came from
 
 
 def _line_map(line: Line, fn) -> Line:

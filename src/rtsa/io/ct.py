@@ -134,7 +134,10 @@ def read_ct_series(folder, spacing_tolerance_mm: float = 0.01) -> CTVolume:
     bad = np.abs(gaps - step) > max(spacing_tolerance_mm, 0.01 * step)
     if bad.any():
         k = int(np.argmax(bad))
-        kind = "missing slice(s)" if gaps[k] > step else "inconsistent slice spacing"
+        # a gap of a whole number (>= 2) of steps is missing slices; anything else is irregular spacing
+        n_steps = round(gaps[k] / step)
+        whole = n_steps >= 2 and abs(gaps[k] - n_steps * step) <= max(spacing_tolerance_mm, 0.01 * step)
+        kind = f"{n_steps - 1} missing slice(s)" if whole else "inconsistent slice spacing"
         raise InputDataError(folder, f"{kind}: spacing {gaps[k]:.3f} mm between {slices[k][0].name} and "
                                      f"{slices[k + 1][0].name}, {step:.3f} mm elsewhere")
     thickness = ref.get("SliceThickness")
