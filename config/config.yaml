@@ -120,6 +120,13 @@ magnification:                   # stage 1: radiographic magnification (thesis 4
   max_edge_angle_deg: 5.0        # edges further from parallel than this are an exclusion
   alpha: 0.05                    # significance level [-]
 
+plausibility:                    # ranges a clinician accepts; outside them: a recorded exclusion with the value, or an error (docs/reliability.md)
+  magnification_pct: [-5.0, 40.0]  # one reading's magnification [%]; outside = reading excluded (e.g. points in mm)
+  height_cm: [120.0, 220.0]      # body height in the sheets [cm]; outside = image / shoulder excluded (e.g. metres)
+  weight_kg: [30.0, 250.0]       # body weight [kg]
+  age_years: [18.0, 110.0]       # age [years]
+  coordinate_margin_deg: 10.0    # kinematics may leave the OpenSim model's coordinate range by this much [deg]; further = error naming file and column
+
 msk:                             # stage 5: muscle geometry, Hill-type models, GH joint load (docs/msk.md)
   trials:                        # trial id -> motion (files: data.msk.trial_pattern)
     abd01: abduction             # abduction | flexion | shrug

@@ -91,9 +91,11 @@ def geometry_run_kw() -> dict:
 
 def measure_study_kw() -> dict:
     """``measure_study``'s keywords as the magnification rule passes them from the config."""
-    m = project_config()["magnification"]
-    return {k: m[k] for k in ("true_diameter_mm", "spacing_tag", "spacing_fallback", "device_correction",
-                              "min_points_per_edge", "max_edge_angle_deg")}
+    cfg = project_config()
+    m = cfg["magnification"]
+    return {**{k: m[k] for k in ("true_diameter_mm", "spacing_tag", "spacing_fallback", "device_correction",
+                                 "min_points_per_edge", "max_edge_angle_deg")},
+            "plausibility": cfg["plausibility"]}
 
 
 def solver_options(**override):

@@ -26,7 +26,7 @@ SMALL = dict(rotation_increment_deg=10.0, magnification_range_pct=(5.0, 20.0), m
 def one_shoulder(tmp_path_factory):
     out = tmp_path_factory.mktemp("geo")
     generate(demo_config(only_shoulders=["G02"]), 20191204, out)
-    sheet = checked_sheet(out / "shoulders.tsv")
+    sheet = checked_sheet(out / "shoulders.tsv", plausibility=project_config()["plausibility"])
     truth = pd.read_csv(out / "ground_truth.tsv", sep="\t").set_index("shoulder_id")
     return sheet.iloc[0].to_dict(), truth.loc["G02"]
 

@@ -64,7 +64,7 @@ def test_pixels_to_mm_uses_column_then_row_spacing():
 
 def _radiograph(path, **kwargs):
     return write_radiograph(
-        path, np.zeros((16, 16)), patient_id="P1", sex="F", age_years=70, study_date=dt.date(2015, 3, 1), **kwargs
+        path, np.zeros((512, 512)), patient_id="P1", sex="F", age_years=70, study_date=dt.date(2015, 3, 1), **kwargs
     )
 
 

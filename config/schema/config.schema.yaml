@@ -7,7 +7,7 @@ description: >
   (a config given with --configfile is merged over config/config.yaml).
 type: object
 additionalProperties: false
-required: [data, demo, magnification, figures, geometry, cohort, verification, sensitivity, msk,
+required: [data, demo, magnification, plausibility, figures, geometry, cohort, verification, sensitivity, msk,
            surgery, report]
 properties:
   data:
@@ -126,6 +126,6 @@ properties:
         items: {type: string, pattern: "^#[0-9a-fA-F]{6}$"}
         description: Colour cycle of the figures' lines and groups (hex RGB).
 patternProperties:
-  "^(geometry|cohort|verification|sensitivity|msk|surgery|report)$":
+  "^(plausibility|geometry|cohort|verification|sensitivity|msk|surgery|report)$":
     type: object
     description: Section of a later stage, validated by config/schema/<section>.schema.yaml.

@@ -21,6 +21,7 @@ checkpoint geometry_sheet:
         GEO.SHEET,
     params:
         root=lambda wc, input: GEO.sheet_root(config, input.sheet),
+        plausibility=config["plausibility"],
     log:
         "logs/geometry/sheet.log",
     benchmark:

@@ -27,6 +27,7 @@ rule magnification_measure:
         min_points_per_edge=MAG_CFG["min_points_per_edge"],
         max_edge_angle_deg=MAG_CFG["max_edge_angle_deg"],
         main_observer=MAG_CFG["main_observer"],
+        plausibility=config["plausibility"],
     log:
         "logs/magnification/measure.log",
     benchmark:

@@ -28,6 +28,7 @@ rule msk_geometry:
         step=lambda w: MSK_CFG["step"][MSK.x_axis(config, w.trial)],
         max_frames=MSK_CFG["max_frames"],
         arm_bodies=MSK_CFG["arm_bodies"],
+        coordinate_margin_deg=config["plausibility"]["coordinate_margin_deg"],
     log:
         "logs/msk/geometry/{state}/{trial}.log",
     benchmark:

@@ -14,6 +14,7 @@ with logged(snakemake.log[0]) as log:
         device_correction=p.device_correction,
         min_points_per_edge=p.min_points_per_edge,
         max_edge_angle_deg=p.max_edge_angle_deg,
+        plausibility=p.plausibility,
     )
     cohort, exclusions = cohort_table(sheet, per_image, exclusions, p.main_observer)
     log.info("%d readings, %d images in the cohort, %d exclusions", len(per_image), len(cohort), len(exclusions))

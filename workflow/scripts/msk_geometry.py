@@ -17,7 +17,7 @@ with logged(snakemake.log[0]) as log:
     timing = {}
     geo = export_state_trial(snakemake.input.model, state, snakemake.input.trial, x_axis=p.x_axis,
                              step=p.step, arm_bodies=p.arm_bodies, max_frames=p.max_frames or None,
-                             timing=timing)
+                             timing=timing, coordinate_margin_deg=p.coordinate_margin_deg)
     save_geometry(geo, snakemake.output[0])
     log.info("state %s trial %s: %d frames (%s %.1f..%.1f), %d muscles, export %.2f ms/frame (CPU %.2f ms/frame)",
              state.name, snakemake.wildcards.trial, geo.n_frames, p.x_axis, geo.frames["x"].min(),

@@ -22,6 +22,7 @@ from rtsa.io.ct import read_ct_series, read_stl
 from rtsa.io.dicom import read_radiograph
 from rtsa.geometry.targets import FILE_COLUMNS
 from rtsa.io.sheets import numeric_columns, read_table
+from rtsa.plausibility import covariate_problem
 
 SHEET_COLUMNS = ["shoulder_id", "patient_id", "side", "sex", "age_years", "height_cm", "weight_kg", "indication",
                  "surgeon", "glenosphere", "ct", "preop_radiograph", "postop_radiograph", "preop_segmentation",
@@ -187,10 +188,18 @@ def settings_from_config(cfg: dict, statistics_path=None, **override) -> Geometr
 
 
 
-def checked_sheet(path, root=None) -> pd.DataFrame:
+def checked_sheet(path, root=None, *, plausibility: dict) -> pd.DataFrame:
     """The shoulder sheet, checked, with its file columns joined to ``root`` (default: the
-    sheet's folder); a missing file is an input error naming the shoulder and the file."""
+    sheet's folder); a missing file is an input error naming the shoulder and the file. A shoulder
+    whose height, weight or age lies outside its range of ``plausibility`` (config plausibility)
+    is excluded with the value and the range as its reason."""
     df = read_shoulder_sheet(path)
+    for i, r in df.iterrows():
+        why = None if r["excluded"] else covariate_problem(r.to_dict(), plausibility)
+        if why:
+            df.loc[i, "excluded"] = True
+            df.loc[i, "exclude"] = "yes"  # so that readers of the checked sheet see it too
+            df.loc[i, "exclusion_reason"] = f"shoulder sheet: {why}"
     root = Path(root) if root else Path(path).parent
     for c in FILE_COLUMNS:
         df[c] = [str(root / v) for v in df[c]]

@@ -21,6 +21,7 @@ from rtsa.lines import angle_between_deg, fit_line
 from rtsa.magnification.annotations import list_annotations, read_edge_annotation
 from rtsa.io.dicom import read_radiograph
 from rtsa.io.sheets import read_radiograph_sheet
+from rtsa.plausibility import covariate_problem, points_outside_image, range_problem
 
 
 def edge_diameter(lateral, medial) -> tuple[float, float]:
@@ -61,12 +62,15 @@ def _exclusion(image_id, reason, observer="") -> dict:
 
 
 def _image_spacings(sheet: pd.DataFrame, images_dir: Path, exclusions: list[dict], *, spacing_tag: str,
-                    spacing_fallback: bool, device_correction: float) -> dict[str, tuple[tuple[float, float], str]]:
-    """Pixel spacing (row, column mm) and its source of every image that stays in the study.
+                    spacing_fallback: bool, device_correction: float,
+                    plausibility: dict) -> dict[str, tuple[tuple[float, float], str, tuple[int, int]]]:
+    """Pixel spacing (row, column mm), its source and the image size (rows, columns) of every
+    image that stays in the study.
 
-    An image flagged in the sheet, with a covariate missing (height, weight, age) or whose DICOM
-    cannot be read or lacks the spacing is added to ``exclusions`` instead."""
-    spacing: dict[str, tuple[tuple[float, float], str]] = {}
+    An image flagged in the sheet, with a covariate missing (height, weight, age) or outside its
+    plausible range, or whose DICOM cannot be read, is truncated or lacks the spacing is added to
+    ``exclusions`` instead."""
+    spacing: dict[str, tuple[tuple[float, float], str, tuple[int, int]]] = {}
     for row in sheet.itertuples(index=False):
         if row.exclude:
             exclusions.append(_exclusion(row.image_id, f"flagged in the sheet: {row.exclusion_reason or 'excluded'}"))
@@ -76,6 +80,10 @@ def _image_spacings(sheet: pd.DataFrame, images_dir: Path, exclusions: list[dict
                 exclusions.append(_exclusion(row.image_id, f"{label} not documented in the sheet"))
                 break
         else:
+            implausible = covariate_problem(row._asdict(), plausibility)
+            if implausible:
+                exclusions.append(_exclusion(row.image_id, f"sheet: {implausible}"))
+                continue
             try:
                 rg = read_radiograph(
                     images_dir / row.file,
@@ -86,19 +94,22 @@ def _image_spacings(sheet: pd.DataFrame, images_dir: Path, exclusions: list[dict
             except InputDataError as exc:
                 exclusions.append(_exclusion(row.image_id, str(exc)))
                 continue
-            spacing[row.image_id] = (rg.spacing_mm, rg.spacing_source)
+            spacing[row.image_id] = (rg.spacing_mm, rg.spacing_source, (rg.rows, rg.columns))
     return spacing
 
 
 def _reading(path: Path, image_id: str, observer: str, spacing: tuple[tuple[float, float], str], *,
              true_diameter_mm: float, min_points_per_edge: int,
-             max_edge_angle_deg: float) -> tuple[dict | None, str | None]:
+             max_edge_angle_deg: float, plausibility: dict) -> tuple[dict | None, str | None]:
     """One observer's reading of one image: (reading, None), or (None, why it is excluded)."""
     try:
         ann = read_edge_annotation(path, min_points=min_points_per_edge)
     except InputDataError as exc:
         return None, str(exc)
-    sp, source = spacing
+    sp, source, (rows, columns) = spacing
+    outside = points_outside_image(np.vstack([ann.lateral_px, ann.medial_px]), rows, columns)
+    if outside:
+        return None, f"{path}: {outside}"
     lat_mm, med_mm = pixels_to_mm(ann.lateral_px, sp), pixels_to_mm(ann.medial_px, sp)
     try:
         diameter, angle = edge_diameter(lat_mm, med_mm)
@@ -106,11 +117,15 @@ def _reading(path: Path, image_id: str, observer: str, spacing: tuple[tuple[floa
         return None, f"{path}: {exc}"
     if angle > max_edge_angle_deg:
         return None, f"{path}: the edges are {angle:.1f} deg from parallel (limit {max_edge_angle_deg} deg)"
+    m_pct = float(magnification_pct(diameter, true_diameter_mm))
+    implausible = range_problem("magnification", m_pct, plausibility["magnification_pct"], "%", "magnification_pct")
+    if implausible:
+        return None, f"{path}: {implausible} (are the points in pixels?)"
     return {
         "image_id": image_id,
         "observer": observer,
         "diameter_mm": diameter,
-        "magnification_pct": float(magnification_pct(diameter, true_diameter_mm)),
+        "magnification_pct": m_pct,
         "edge_angle_deg": angle,
         "spacing_mm": sp[1],
         "spacing_source": source,
@@ -164,8 +179,9 @@ def measure_study(
     device_correction: float,
     min_points_per_edge: int,
     max_edge_angle_deg: float,
+    plausibility: dict,
 ):
-    """Measure every annotated reading of the study.
+    """Measure every annotated reading of the study (``plausibility``: config plausibility).
 
     Returns ``(sheet, per_image, exclusions)``:
 
@@ -180,9 +196,11 @@ def measure_study(
     sheet = read_radiograph_sheet(sheet_path)
     exclusions: list[dict] = []
     spacing = _image_spacings(sheet, Path(images_dir), exclusions, spacing_tag=spacing_tag,
-                              spacing_fallback=spacing_fallback, device_correction=device_correction)
+                              spacing_fallback=spacing_fallback, device_correction=device_correction,
+                              plausibility=plausibility)
     readings = _readings(sheet, annotations_dir, spacing, exclusions, true_diameter_mm=true_diameter_mm,
-                         min_points_per_edge=min_points_per_edge, max_edge_angle_deg=max_edge_angle_deg)
+                         min_points_per_edge=min_points_per_edge, max_edge_angle_deg=max_edge_angle_deg,
+                         plausibility=plausibility)
     per_image = _per_image_table(readings, sheet)
     excl = pd.DataFrame(exclusions, columns=["image_id", "observer", "reason"])
     return sheet, per_image, excl

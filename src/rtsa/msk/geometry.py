@@ -21,6 +21,7 @@ import pandas as pd
 from rtsa.errors import InputDataError
 from rtsa.msk import osim as mo
 from rtsa.msk.io import Geometry, Motion, read_mot
+from rtsa.plausibility import check_coordinates
 from rtsa.msk.states import ANATOMICAL, ModelState, build_model
 
 def _vec(v) -> np.ndarray:
@@ -206,17 +207,24 @@ def interpolate(time: np.ndarray, q: np.ndarray, at: np.ndarray) -> np.ndarray:
 def export_trial(model_path: str | Path, mot_path: str | Path, *, x_axis: str, step: float,
                  at=None, arm_bodies=None, assemble: bool = True,
                  poser: Poser | None = None, timing: dict | None = None,
-                 max_frames: int | None = None) -> Geometry:
+                 max_frames: int | None = None, coordinate_margin_deg: float | None = None) -> Geometry:
     """Geometry of one trial on one model state (see the module docstring).
 
     Without a ``poser`` one is made for ``arm_bodies`` (config msk.arm_bodies), which is then
-    required. ``max_frames`` keeps only that many grid values, evenly spread (tests)."""
+    required. ``max_frames`` keeps only that many grid values, evenly spread (tests). With
+    ``coordinate_margin_deg`` (config plausibility.coordinate_margin_deg) every rotational
+    coordinate of the trial must lie within the model's range widened by it, else InputDataError
+    naming the file and column (:func:`rtsa.plausibility.check_coordinates`)."""
     if poser is None:
         if arm_bodies is None:
             raise ValueError("export_trial needs arm_bodies (config msk.arm_bodies) or a poser")
         poser = Poser(model_path, arm_bodies)
     motion: Motion = read_mot(mot_path)
     q_raw = mo.coordinate_values(motion, poser.idx)
+    if coordinate_margin_deg is not None:
+        cs = poser.model.getCoordinateSet()
+        ranges = {cs.get(i).getName(): (cs.get(i).getRangeMin(), cs.get(i).getRangeMax()) for i in range(cs.getSize())}
+        check_coordinates(mot_path, poser.idx.coordinates, q_raw, ranges, poser.idx.rotational, coordinate_margin_deg)
     x = x_values(poser, q_raw, x_axis)
     if not np.all(np.isfinite(x)):
         raise InputDataError(mot_path, f"non-finite x axis values ({x_axis})")
@@ -273,7 +281,7 @@ def export_trial(model_path: str | Path, mot_path: str | Path, *, x_axis: str, s
 def export_state_trial(model_path: str | Path, state: ModelState, mot_path: str | Path, *,
                        x_axis: str, step: float, at=None, arm_bodies,
                        assemble: bool = True, max_frames: int | None = None,
-                       timing: dict | None = None) -> Geometry:
+                       timing: dict | None = None, coordinate_margin_deg: float | None = None) -> Geometry:
     """The entry point for every model state (anatomical now; the RTSA states of issue 6).
 
     Builds the model of ``state`` (the model file plus the state's edits, states.py), then
@@ -282,4 +290,4 @@ def export_state_trial(model_path: str | Path, state: ModelState, mot_path: str 
     poser = Poser(model_path, arm_bodies, model_state=state)
     return export_trial(model_path, mot_path, x_axis=x_axis, step=step, at=at,
                         arm_bodies=arm_bodies, assemble=assemble, poser=poser, timing=timing,
-                        max_frames=max_frames)
+                        max_frames=max_frames, coordinate_margin_deg=coordinate_margin_deg)
