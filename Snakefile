@@ -3,7 +3,10 @@
 # package (src/rtsa); the rules are thin and their scripts only glue.
 from pathlib import Path
 
-from snakemake.utils import min_version, validate
+from snakemake.exceptions import WorkflowError
+from snakemake.utils import min_version
+
+from rtsa.configcheck import ConfigError, cross_check, validate_node
 
 min_version("9.0")
 
@@ -11,17 +14,25 @@ min_version("9.0")
 configfile: "config/config.yaml"
 
 
-validate(config, "config/schema/config.schema.yaml")
-# Later stages own their schema files: config/schema/<section>.schema.yaml for a top-level
-# section, demo_<section>.schema.yaml for demo.<section>, data_<section>.schema.yaml for
-# data.<section>.
+# The config is checked before any job runs, with one concise line per problem (key, value, what
+# is allowed): rtsa.configcheck validates against the schemas, then cross-checks what a schema
+# cannot express (cohort columns, ranges that must increase).
 _SCHEMAS = Path(workflow.basedir) / "config" / "schema"
-for _section in ("geometry", "cohort", "verification", "sensitivity", "msk", "surgery", "report"):
-    for _prefix, _parent in (("", config), ("demo_", config["demo"]), ("data_", config["data"])):
-        _schema = _SCHEMAS / f"{_prefix}{_section}.schema.yaml"
-        if _schema.exists():
-            _parent.setdefault(_section, {})
-            validate(_parent[_section], str(_schema))
+try:
+    validate_node(config, _SCHEMAS / "config.schema.yaml")
+    # Later stages own their schema files: config/schema/<section>.schema.yaml for a top-level
+    # section, demo_<section>.schema.yaml for demo.<section>, data_<section>.schema.yaml for
+    # data.<section>.
+    for _section in ("plausibility", "geometry", "cohort", "verification", "sensitivity", "msk", "surgery", "report"):
+        for _prefix, _parent, _where in (("", config, ""), ("demo_", config["demo"], "demo."),
+                                         ("data_", config["data"], "data.")):
+            _schema = _SCHEMAS / f"{_prefix}{_section}.schema.yaml"
+            if _schema.exists():
+                _parent.setdefault(_section, {})
+                validate_node(_parent[_section], _schema, _where + _section)
+    cross_check(config)
+except ConfigError as _exc:
+    raise WorkflowError(str(_exc)) from None
 
 
 # One file per stage. Each reads its file names from its package's targets module

@@ -22,7 +22,7 @@ SCHEMA_DIR = ROOT / "config" / "schema"
 # The sections the Snakefile validates with config/schema/<section>.schema.yaml (top level),
 # demo_<section>.schema.yaml (demo.<section>) and data_<section>.schema.yaml (data.<section>);
 # config.schema.yaml validates the whole file.
-SCHEMA_SECTIONS = ("geometry", "cohort", "verification", "sensitivity", "msk", "surgery", "report")
+SCHEMA_SECTIONS = ("plausibility", "geometry", "cohort", "verification", "sensitivity", "msk", "surgery", "report")
 SCHEMA_PARENTS = {"": (), "demo_": ("demo",), "data_": ("data",)}
 # Target rules that only collect the outputs of other rules: no job runs for them, so they have
 # no log and no benchmark. Any other rule without shell/script/run must be listed here.
@@ -92,7 +92,8 @@ class ParsedWorkflow:
 def parse_workflow(workdir: Path) -> ParsedWorkflow:
     """The workflow in ``workdir`` read by Snakemake's Python API (no DAG, no job): every rule,
     checkpoints and rules made in loops included, its lints, and the schema files passed to
-    snakemake.utils.validate while the Snakefile was read."""
+    snakemake.utils.validate or rtsa.configcheck.validate_node while the Snakefile was read."""
+    import rtsa.configcheck
     from snakemake.api import SnakemakeApi
     from snakemake.settings.types import OutputSettings, ResourceSettings
 
@@ -106,9 +107,17 @@ def parse_workflow(workdir: Path) -> ParsedWorkflow:
         schemas.add(path.resolve().relative_to(workdir.resolve()).as_posix())
         return real_validate(data, str(path), *args, **kwargs)
 
+    real_validate_node = rtsa.configcheck.validate_node
+
+    def recording_validate_node(data, schema, *args, **kwargs):
+        path = workdir / schema
+        schemas.add(path.resolve().relative_to(workdir.resolve()).as_posix())
+        return real_validate_node(data, path, *args, **kwargs)
+
     lint_json = io.StringIO()
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(snakemake.utils, "validate", recording_validate)
+        mp.setattr(rtsa.configcheck, "validate_node", recording_validate_node)
         with SnakemakeApi(OutputSettings(enable_file_logging=False)) as api:
             wf_api = api.workflow(ResourceSettings(cores=1), snakefile=workdir / "Snakefile", workdir=workdir)
             # the API has no public accessor of the parsed Workflow; list_rules() uses the same one

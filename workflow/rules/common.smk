@@ -25,6 +25,16 @@ def msk_enabled():
     return figure_registry.msk_enabled(config)
 
 
+def msk_model(wc=None):
+    """The OpenSim model file, as the msk rules' input function: the model and trials are
+    required (and their absence explained) only when a planned job reads them, so targets that
+    need no OpenSim data run without them."""
+    problems = msk_targets.data_problems(config)
+    if problems:
+        raise WorkflowError("msk stage: " + "\n".join(problems))
+    return msk_targets.model_file(config)
+
+
 def fig(stem):
     """Every configured file format of one figure."""
     return expand(f"{FIGURES}/{stem}.{{fmt}}", fmt=config["figures"]["formats"])

@@ -15,7 +15,7 @@ if _msk_problems:
 rule msk_geometry:
     """Per trial and model state: lengths, J^T f moment arms, arm force directions, gravity."""
     input:
-        model=MSK_MODEL,
+        model=msk_model,
         trial=lambda w: MSK.trial_file(config, w.trial),
     output:
         MSK.GEOMETRY,
@@ -40,7 +40,7 @@ rule msk_geometry:
 rule msk_parameters:
     """Tab. 9 and Tab. 10 as used by the solver (table or model values, per config)."""
     input:
-        model=MSK_MODEL,
+        model=msk_model,
         muscles=MSK_CFG["muscle_table"],
         segments=MSK_CFG["segment_table"],
     output:
@@ -140,7 +140,7 @@ MSK_OSIM = MSK_CFG["opensim_comparison"]
 rule msk_opensim_comparison:
     """OpenSim StaticOptimization + JointReaction against our solver (not part of `all`)."""
     input:
-        model=MSK_MODEL,
+        model=msk_model,
         geometry=expand(MSK.GEOMETRY, state="anatomical", trial=MSK_OSIM["trials"]),
         muscles=MSK_CFG["muscle_table"],
         segments=MSK_CFG["segment_table"],

@@ -30,6 +30,9 @@ SHEET_COLUMNS = ["shoulder_id", "patient_id", "side", "sex", "age_years", "heigh
 COVARIATES = ["shoulder_id", "patient_id", "side", "sex", "age_years", "height_cm", "weight_kg", "bmi_kg_m2",
               "indication", "surgeon", "glenosphere"]
 INDICATIONS = {"CTA", "OA", "PTD", "RA", "OCD", "PA"}
+FIT_COLUMNS = ["magnification_preop_pct", "magnification_postop_pct", "clavicle_ratio", "iou_preop", "iou_postop",
+               "iou_clavicle"]
+COHORT_COLUMNS = COVARIATES + OUTPUT_COLUMNS + FIT_COLUMNS  # the columns of results/geometry/cohort.tsv
 
 
 def read_shoulder_sheet(path) -> pd.DataFrame:
@@ -128,9 +131,7 @@ def cohort_tables(sheet: pd.DataFrame, results: dict) -> tuple[pd.DataFrame, pd.
                     "iou_preop": res["preop_fit"]["iou"], "iou_postop": res["postop_fit"]["iou"],
                     "iou_clavicle": res["clavicle_fit"]["iou"]})
         rows.append(row)
-    cohort = pd.DataFrame(rows, columns=COVARIATES + OUTPUT_COLUMNS + [
-        "magnification_preop_pct", "magnification_postop_pct", "clavicle_ratio", "iou_preop", "iou_postop",
-        "iou_clavicle"])
+    cohort = pd.DataFrame(rows, columns=COHORT_COLUMNS)
     for c in ("age_years", "height_cm"):
         cohort[c] = cohort[c].astype(float)
     return cohort, pd.DataFrame(excl, columns=["shoulder_id", "patient_id", "stage", "reason"])

@@ -72,12 +72,19 @@ def raw_inputs(config) -> list[str]:
     return [model_file(config)] + [trial_file(config, t) for t in config["msk"]["trials"]]
 
 
-def config_problems(config) -> list[str]:
-    """Missing model/trial files and inconsistent msk config, as messages (empty = fine)."""
+def data_problems(config) -> list[str]:
+    """Missing model or trial files, as messages (empty = fine). Checked only when a job that
+    reads them is planned (the rules' model input), so a target that needs no OpenSim data
+    runs without them."""
     from rtsa.msk.io import check_msk_inputs
 
+    return check_msk_inputs(model_file(config), {t: trial_file(config, t) for t in config["msk"]["trials"]})
+
+
+def config_problems(config) -> list[str]:
+    """Inconsistent msk config, as messages (empty = fine); checked at start."""
     m = config["msk"]
-    problems = check_msk_inputs(model_file(config), {t: trial_file(config, t) for t in m["trials"]})
+    problems = []
     for motion, trial in m["figure_trial"].items():
         if trial not in m["trials"]:
             problems.append(f"config msk.figure_trial.{motion}: {trial} is not one of msk.trials")

@@ -1,0 +1,138 @@
+"""The configuration checked at workflow start, with concise messages (docs/reliability.md).
+
+* :func:`validate_node` - one config node against its JSON schema; every violation as one line
+  naming the key, the value and what is allowed (the schema's description), not the schema dump
+  that ``snakemake.utils.validate`` prints;
+* :func:`cross_check` - what a schema cannot say: the cohort table columns the cohort analyses
+  name, the length and order of ranges ([low, high] with low < high), grids that reach their stop.
+
+Both raise :class:`ConfigError`; the Snakefile turns it into a WorkflowError before any job runs,
+so a wrong setting is never reported later as bad data.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import yaml
+
+
+class ConfigError(ValueError):
+    """A setting of config/config.yaml (or a --configfile) that cannot work; the message names it."""
+
+
+def _dotted(where: str, path) -> str:
+    s = where
+    for p in path:
+        s += f"[{p}]" if isinstance(p, int) else (f".{p}" if s else str(p))
+    return s or "(top level)"
+
+
+def _allowed(error) -> str:
+    schema = error.schema if isinstance(error.schema, dict) else {}
+    if error.validator == "additionalProperties":
+        keys = sorted((schema.get("properties") or {}).keys())
+        return f"allowed keys: {', '.join(keys)}" if keys else ""
+    if error.validator == "required":  # describe the missing key, not the section
+        missing = error.message.split("'")[1] if "'" in error.message else ""
+        schema = (schema.get("properties") or {}).get(missing) or {}
+    desc = schema.get("description") or "" if isinstance(schema, dict) else ""
+    return desc.strip()
+
+
+def schema_problems(node, schema: dict, where: str = "") -> list[str]:
+    """One line per violation: ``config <key>: <problem> (<what is allowed>)``."""
+    from jsonschema import Draft202012Validator
+
+    out = []
+    for error in sorted(Draft202012Validator(schema).iter_errors(node), key=lambda e: list(map(str, e.absolute_path))):
+        allowed = _allowed(error)
+        value = "" if error.validator in ("required", "additionalProperties") else f" = {error.instance!r}"
+        line = f"config {_dotted(where, error.absolute_path)}{value}: {error.message}"
+        if len(line) > 300:
+            line = line[:297] + "..."
+        out.append(line + (f" ({allowed})" if allowed else ""))
+    return out
+
+
+def validate_node(node, schema_path: str | Path, where: str = "") -> None:
+    """Validate ``node`` (the config or one section) against the schema file; ConfigError lists
+    every violation concisely."""
+    schema = yaml.safe_load(Path(schema_path).read_text())
+    problems = schema_problems(node, schema, where)
+    if problems:
+        raise ConfigError(f"invalid configuration ({Path(schema_path).name}):\n" + "\n".join(problems))
+
+
+# --------------------------------------------------------------------------- cross-checks
+def _range(out: list, key: str, value, *, n: int = 2, allow_empty: bool = False) -> None:
+    if allow_empty and (value is None or len(value) == 0):
+        return
+    if value is None or len(value) != n:
+        what = f"{n} numbers" + (" or []" if allow_empty else "")
+        out.append(f"config {key} = {value!r}: must be {what} (low to high)")
+        return
+    if any(b <= a for a, b in zip(value, value[1:])):
+        out.append(f"config {key} = {value!r}: must be increasing (low < high)")
+
+
+def _get(config: dict, dotted: str):
+    node = config
+    for part in dotted.split("."):
+        node = node[part]
+    return node
+
+
+RANGES = [  # (key, count, may be empty)
+    ("geometry.magnification_range_pct", 2, True),
+    ("geometry.distal_band_mm", 2, False),
+    ("geometry.clavicle_ratio_range", 2, False),
+    ("msk.curves.l_ce_range", 2, False),
+    ("cohort.effect_sizes.cohens_d", 3, False),
+    ("cohort.effect_sizes.r", 3, False),
+    *((f"plausibility.{k}", 2, False) for k in ("magnification_pct", "height_cm", "weight_kg", "age_years")),
+    *((f"demo.geometry.{k}", 2, False) for k in (
+        "head_radius_mm", "neck_shaft_angle_deg", "retroversion_deg", "tuberosity_scale", "shaft_radius_mm",
+        "shaft_taper", "magnification_range_pct", "postop_ratio_range", "arm_rotation_deg", "abduction_deg",
+        "resection_depth")),
+]
+MIN_MAX = [("demo.magnification", "age_min_years", "age_max_years"),
+           ("demo.magnification", "magnification_min_pct", "magnification_max_pct"),
+           ("demo.geometry", "age_min_years", "age_max_years"),
+           ("demo.geometry", "bmi_min", "bmi_max")]
+
+
+def cohort_column_problems(cfg: dict, columns) -> list[str]:
+    """Columns named by config ``cohort`` that the geometry stage's cohort table does not have."""
+    columns = set(columns)
+    refs = [("cohort.outcome", [cfg["outcome"]])]
+    refs += [(f"cohort.{k}", list(cfg[k])) for k in ("descriptive", "pearson", "correlation_matrix")]
+    refs += [(f"cohort.ttests.{n}.column", [t["column"]]) for n, t in cfg["ttests"].items()]
+    refs += [(f"cohort.anova.{n}.column", [a["column"]]) for n, a in cfg["anova"].items()]
+    out = []
+    for key, names in refs:
+        bad = [c for c in names if c not in columns]
+        if bad:
+            out.append(f"config {key}: {', '.join(map(repr, bad))} is not a column of results/geometry/cohort.tsv "
+                       f"(columns: {', '.join(sorted(columns))})")
+    return out
+
+
+def cross_check(config: dict) -> None:
+    """Config cross-checks a schema cannot express; ConfigError lists every problem."""
+    from rtsa.geometry.pipeline import COHORT_COLUMNS
+
+    out: list[str] = []
+    for key, n, empty in RANGES:
+        _range(out, key, _get(config, key), n=n, allow_empty=empty)
+    for section, lo, hi in MIN_MAX:
+        node = _get(config, section)
+        if node[lo] >= node[hi]:
+            out.append(f"config {section}.{lo} = {node[lo]!r} must be below {section}.{hi} = {node[hi]!r}")
+    for key in ("surgery.safe_zone.prolongation_mm", "surgery.safe_zone.lateral_mm"):
+        g = _get(config, key)
+        if g["stop"] < g["start"]:
+            out.append(f"config {key}: stop {g['stop']!r} is below start {g['start']!r}")
+    out += cohort_column_problems(config["cohort"], COHORT_COLUMNS)
+    if out:
+        raise ConfigError("invalid configuration:\n" + "\n".join(out))
