@@ -18,7 +18,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from conftest import (MSK_DIR, ROOT, SNAKEMAKE, copy_workflow, measure_study_kw, msk_trial, needs_msk_model,
+from conftest import (ROOT, SNAKEMAKE, copy_workflow, measure_study_kw, msk_trial, needs_msk_model,
                       project_config, run_snakemake, synthetic_mesh)
 from rtsa.errors import InputDataError
 
@@ -460,9 +460,15 @@ def _kill_config() -> dict:
     return cfg
 
 
-TABLES = ["results/geometry/cohort.tsv", "results/geometry/exclusions.tsv", "results/geometry/sheet.tsv",
-          "results/magnification/per_image.tsv", "results/magnification/statistics.tsv"]
-TARGETS = ["results/geometry/cohort.tsv", "results/geometry/exclusions.tsv", "results/magnification/statistics.tsv"]
+def _tables():
+    from rtsa.geometry import targets as geo
+    from rtsa.magnification import targets as mag
+
+    return [geo.COHORT, geo.EXCLUSIONS, geo.SHEET, mag.PER_IMAGE, mag.EXCLUSIONS, mag.STATISTICS]
+
+
+TABLES = _tables()
+TARGETS = TABLES[:2] + TABLES[-1:]
 
 
 @pytest.mark.workflow
