@@ -48,6 +48,7 @@ rule magnification_measure:
         main_observer=MAG_CFG["main_observer"],
         readings=MAG_CFG["readings"],
         auto_observer=MAG_CFG["auto_observer"],
+        plausibility=config["plausibility"],
     log:
         "logs/magnification/measure.log",
     benchmark:

@@ -22,6 +22,7 @@ from rtsa.io.ct import read_ct_series, read_stl
 from rtsa.io.dicom import read_radiograph
 from rtsa.geometry.targets import FILE_COLUMNS
 from rtsa.io.sheets import numeric_columns, read_table
+from rtsa.plausibility import covariate_problem
 
 SHEET_COLUMNS = ["shoulder_id", "patient_id", "side", "sex", "age_years", "height_cm", "weight_kg", "indication",
                  "surgeon", "glenosphere", "ct", "preop_radiograph", "postop_radiograph", "preop_segmentation",
@@ -29,6 +30,9 @@ SHEET_COLUMNS = ["shoulder_id", "patient_id", "side", "sex", "age_years", "heigh
 COVARIATES = ["shoulder_id", "patient_id", "side", "sex", "age_years", "height_cm", "weight_kg", "bmi_kg_m2",
               "indication", "surgeon", "glenosphere"]
 INDICATIONS = {"CTA", "OA", "PTD", "RA", "OCD", "PA"}
+FIT_COLUMNS = ["magnification_preop_pct", "magnification_postop_pct", "clavicle_ratio", "iou_preop", "iou_postop",
+               "iou_clavicle"]
+COHORT_COLUMNS = COVARIATES + OUTPUT_COLUMNS + FIT_COLUMNS  # the columns of results/geometry/cohort.tsv
 
 
 def read_shoulder_sheet(path) -> pd.DataFrame:
@@ -76,7 +80,7 @@ def load_radiograph(dicom_path, segmentation_path, *, postop: bool, spacing_tag:
         humerus=seg.mm(0, sp), clavicle=seg.mm(1, sp),
         component_edges=(seg.mm(2, sp), seg.mm(3, sp)) if postop else None,
         anchor_edges=(seg.mm(4, sp), seg.mm(5, sp)) if postop else None,
-        path=str(segmentation_path),
+        path=str(segmentation_path), spacing_mm=tuple(sp), spacing_source=rad.spacing_source,
     )
 
 
@@ -97,6 +101,8 @@ def run_shoulder(row: dict, root, settings: GeometrySettings, *, threshold_hu: f
     res = measure_shoulder(mesh, pre, post, side=row["side"], glenosphere=row["glenosphere"], settings=settings)
     res["shoulder_id"] = row["shoulder_id"]
     res["patient_id"] = row["patient_id"]
+    res["pixel_spacing"] = {name: {"spacing_mm": list(r.spacing_mm), "source": r.spacing_source}
+                            for name, r in (("preop", pre), ("postop", post)) if r is not None}
     return res, mesh
 
 
@@ -125,9 +131,7 @@ def cohort_tables(sheet: pd.DataFrame, results: dict) -> tuple[pd.DataFrame, pd.
                     "iou_preop": res["preop_fit"]["iou"], "iou_postop": res["postop_fit"]["iou"],
                     "iou_clavicle": res["clavicle_fit"]["iou"]})
         rows.append(row)
-    cohort = pd.DataFrame(rows, columns=COVARIATES + OUTPUT_COLUMNS + [
-        "magnification_preop_pct", "magnification_postop_pct", "clavicle_ratio", "iou_preop", "iou_postop",
-        "iou_clavicle"])
+    cohort = pd.DataFrame(rows, columns=COHORT_COLUMNS)
     for c in ("age_years", "height_cm"):
         cohort[c] = cohort[c].astype(float)
     return cohort, pd.DataFrame(excl, columns=["shoulder_id", "patient_id", "stage", "reason"])
@@ -185,10 +189,18 @@ def settings_from_config(cfg: dict, statistics_path=None, **override) -> Geometr
 
 
 
-def checked_sheet(path, root=None) -> pd.DataFrame:
+def checked_sheet(path, root=None, *, plausibility: dict) -> pd.DataFrame:
     """The shoulder sheet, checked, with its file columns joined to ``root`` (default: the
-    sheet's folder); a missing file is an input error naming the shoulder and the file."""
+    sheet's folder); a missing file is an input error naming the shoulder and the file. A shoulder
+    whose height, weight or age lies outside its range of ``plausibility`` (config plausibility)
+    is excluded with the value and the range as its reason."""
     df = read_shoulder_sheet(path)
+    for i, r in df.iterrows():
+        why = None if r["excluded"] else covariate_problem(r.to_dict(), plausibility)
+        if why:
+            df.loc[i, "excluded"] = True
+            df.loc[i, "exclude"] = "yes"  # so that readers of the checked sheet see it too
+            df.loc[i, "exclusion_reason"] = f"shoulder sheet: {why}"
     root = Path(root) if root else Path(path).parent
     for c in FILE_COLUMNS:
         df[c] = [str(root / v) for v in df[c]]
