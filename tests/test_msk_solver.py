@@ -64,7 +64,7 @@ def test_toy_problem_has_the_analytic_optimum():
     fmax = np.array([1000.0, 500.0, 800.0])
     p = mu.MuscleParams(["m1", "m2", "m3"], fmax, [0.1, 0.1, 0.1], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0])
     model = mu.make_model("thelen", p, CFG["muscle_models"]["thelen"])
-    opts = solver_options(equilibrium_coordinates=["q"], arm_bodies=["arm"])
+    opts = solver_options(equilibrium_coordinates=["q"], arm_bodies=["arm"], reserve_optimal_force_Nm=0.0)
     t = so.solve_trial(geo, model, pd.Series({"arm": 1.0}), opts, "active").table
     # min sum a^2 s.t. sum r_i F_i a_i = 5 (gravity torque -5 per kg): a_i ~ max(r_i F_i, 0)
     k = np.clip(r * fmax, 0, None)
@@ -83,11 +83,46 @@ def test_infeasible_frame_is_reported_not_dropped():
     geo, _ = _toy_geometry(tau=5000.0)
     p = mu.MuscleParams(["m1", "m2", "m3"], [1000.0, 500.0, 800.0], [0.1] * 3, [0.0] * 3, [0.0] * 3)
     model = mu.make_model("thelen", p, CFG["muscle_models"]["thelen"])
-    opts = solver_options(equilibrium_coordinates=["q"], arm_bodies=["arm"])
+    opts = solver_options(equilibrium_coordinates=["q"], arm_bodies=["arm"], reserve_optimal_force_Nm=0.0)
     t = so.solve_trial(geo, model, pd.Series({"arm": 1.0}), opts, "active").table
     assert len(t) == 3 and not t["converged"].any()
     assert (t["residual_Nm"] > 1000).all()
     assert np.allclose(t["a:m1"], 1.0) and np.allclose(t["a:m2"], 1.0)
+
+
+def test_reserve_solves_a_frame_the_muscles_cannot_carry():
+    """Gravity torque 5000 N m, muscles at most 25 N m: the reserve carries the rest, flagged."""
+    geo, r = _toy_geometry(tau=5000.0)
+    fmax = np.array([1000.0, 500.0, 800.0])
+    p = mu.MuscleParams(["m1", "m2", "m3"], fmax, [0.1] * 3, [0.0] * 3, [0.0] * 3)
+    model = mu.make_model("thelen", p, CFG["muscle_models"]["thelen"])
+    opts = solver_options(equilibrium_coordinates=["q"], arm_bodies=["arm"], reserve_optimal_force_Nm=1.0,
+                          reserve_weight=1.0, reserve_flag_fraction=0.05)
+    t = so.solve_trial(geo, model, pd.Series({"arm": 1.0}), opts, "active").table
+    assert t["converged"].all() and (t["residual_Nm"] < 1e-6).all()
+    assert np.allclose(t["a:m1"], 1.0) and np.allclose(t["a:m2"], 1.0)
+    # muscles give 20 + 5 N m: the reserve the other 4975 N m
+    assert np.allclose(t["reserve_Nm:q"], 5000.0 - 25.0, rtol=1e-9)
+    assert np.allclose(t["gravity_torque_Nm"], 5000.0)
+    assert t["reserve_flag"].all()
+
+
+def test_feasible_frame_gets_almost_no_reserve():
+    """Analytic optimum with a reserve of optimal force c and weight w: a_i = k_i mu, reserve
+    torque c^2/w mu, mu = tau / (k.k + c^2/w); with the defaults almost all on the muscles."""
+    geo, r = _toy_geometry()
+    fmax = np.array([1000.0, 500.0, 800.0])
+    p = mu.MuscleParams(["m1", "m2", "m3"], fmax, [0.1] * 3, [0.0] * 3, [0.0] * 3)
+    model = mu.make_model("thelen", p, CFG["muscle_models"]["thelen"])
+    opts = solver_options(equilibrium_coordinates=["q"], arm_bodies=["arm"])  # the config's reserves
+    t = so.solve_trial(geo, model, pd.Series({"arm": 1.0}), opts, "active").table
+    c2 = opts.reserve_optimal_force_Nm ** 2 / opts.reserve_weight
+    k = np.clip(r * fmax, 0, None)
+    mu_ = 5.0 / (k @ k + c2)
+    assert np.allclose(t[[f"a:m{i}" for i in (1, 2, 3)]].to_numpy(), k * mu_, atol=1e-8)
+    assert np.allclose(t["reserve_Nm:q"], c2 * mu_, rtol=1e-6)
+    assert (t["reserve_fraction"] < 0.01).all() and not t["reserve_flag"].any()
+    assert t["converged"].all()
 
 
 @needs_msk_model
@@ -110,7 +145,8 @@ def test_real_geometry_equilibrium_holds(name, tmp_path):
     for f in np.flatnonzero(act["converged"].to_numpy()):
         F = act.loc[f, [f"F:{m}" for m in geo.muscles]].to_numpy(float)
         P = so.constraint_projection(geo.constraint_jac[f][:, E])
-        resid = P @ (geo.moment_arm[f][E] @ F + geo.gravity[f][E] @ mass)
+        tau_res = act.loc[f, [f"reserve_Nm:{c}" for c in CFG["equilibrium_coordinates"]]].to_numpy(float)
+        resid = P @ (geo.moment_arm[f][E] @ F + geo.gravity[f][E] @ mass + tau_res)
         assert np.abs(resid).max() < 1e-3
     acts = act[[c for c in act.columns if c.startswith("a:")]].to_numpy()
     assert (acts >= -1e-12).all() and (acts <= 1 + 1e-12).all()

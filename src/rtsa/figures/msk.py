@@ -12,11 +12,11 @@ MODEL_LABELS = {"haeufle": "Haeufle 2014", "thelen": "Thelen 2003", "mclean": "M
 MODEL_COLOURS = {"haeufle": "#1f4e79", "thelen": "#c0504d", "mclean": "#4f8a3c", "geyer": "#e69f00"}
 ELEMENT_COLOURS = {"CE": "#1f77b4", "PEE": "#ff7f0e", "total": "#2ca02c"}
 X_LABEL = {
-    "shoulder_elv": "Elevation angle (shoulder_elv) [deg]",
-    "arm_elevation": "Elevation angle (vertical to GH centre-hand line) [deg]",
+    "shoulder_elv": "GH coordinate shoulder_elv [deg] (not the thesis's elevation angle)",
+    "arm_elevation": "Elevation angle: vertical to GH centre-hand line [deg] (thesis 4.3; 90 = arm horizontal)",
     "cor_displacement": "Vertical displacement of the GH centre of rotation [mm]",
 }
-SHORT_X_LABEL = {"shoulder_elv": "shoulder_elv [deg]", "arm_elevation": "elevation [deg]",
+SHORT_X_LABEL = {"shoulder_elv": "shoulder_elv [deg]", "arm_elevation": "arm elevation [deg]",
                  "cor_displacement": "COR displacement [mm]"}
 COMPONENTS = [("R_N", "|R|"), ("Rx_N", "Rx (anterior +)"), ("Ry_N", "Ry (superior +)"),
               ("Rz_N", "Rz (lateral +)")]
@@ -75,26 +75,43 @@ def _xcol(table, x_axis):
             "cor_displacement": "cor_displacement_mm"}[x_axis]
 
 
+RESERVE_PANELS = [("reserve_norm_Nm", "reserve torque |tau_res| [N m]"),
+                  ("reserve_fraction", "reserve / gravity torque [-]")]
+
+
+def _marked(table):
+    """Frames marked with x: not converged, or reserve above the flag fraction."""
+    bad = ~table["converged"].astype(bool)
+    if "reserve_flag" in table:
+        bad |= table["reserve_flag"].astype(bool)
+    return bad
+
+
 def _components(axes, table, x_axis, **kw):
     x = table[_xcol(table, x_axis)]
-    for ax, (col, _) in zip(axes, COMPONENTS):
-        conv = table["converged"].astype(bool)
+    bad = _marked(table)
+    cols = [c for c, _ in COMPONENTS] + [c for c, _ in RESERVE_PANELS]
+    for ax, col in zip(axes, cols):
+        if col not in table:
+            continue
         ax.plot(x, table[col], **kw)
-        if (~conv).any():
-            ax.scatter(x[~conv], table.loc[~conv, col], s=8, marker="x", color=kw.get("color"), linewidths=0.6)
+        if bad.any():
+            ax.scatter(x[bad], table.loc[bad, col], s=8, marker="x", color=kw.get("color"), linewidths=0.6)
 
 
-def _grid(style, x_axis, title):
-    fig, axes = new_figure(style, 2, 2, aspect=0.7, sharex=True)
+def _grid(style, x_axis, title, flag_fraction=None):
+    fig, axes = new_figure(style, 3, 2, aspect=1.0, sharex=True)
     axes = axes.ravel()
-    for ax, (_, label) in zip(axes, COMPONENTS):
-        ax.set_title(label)
+    for ax, (_, label) in zip(axes, COMPONENTS + RESERVE_PANELS):
+        ax.set_title(label, fontsize="small")
         ax.axhline(0, color="0.7", linewidth=0.5)
-    for ax in axes[2:]:
+    if flag_fraction is not None:
+        axes[5].axhline(flag_fraction, color="0.3", linewidth=0.6, linestyle=":")
+    for ax in axes[4:]:
         ax.set_xlabel(X_LABEL[x_axis])
-    for ax in axes[::2]:
+    for ax in axes[0:4:2]:
         ax.set_ylabel("GH joint force [N]")
-    fig.suptitle(title)
+    fig.suptitle(title + " (x: reserve above the flag fraction or not converged)", fontsize="small")
     return fig, axes
 
 

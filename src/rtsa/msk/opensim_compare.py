@@ -174,7 +174,8 @@ def run_comparison(model_path, geo: Geometry, tab9_model: pd.DataFrame, tab10_mo
     from rtsa.msk.stage import solve_load
 
     floor = float(tab9_model["model_min_control"].max())
-    cfg = {**solver_cfg, "tendon": "rigid", "passive_fibre": False, "activation_min": floor}
+    cfg = {**solver_cfg, "tendon": "rigid", "passive_fibre": False, "activation_min": floor,
+           "reserve_optimal_force_Nm": 0.0}  # OpenSim runs without its CoordinateActuators
     t0, c0 = _time.perf_counter(), _time.process_time()
     ours = solve_load(geo, tab9_model, tab10_model, model_name, constants, cfg,
                       equilibrium_coordinates, arm_bodies, modes=("active",))["active"]

@@ -17,11 +17,23 @@ as a bounded least-squares problem with a heavy penalty on A a - b (active-set B
 0.5 ms for 33 muscles), and the step is repeated until a stops changing. The first frame starts
 from a_min, every later frame from the previous frame's activations and fibre lengths (warm
 start). In the rigid-tendon limit F is linear in a and one step is exact.
-A frame whose equations cannot be met within bounds is reported with converged = False and its
-residual (the QP then returns the least-squares compromise), never dropped.
+Reserve actuators (the field's practice, e.g. OpenSim's CoordinateActuators in static
+optimisation): one ideal torque per equilibrium coordinate, tau_res = F_opt r, with the cost
+w r^2 beside sum(a^2) (``reserve_optimal_force_Nm`` F_opt, ``reserve_weight`` w). They enter the
+QP as extra unbounded variables s = sqrt(w) r with the columns P F_opt / sqrt(w), so every frame
+has a solution; with the default F_opt = 1 N m and w = 1 a newton metre of reserve costs as much
+as one muscle at full activation, so muscles carry the load wherever they can and a feasible
+frame gets a few hundredths of a newton metre at most. The reserve torques are reported per
+frame and coordinate (``reserve_Nm:<coordinate>``) with their norm and its fraction of the norm of
+the projected gravity torque of the same posture; a frame above ``reserve_flag_fraction`` is
+flagged (``reserve_flag``), never hidden. F_opt = 0 switches the reserves off: a frame whose
+equations cannot be met within bounds is then reported with converged = False and its residual
+(the QP returns the least-squares compromise), never dropped.
 
 Passive analysis: a = 0, no gravity; forces from the elastic elements only; the residual is
-the generalised force left unbalanced (carried by the joints, ligaments and capsule).
+the generalised force left unbalanced (carried by the joints, ligaments and capsule). With
+reserves on, that generalised force is reported as the passive frame's reserve torque (its
+least-norm balance in the space the constraint allows) and the residual is then ~0.
 
 Glenohumeral reaction: force equilibrium of the arm (humerus, ulna, radius, hand):
 R = -(sum_i F_i d_i + m_arm g), d_i the net force of muscle i on the arm per newton of tension,
@@ -123,6 +135,9 @@ class SolverOptions:
     max_outer_iterations: int
     activation_tol: float
     residual_tol_Nm: float
+    reserve_optimal_force_Nm: float = 0.0   # config key; 0 = no reserve actuators
+    reserve_weight: float = 1.0
+    reserve_flag_fraction: float = 0.05
     qp_weight: float = 1e8           # not a config key: penalty on the equilibrium residual [1/(N m)^2]
     exclude_muscles: list[str] = field(default_factory=list)  # not a config key
 
@@ -164,6 +179,7 @@ class _Trial:
     hi: np.ndarray
     active: bool
     rigid: bool
+    reserve_scale: float = 0.0  # F_opt / sqrt(w): torque per unit of the QP's reserve variable [N m]
 
 
 def _setup(geo: Geometry, model: HillModel, masses: pd.Series, opts: SolverOptions, mode: str) -> _Trial:
@@ -192,7 +208,10 @@ def _setup(geo: Geometry, model: HillModel, masses: pd.Series, opts: SolverOptio
     M = len(names)
     lo = np.where(active_mask, opts.activation_min, 0.0) if active else np.zeros(M)
     hi = np.where(active_mask, opts.activation_max, 0.0) if active else np.zeros(M)
-    return _Trial(names, mpos, E, mass, m_arm, lo, hi, active, rigid)
+    if opts.reserve_optimal_force_Nm < 0 or opts.reserve_weight <= 0:
+        raise ValueError("reserve_optimal_force_Nm must be >= 0 and reserve_weight > 0")
+    scale = float(opts.reserve_optimal_force_Nm) / float(np.sqrt(opts.reserve_weight))
+    return _Trial(names, mpos, E, mass, m_arm, lo, hi, active, rigid, scale)
 
 
 @dataclass
@@ -202,15 +221,22 @@ class _WarmStart:
     a: np.ndarray
     mu: np.ndarray | None = None
     l_guess: np.ndarray | None = None
+    s: np.ndarray | None = None    # the reserve variables
 
 
 def _activations(model: HillModel, lmtc: np.ndarray, PR: np.ndarray, b0: np.ndarray, t: _Trial,
-                 opts: SolverOptions, warm: _WarmStart) -> tuple[int, bool]:
+                 opts: SolverOptions, warm: _WarmStart, Pres: np.ndarray) -> tuple[int, bool, np.ndarray]:
     """The sequential QP of one frame (module docstring), from and into ``warm``.
 
-    Returns (outer iterations, whether the last QP was feasible)."""
+    ``Pres`` (nP, nR): the reserve variables' columns (empty without reserves). Returns (outer
+    iterations, whether the last QP was feasible, the reserve variables)."""
     outer = 0
     qp_ok = True
+    M = len(t.lo)
+    nR = Pres.shape[1]
+    lo = np.concatenate([t.lo, np.full(nR, -np.inf)])
+    hi = np.concatenate([t.hi, np.full(nR, np.inf)])
+    s = np.zeros(nR) if warm.s is None or len(warm.s) != nR else warm.s.copy()
     a = np.clip(warm.a, t.lo, t.hi)
     relax, last_step = 1.0, np.inf
     for outer in range(1, opts.max_outer_iterations + 1):
@@ -218,24 +244,26 @@ def _activations(model: HillModel, lmtc: np.ndarray, PR: np.ndarray, b0: np.ndar
                                l_guess=warm.l_guess)
         warm.l_guess = eq.l_ce
         D = eq.dforce_da
-        A = PR * D
+        A = np.hstack([PR * D, Pres])
         b = b0 - PR @ (eq.force - D * a)
-        qp = qp_min_norm(A, b, t.lo, t.hi, mu0=warm.mu, weight=opts.qp_weight)
+        qp = qp_min_norm(A, b, lo, hi, mu0=warm.mu, weight=opts.qp_weight)
         qp_ok = qp.feasible
         warm.mu = qp.mu
-        step = np.max(np.abs(qp.a - a))
+        qa, s = qp.a[:M], qp.a[M:]
+        step = np.max(np.abs(qa - a))
         if step <= opts.activation_tol:
-            a = qp.a
+            a = qa
             break
         # a step that does not shrink (the fixed-point iteration cycling on a strongly
         # non-linear tendon) is relaxed; the QP's mu no longer matches, so restart it
         if outer > 1 and step >= 0.9 * last_step:
             relax = max(0.5 * relax, 0.125)
             warm.mu = None
-        a = a + relax * (qp.a - a)
+        a = a + relax * (qa - a)
         last_step = step
     warm.a = a
-    return outer, qp_ok
+    warm.s = s
+    return outer, qp_ok, s
 
 
 def _solve_frame(geo: Geometry, f: int, model: HillModel, t: _Trial, opts: SolverOptions,
@@ -244,18 +272,32 @@ def _solve_frame(geo: Geometry, f: int, model: HillModel, t: _Trial, opts: Solve
     R = geo.moment_arm[f][np.ix_(t.E, t.mpos)]              # (nE, M)
     P = constraint_projection(geo.constraint_jac[f][:, t.E])
     PR = P @ R
-    tau_g = geo.gravity[f][t.E] @ t.mass if t.active else np.zeros(len(t.E))
+    tau_posture = geo.gravity[f][t.E] @ t.mass          # the posture's gravity torque (reference)
+    tau_g = tau_posture if t.active else np.zeros(len(t.E))
     b0 = -P @ tau_g
     lmtc = geo.length[f, t.mpos]
-    outer, qp_ok = _activations(model, lmtc, PR, b0, t, opts, warm) if t.active else (0, True)
+    Pres = P * t.reserve_scale if t.reserve_scale > 0 else np.zeros((P.shape[0], 0))
+    if t.active:
+        outer, qp_ok, s = _activations(model, lmtc, PR, b0, t, opts, warm, Pres)
+    else:
+        outer, qp_ok, s = 0, True, None
     a = warm.a
     # the passive analysis always has the parallel elastic element
     eq = equilibrium.solve(model, lmtc, a, passive=opts.passive_fibre or not t.active,
                            rigid=t.rigid, l_guess=warm.l_guess)
     warm.l_guess = eq.l_ce
     F = eq.force
-    resid_vec = PR @ F - b0
+    if Pres.shape[1] == 0:
+        tau_res = np.zeros(len(t.E))
+    elif t.active:
+        tau_res = t.reserve_scale * s      # u-space torque of each equilibrium coordinate
+    else:  # passive: the reserve balances the elastic forces (least norm, allowed motions)
+        tau_res = -P.T @ (PR @ F - b0)
+    resid_vec = PR @ F + P @ tau_res - b0
     residual = float(np.max(np.abs(resid_vec))) if resid_vec.size else 0.0
+    g_norm = float(np.linalg.norm(P @ tau_posture))
+    r_norm = float(np.linalg.norm(P @ tau_res))
+    r_frac = r_norm / g_norm if g_norm > 0 else (np.inf if r_norm > 0 else 0.0)
     d = geo.arm_force_dir[f][t.mpos]                       # (M, 3) humerus frame
     Rf = -(F @ d)
     if t.active:
@@ -272,7 +314,10 @@ def _solve_frame(geo: Geometry, f: int, model: HillModel, t: _Trial, opts: Solve
         "cor_displacement_mm": geo.frames["cor_displacement_mm"].iat[f],
         "R_N": float(np.linalg.norm(Rf)), "Rx_N": Rf[0], "Ry_N": Rf[1], "Rz_N": Rf[2],
         "converged": ok, "residual_Nm": residual, "iterations": outer,
+        "reserve_norm_Nm": r_norm, "gravity_torque_Nm": g_norm, "reserve_fraction": r_frac,
+        "reserve_flag": bool(r_frac > opts.reserve_flag_fraction),
     }
+    row.update({f"reserve_Nm:{c}": tau_res[k] for k, c in enumerate(opts.equilibrium_coordinates)})
     row.update({f"a:{m}": a[j] for j, m in enumerate(t.names)})
     row.update({f"F:{m}": F[j] for j, m in enumerate(t.names)})
     return row

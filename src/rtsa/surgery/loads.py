@@ -50,7 +50,8 @@ def grid_load(items, tab9, tab10, model_name: str, constants: dict, solver_cfg: 
     """Joint load of every grid geometry (list of Geometry objects with ``target_x``).
 
     Long table: state, kind, prolongation_axial_mm, prolongation_lateral_mm, trial, motion,
-    mode, angle_deg (requested), x (used), R_N, Rx_N, Ry_N, Rz_N, converged, residual_Nm."""
+    mode, angle_deg (requested), x (used), R_N, Rx_N, Ry_N, Rz_N, converged, residual_Nm,
+    reserve_norm_Nm, reserve_fraction, reserve_flag (msk solver)."""
     from rtsa.msk.stage import solve_load
 
     st = states.set_index("state")
@@ -72,6 +73,8 @@ def grid_load(items, tab9, tab10, model_name: str, constants: dict, solver_cfg: 
                 "angle_deg": geo.frames["target_x"].to_numpy(), "x": t["x"].to_numpy(),
                 "R_N": t["R_N"], "Rx_N": t["Rx_N"], "Ry_N": t["Ry_N"], "Rz_N": t["Rz_N"],
                 "converged": t["converged"], "residual_Nm": t["residual_Nm"],
+                "reserve_norm_Nm": t["reserve_norm_Nm"], "reserve_fraction": t["reserve_fraction"],
+                "reserve_flag": t["reserve_flag"],
             }))
     return pd.concat(parts, ignore_index=True)
 
@@ -125,6 +128,7 @@ def safe_zone(grid: pd.DataFrame) -> pd.DataFrame:
             "note_best": per_lat[best][1] if np.isfinite(best) else "no safe grid point",
             "safe_fraction": float((table.to_numpy() <= ref_load).mean()),
             "not_converged": int((~sub["converged"].astype(bool)).sum()),
+            "reserve_flagged": int(sub["reserve_flag"].astype(bool).sum()) if "reserve_flag" in sub else 0,
             "cor_medial_mm": float(sub["cor_medial_mm"].iat[0]) if "cor_medial_mm" in sub else float("nan"),
             "cor_inferior_mm": float(sub["cor_inferior_mm"].iat[0]) if "cor_inferior_mm" in sub else float("nan"),
             "parameter_source": sub["parameter_source"].iat[0] if "parameter_source" in sub else "",
@@ -139,6 +143,7 @@ LOAD_COLS = ["R_N", "Rx_N", "Ry_N", "Rz_N"]
 def compare_loads(before: pd.DataFrame, after: pd.DataFrame, motion: str, state: str) -> pd.DataFrame:
     """One trial and mode, before (anatomical) vs after (``state``), merged on the grid value x."""
     keep = ["x", "shoulder_elv_deg", "arm_elevation_deg", "cor_displacement_mm", *LOAD_COLS, "converged"]
+    keep += [c for c in ("reserve_flag",) if c in before and c in after]
     b = before[keep].rename(columns={c: f"{c}_before" for c in keep if c != "x"})
     a = after[keep].rename(columns={c: f"{c}_after" for c in keep if c != "x"})
     m = b.merge(a, on="x", how="outer").sort_values("x")
