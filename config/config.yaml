@@ -134,9 +134,9 @@ msk:                             # stage 5: muscle geometry, Hill-type models, G
   states:                        # model state -> list of edits of the model (anatomical = none)
     anatomical: []               # no edits
   load_states: [anatomical]      # states whose joint load this stage solves
-  x_axis:                        # frame grid and figure x axis per motion
-    abduction: shoulder_elv      # shoulder_elv | arm_elevation [deg] | cor_displacement [mm]
-    flexion: shoulder_elv
+  x_axis:                        # frame grid and figure x axis per motion (thesis 4.3, Tab. 8)
+    abduction: arm_elevation     # arm_elevation (thesis: vertical vs GH centre -> hand centre of mass, 90 = arm horizontal) | shoulder_elv (GH coordinate) [deg] | cor_displacement [mm]
+    flexion: arm_elevation
     shrug: cor_displacement
   step:                          # grid step of the x axis (raising phase), [deg] or [mm]
     shoulder_elv: 1.0            # [deg]
@@ -146,7 +146,7 @@ msk:                             # stage 5: muscle geometry, Hill-type models, G
   arm_bodies: [humerus, ulna, radius, hand] # bodies whose force equilibrium gives the GH reaction
   muscle_table: config/muscles.tsv      # Tab. 9
   segment_table: config/segments.tsv    # Tab. 10
-  muscle_parameters: table       # table (Tab. 9, generic lengths) | model (the .osim file's scaled values)
+  muscle_parameters: table       # table (Tab. 9, generic lengths; the thesis) | table_scaled (Tab. 9's lengths scaled to the model's musculotendon lengths) | model (the .osim file's scaled values)
   segment_masses: table          # table (Tab. 10) | model (the .osim file's masses)
   equilibrium_coordinates: [clav_prot, clav_elev, scapula_abduction, scapula_elevation,
                             scapula_upward_rot, scapula_winging, plane_elv, shoulder_elv, axial_rot]   # generalised forces the muscles balance
@@ -160,6 +160,9 @@ msk:                             # stage 5: muscle geometry, Hill-type models, G
     max_outer_iterations: 30     # sequential QP steps per frame
     activation_tol: 1.0e-6       # stop when activations change less [-]
     residual_tol_Nm: 1.0e-3      # equilibrium residual [N m] below which a frame counts as converged
+    reserve_optimal_force_Nm: 1.0 # reserve actuator per equilibrium coordinate: torque per unit control [N m]; 0 = none
+    reserve_weight: 1.0          # cost of a reserve's control^2 relative to a muscle's activation^2 [-]
+    reserve_flag_fraction: 0.05  # a frame whose reserve torque exceeds this fraction of the gravity torque is flagged [-]
   muscle_models:                 # constants of the Hill-type models (thesis 4.4; [-] unless named); schema has their meaning
     thelen:                      # Thelen 2003, eqs. 10, 17, 27
       gamma: 0.45                # CE shape factor
@@ -204,6 +207,11 @@ msk:                             # stage 5: muscle geometry, Hill-type models, G
     abduction: abd01
     flexion: flx01
     shrug: shrug01
+  body_mass_kg: 52.0             # body mass the loads are given in percent of [kg]: the model's and trials' subject (thesis 4.3: female, 26 y, 162 cm, 52 kg; Seth et al. 2019); Tab. 10's arm masses are Wu et al. 2016's reference arm
+  published:                     # the published findings beside the regenerated values (results/{msk,surgery}/published_comparison.tsv)
+    approx_rel: 0.25             # "about X" agrees when within this fraction of X [-]
+    negligible_pct: 10.0         # a change of the mean load below this is "negligible" / "slight" [%]
+    trials_spread_rel: 0.25      # "the trials agree": spread of the trials' mean loads below this fraction of their mean [-]
   opensim_comparison:            # on-demand target msk_opensim_comparison (not in `all`)
     trials: [abd01, flx01, shrug01] # trials compared
     model: thelen                # our muscle model compared with OpenSim

@@ -167,3 +167,28 @@ def test_missing_inputs_are_named_with_their_source(tmp_path):
     assert "model.osim is missing" in text and "abd01" in text
     assert "thoracoscapular" in text and "CC BY 4.0" in text
     assert check_msk_inputs(Path(__file__), {}) == []
+
+
+@needs_msk_model
+def test_arm_elevation_is_the_thesis_angle_arm_horizontal_at_90(poser):
+    """The thesis's elevation angle (4.3, Tab. 8): the frame exported at 90 deg of arm_elevation
+    has the line from the GH centre to the hand's centre of mass horizontal (perpendicular to
+    gravity), and 30 / 60 deg lie that far from the downward vertical; shoulder_elv is then
+    only ~60-65 deg (../shared/spec/opensim-notes.md)."""
+    from rtsa.msk.geometry import export_trial
+
+    geo = export_trial(MODEL, TRIAL, x_axis="arm_elevation", step=1.0, at=[30.0, 60.0, 90.0], poser=poser)
+    assert list(geo.frames["x_axis"]) == ["arm_elevation"] * 3
+    q_cols = [f"q:{c}" for c in geo.coordinates]
+    g = poser.gvec / np.linalg.norm(poser.gvec)
+    for (_, row), target in zip(geo.frames.iterrows(), (30.0, 60.0, 90.0)):
+        poser.pose(row[q_cols].to_numpy(float), assemble=False)
+        s = poser.state
+        cor = np.array(poser.cor_frame.getPositionInGround(s).to_numpy())
+        hand = np.array(poser.hand.findStationLocationInGround(s, poser.hand.getMassCenter()).to_numpy())
+        arm = (hand - cor) / np.linalg.norm(hand - cor)
+        assert np.degrees(np.arccos(arm @ g)) == pytest.approx(target, abs=0.05)
+        assert row["arm_elevation_deg"] == pytest.approx(target, abs=0.05)
+        if target == 90.0:
+            assert abs(arm @ g) < 1e-3                 # the arm horizontal
+            assert 55.0 < row["shoulder_elv_deg"] < 70.0

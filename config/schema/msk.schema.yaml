@@ -9,7 +9,8 @@ definitions:
   positive: {type: number, exclusiveMinimum: 0}
 required: [trials, states, load_states, x_axis, step, max_frames, arm_bodies, muscle_table,
            segment_table, muscle_parameters, segment_masses, equilibrium_coordinates, models,
-           reference_model, solver, muscle_models, curves, figure_trial, opensim_comparison]
+           reference_model, solver, muscle_models, curves, figure_trial, body_mass_kg, published,
+           opensim_comparison]
 properties:
   trials:
     type: object
@@ -33,7 +34,7 @@ properties:
   x_axis:
     type: object
     additionalProperties: false
-    description: "x axis of the frame grid and of the figures per motion: shoulder_elv (GH coordinate) [deg], arm_elevation (vertical vs GH centre -> hand centre of mass) [deg], cor_displacement (vertical GH centre displacement from the first sample) [mm]."
+    description: "x axis of the frame grid and of the figures per motion: arm_elevation (the thesis's elevation angle, 4.3 / Tab. 8: between the vertical and the line from the GH centre of rotation to the hand's centre of mass; 90 deg = arm horizontal) [deg], shoulder_elv (the GH coordinate of the model) [deg], cor_displacement (vertical GH centre displacement from the first sample) [mm]."
     required: [abduction, flexion, shrug]
     properties:
       abduction: {$ref: "#/definitions/axis"}
@@ -63,10 +64,23 @@ properties:
   segment_table:
     type: string
     description: "Tab. 10: body, mass_kg [kg]; bodies not listed keep the model's mass."
+  body_mass_kg:
+    type: number
+    exclusiveMinimum: 0
+    description: "Body mass [kg] whose weight (m g) the loads are given in percent of (the subject of the model and trials)."
+  published:
+    type: object
+    additionalProperties: false
+    description: "Judging the published findings (thesis 5.3-5.6) beside the regenerated values; reports only, never a target."
+    required: [approx_rel, negligible_pct, trials_spread_rel]
+    properties:
+      approx_rel: {type: number, exclusiveMinimum: 0, description: "'About X' agrees when the value is within this fraction of X [-]."}
+      negligible_pct: {type: number, exclusiveMinimum: 0, description: "A change of the mean load below this is negligible / slight [%]."}
+      trials_spread_rel: {type: number, exclusiveMinimum: 0, description: "The trials agree when the spread (max - min) of their mean loads is below this fraction of their mean [-]."}
   muscle_parameters:
     type: string
-    enum: [table, model]
-    description: Muscle parameters from the table (Tab. 9) or from the .osim model file.
+    enum: [table, table_scaled, model]
+    description: "Muscle parameters: table (Tab. 9, the thesis's generic lengths), table_scaled (Tab. 9's optimal fibre and tendon slack lengths scaled per muscle to the model's musculotendon length at optimum, l_opt cos(alpha) + l_slack) or model (the .osim file's subject-scaled values)."
   segment_masses:
     type: string
     enum: [table, model]
@@ -88,7 +102,8 @@ properties:
     type: object
     additionalProperties: false
     required: [activation_min, activation_max, tendon, passive_fibre, max_outer_iterations,
-               activation_tol, residual_tol_Nm]
+               activation_tol, residual_tol_Nm, reserve_optimal_force_Nm, reserve_weight,
+               reserve_flag_fraction]
     properties:
       activation_min: {type: number, minimum: 0, maximum: 1, description: "Lower activation bound [-]."}
       activation_max: {type: number, minimum: 0, maximum: 1, description: "Upper activation bound [-]."}
@@ -97,6 +112,9 @@ properties:
       max_outer_iterations: {type: integer, minimum: 1, description: "Sequential QP steps per frame."}
       activation_tol: {type: number, exclusiveMinimum: 0, description: "Stop when activations change less [-]."}
       residual_tol_Nm: {type: number, exclusiveMinimum: 0, description: "Largest equilibrium residual of a converged frame [N m]."}
+      reserve_optimal_force_Nm: {type: number, minimum: 0, description: "Reserve actuator (ideal torque) per equilibrium coordinate: torque per unit control [N m]; 0 = no reserves."}
+      reserve_weight: {type: number, exclusiveMinimum: 0, description: "Weight of a reserve's control^2 in the cost, relative to a muscle's activation^2 [-]."}
+      reserve_flag_fraction: {type: number, minimum: 0, description: "A frame whose reserve torque norm exceeds this fraction of the norm of the posture's gravity torque is flagged (reserve_flag) [-]."}
   muscle_models:
     type: object
     additionalProperties: false

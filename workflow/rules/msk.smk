@@ -119,6 +119,8 @@ rule msk_load_summary:
         MSK.load_tables(config),
     output:
         report(MSK.SUMMARY, caption="../report/msk_load_summary.rst", category="5.3 Joint load"),
+    params:
+        body_mass_kg=MSK_CFG["body_mass_kg"],
     log:
         "logs/msk/load_summary.log",
     benchmark:
@@ -127,9 +129,53 @@ rule msk_load_summary:
         "../scripts/msk_summary.py"
 
 
+rule msk_published_comparison:
+    """The thesis's published findings of 5.3-5.4 beside the regenerated values."""
+    input:
+        MSK.published_inputs(config),
+    output:
+        report(MSK.PUBLISHED, caption="../report/msk_published_comparison.rst", category="5.3 Joint load"),
+    params:
+        published=MSK_CFG["published"],
+        body_mass_kg=MSK_CFG["body_mass_kg"],
+        figure_trial=MSK_CFG["figure_trial"],
+        trials=MSK_CFG["trials"],
+        x_axis=MSK_CFG["x_axis"],
+        reference_model=MSK_CFG["reference_model"],
+        tolerance=config["surgery"]["safe_zone"]["angle_tolerance_deg"],
+    log:
+        "logs/msk/published_comparison.log",
+    benchmark:
+        "benchmarks/msk/published_comparison.tsv"
+    script:
+        "../scripts/msk_published_comparison.py"
+
+
 if msk_enabled():
 
     register(outputs=MSK.outputs(config), raw=MSK.raw_inputs(config))
+
+
+# --------------------------------------------------------------------------- on demand
+rule msk_feasibility:
+    """Which msk.muscle_parameters setting lets each muscle model carry every active frame
+    without reserve actuators (not part of `all`)."""
+    input:
+        model=MSK_MODEL,
+        geometry=expand(MSK.GEOMETRY, state="anatomical", trial=MSK_TRIALS),
+        muscles=MSK_CFG["muscle_table"],
+        segments=MSK.TAB10,
+    output:
+        report(MSK.FEASIBILITY, caption="../report/msk_feasibility.rst", category="5.3 Joint load"),
+    params:
+        models=MSK_CFG["models"],
+        **MSK_SOLVER,
+    log:
+        "logs/msk/feasibility.log",
+    benchmark:
+        "benchmarks/msk/feasibility.tsv"
+    script:
+        "../scripts/msk_feasibility.py"
 
 
 # --------------------------------------------------------------------------- the peer (on demand)

@@ -31,8 +31,35 @@ X_COLUMN = {"shoulder_elv": "shoulder_elv_deg", "arm_elevation": "arm_elevation_
 
 
 # --------------------------------------------------------------------------- Tab. 9, Tab. 10
+MUSCLE_PARAMETER_SOURCES = ("table", "table_scaled", "model")
+
+
+def scale_table_lengths(out: pd.DataFrame) -> pd.DataFrame:
+    """``table_scaled``: Tab. 9's optimal fibre and tendon slack lengths scaled to the model's
+    musculotendon length, the usual way to put generic parameters on a scaled model (as
+    OpenSim's Scale tool does): per muscle one factor
+
+        s = (l_opt,model cos(alpha) + l_slack,model) / (l_opt,Tab9 cos(alpha) + l_slack,Tab9),
+
+    the musculotendon length at which the model's muscle is at optimal fibre length with a slack
+    tendon over Tab. 9's, so Tab. 9's fibre-to-tendon ratio is kept and the optimum sits at the
+    same musculotendon length as in the model. alpha is Tab. 9's pennation (kept, as f_max)."""
+    out = out.copy()
+    cos_a = np.cos(np.radians(out["pennation_deg"].to_numpy(float)))
+    model_len = out["model_l_opt_m"].to_numpy(float) * cos_a + out["model_l_slack_m"].to_numpy(float)
+    table_len = out["l_opt_m"].to_numpy(float) * cos_a + out["l_slack_m"].to_numpy(float)
+    factor = model_len / table_len
+    out["table_l_opt_m"] = out["l_opt_m"]
+    out["table_l_slack_m"] = out["l_slack_m"]
+    out["l_opt_m"] = out["l_opt_m"] * factor
+    out["l_slack_m"] = out["l_slack_m"] * factor
+    out["length_scale"] = factor
+    return out
+
+
 def muscle_parameters(model_path: str | Path, table_path: str | Path, source: str) -> pd.DataFrame:
-    """Tab. 9 as used: f_max_N, l_opt_m, l_slack_m, pennation_deg from the table or the model,
+    """Tab. 9 as used: f_max_N, l_opt_m, l_slack_m, pennation_deg from the table, the table
+    scaled to the model's musculotendon lengths (:func:`scale_table_lengths`) or the model,
     with the model's own values beside (model_*) and the source of the used values."""
     from rtsa.msk.osim import load_model, model_muscle_parameters
 
@@ -52,8 +79,10 @@ def muscle_parameters(model_path: str | Path, table_path: str | Path, source: st
     if source == "model":
         for col in ("f_max_N", "l_opt_m", "l_slack_m", "pennation_deg"):
             out[col] = out[f"model_{col}"]
+    elif source == "table_scaled":
+        out = scale_table_lengths(out)
     elif source != "table":
-        raise ValueError(f"muscle_parameters must be 'table' or 'model', not {source!r}")
+        raise ValueError(f"muscle_parameters must be one of {MUSCLE_PARAMETER_SOURCES}, not {source!r}")
     out["parameter_source"] = source
     return out
 
@@ -163,11 +192,52 @@ def solve_load(geo: Geometry, tab9: pd.DataFrame, tab10: pd.DataFrame, model_nam
     return out
 
 
-def load_summary(tables: list[pd.DataFrame]) -> pd.DataFrame:
-    """One row per state, model, trial and mode: frames, converged, residual, peak load."""
+G = 9.80665  # standard gravity [m/s^2] (the model's gravity is 9.80665 as well)
+
+
+def percent_body_weight(force_N, body_mass_kg: float | None):
+    """A force in percent of the body weight m g (NaN without a body mass)."""
+    if not body_mass_kg:
+        return np.nan * np.asarray(force_N, float)
+    return 100.0 * np.asarray(force_N, float) / (body_mass_kg * G)
+
+
+def feasibility(geometries: list[Geometry], tab9_by_source: dict[str, pd.DataFrame], tab10: pd.DataFrame,
+                models: list[str], constants: dict, solver_cfg: dict, equilibrium_coordinates: list[str],
+                arm_bodies: list[str]) -> pd.DataFrame:
+    """Which muscle-parameter setting lets each muscle model carry every active frame without
+    reserve actuators: per source, model and trial, the frames and how many the muscles alone
+    cannot balance (reserves off, ``converged`` False), with the largest residual."""
+    cfg = {**solver_cfg, "reserve_optimal_force_Nm": 0.0}
+    rows = []
+    for source, tab9 in tab9_by_source.items():
+        for name in models:
+            for geo in geometries:
+                t = solve_load(geo, tab9, tab10, name, constants, cfg, equilibrium_coordinates, arm_bodies,
+                               modes=("active",))["active"].table
+                bad = ~t["converged"].astype(bool)
+                rows.append({"muscle_parameters": source, "model": name, "trial": t["trial"].iat[0],
+                             "frames": len(t), "infeasible": int(bad.sum()),
+                             "max_residual_Nm": float(t["residual_Nm"].max()),
+                             "solve_cpu_ms_per_frame": float(t["solve_cpu_ms"].mean())})
+    out = pd.DataFrame(rows)
+    tot = out.groupby(["muscle_parameters", "model"], sort=False)[["frames", "infeasible"]].sum().reset_index()
+    tot["trial"] = "all"
+    tot["max_residual_Nm"] = out.groupby(["muscle_parameters", "model"], sort=False)["max_residual_Nm"].max().to_numpy()
+    tot["solve_cpu_ms_per_frame"] = np.nan
+    out = pd.concat([out, tot[out.columns]], ignore_index=True)
+    out["feasible_without_reserves"] = out["infeasible"] == 0
+    return out
+
+
+def load_summary(tables: list[pd.DataFrame], body_mass_kg: float | None = None) -> pd.DataFrame:
+    """One row per state, model, trial and mode: frames, converged, residual, peak load (also in
+    percent body weight with ``body_mass_kg``), reserve usage (frames flagged, largest reserve
+    torque and its fraction of the gravity torque) and the solver's time per frame."""
     rows = []
     for t in tables:
         i = int(t["R_N"].to_numpy().argmax())
+        flag = t["reserve_flag"].astype(bool) if "reserve_flag" in t else pd.Series(False, index=t.index)
         rows.append({
             "state": t["state"].iat[0], "model": t["model"].iat[0], "trial": t["trial"].iat[0],
             "mode": t["mode"].iat[0], "frames": len(t), "converged": int(t["converged"].sum()),
@@ -175,6 +245,10 @@ def load_summary(tables: list[pd.DataFrame]) -> pd.DataFrame:
             "max_residual_Nm": float(t["residual_Nm"].max()),
             "peak_R_N": float(t["R_N"].iat[i]), "x_at_peak": float(t["x"].iat[i]),
             "mean_R_N": float(t["R_N"].mean()),
+            "peak_R_pct_bw": percent_body_weight(float(t["R_N"].iat[i]), body_mass_kg),
+            "reserve_flagged": int(flag.sum()),
+            "max_reserve_Nm": float(t["reserve_norm_Nm"].max()) if "reserve_norm_Nm" in t else np.nan,
+            "max_reserve_fraction": float(t["reserve_fraction"].max()) if "reserve_fraction" in t else np.nan,
             "solve_ms_per_frame": float(t["solve_ms"].mean()) if "solve_ms" in t else np.nan,
             "solve_cpu_ms_per_frame": float(t["solve_cpu_ms"].mean()) if "solve_cpu_ms" in t else np.nan,
         })

@@ -16,6 +16,8 @@ TAB10 = f"{MSK}/tab10_segments.tsv"
 CURVES = f"{MSK}/curves/force_length.tsv"
 SUMMARY = f"{MSK}/load_summary.tsv"
 OPENSIM_COMPARISON = f"{MSK}/opensim_comparison.tsv"
+FEASIBILITY = f"{MSK}/feasibility.tsv"
+PUBLISHED = f"{MSK}/published_comparison.tsv"
 OPENSIM_FRAMES = MSK + "/opensim/{trial}.tsv"
 MODELS = "haeufle|thelen|mclean|geyer"  # the four Hill-type models (wildcard constraint)
 
@@ -64,8 +66,14 @@ def solver_params(config) -> dict:
             "equilibrium_coordinates": m["equilibrium_coordinates"], "arm_bodies": m["arm_bodies"]}
 
 
+def published_inputs(config) -> list[str]:
+    """Load tables the published-findings rows of the joint-load chapter read (anatomical
+    state, every model and trial, active and passive)."""
+    return load_tables(config, ["anatomical"])
+
+
 def outputs(config) -> list[str]:
-    return [TAB08, TAB09, TAB10, CURVES, SUMMARY] + load_tables(config)
+    return [TAB08, TAB09, TAB10, CURVES, SUMMARY, PUBLISHED] + load_tables(config)
 
 
 def raw_inputs(config) -> list[str]:
