@@ -168,6 +168,7 @@ chapters:
       - results/msk/tab08_motions.tsv
       - results/msk/tab09_muscles.tsv
       - results/msk/tab10_segments.tsv
+      - results/msk/published_comparison.tsv
     missing: >-
       no musculoskeletal model was configured or found (config data.msk.model_dir =
       '{{ cfg("data.msk.model_dir") }}'; the model and trials are the SimTK project
@@ -180,6 +181,14 @@ chapters:
       quasi-statically by minimising the sum of squared activations under equilibrium of the
       generalised forces, active (gravity, optimised activations) and passive (no activation, no
       gravity); the glenohumeral reaction force follows from the force equilibrium of the arm.
+      One reserve actuator per equilibrium coordinate (optimal force
+      {{ cfg("msk.solver.reserve_optimal_force_Nm") }} N m, weight {{ cfg("msk.solver.reserve_weight") }})
+      lets every frame be solved; its torque is reported per frame and coordinate, and a frame whose
+      reserve exceeds {{ cfg("msk.solver.reserve_flag_fraction") }} of the gravity torque is flagged.
+      Elevation is the thesis's angle (4.3, Tab. 8): between the vertical and the line from the
+      glenohumeral centre of rotation to the hand's centre of mass, 90 deg with the arm horizontal
+      (x axis per motion: {{ cfg("msk.x_axis") }}). Loads in percent body weight refer to
+      {{ cfg("msk.body_mass_kg") }} kg, the subject of the model and trials.
     tables:
       - title: "Tab. 8 Motions"
         file: results/msk/tab08_motions.tsv
@@ -189,8 +198,16 @@ chapters:
         columns: [muscle, label, group, f_max_N, l_opt_m, l_slack_m, pennation_deg, vdh_bundles, excluded_rtsa, parameter_source]
       - title: "Tab. 10 Segment masses"
         file: results/msk/tab10_segments.tsv
-      - title: "Joint load per trial, model and mode (convergence, residual, solver time)"
+      - title: "Joint load per trial, model and mode (convergence, reserve use, residual, solver time)"
         file: results/msk/load_summary.tsv
+        columns: [model, trial, mode, frames, converged, reserve_flagged, max_reserve_Nm, max_reserve_fraction, peak_R_N, peak_R_pct_bw, x_at_peak, mean_R_N, solve_cpu_ms_per_frame]
+      - title: "Published finding | regenerated value | agrees? (thesis 5.3-5.4 and discussion; results/msk/published_comparison.tsv)"
+        file: results/msk/published_comparison.tsv
+        columns: [finding, thesis, published, regenerated, agrees, note, thesis_reason, files]
+      - title: "Muscle-parameter settings: active frames the muscles cannot carry without reserve actuators"
+        file: results/msk/feasibility.tsv
+        where: {trial: [all]}
+        optional: true
       - title: "Against OpenSim's StaticOptimization and JointReaction"
         file: results/msk/opensim_comparison.tsv
         optional: true
@@ -202,6 +219,7 @@ chapters:
       - results/surgery/states.tsv
       - results/surgery/comparison_summary.tsv
       - results/surgery/safe_zone.tsv
+      - results/surgery/published_comparison.tsv
     missing: "the virtual RTSA needs the joint-load stage (a musculoskeletal model)"
     method: |
       Model states are copies of the OpenSim model edited by code: without subscapularis,
@@ -219,4 +237,7 @@ chapters:
         file: results/surgery/comparison_summary.tsv
       - title: "Safe zone: largest prolongation below the anatomical load [mm]"
         file: results/surgery/safe_zone.tsv
-        columns: [motion, angle_deg, mode, anatomical_R_N, largest_prolongation_lat0_mm, best_lateral_mm, largest_prolongation_best_mm, not_converged, parameter_source]
+        columns: [motion, angle_deg, mode, anatomical_R_N, largest_prolongation_lat0_mm, best_lateral_mm, largest_prolongation_best_mm, not_converged, reserve_flagged, parameter_source]
+      - title: "Published finding | regenerated value | agrees? (thesis 5.5-5.6 and conclusions; results/surgery/published_comparison.tsv)"
+        file: results/surgery/published_comparison.tsv
+        columns: [finding, thesis, published, regenerated, agrees, note, thesis_reason, files]

@@ -181,6 +181,23 @@ rule surgery_comparison:
         "../scripts/surgery_comparison.py"
 
 
+rule surgery_published_comparison:
+    """The thesis's published findings of 5.5-5.6 and its conclusions beside the regenerated values."""
+    input:
+        **SURG.published_inputs(config),
+    output:
+        report(SURG.PUBLISHED, caption="../report/surgery_published_comparison.rst", category="5.5 Virtual RTSA"),
+    params:
+        published=SURG_MSK_CFG["published"],
+        body_mass_kg=SURG_MSK_CFG["body_mass_kg"],
+    log:
+        "logs/surgery/published_comparison.log",
+    benchmark:
+        "benchmarks/surgery/published_comparison.tsv"
+    script:
+        "../scripts/surgery_published_comparison.py"
+
+
 if msk_enabled():
 
     register(outputs=SURG.outputs(config))

@@ -21,6 +21,7 @@ GRID_TRIAL_LOAD = SURGERY + "/grid/load_{gtrial}.tsv"
 GRID_LOAD = f"{SURGERY}/grid_load.tsv"
 SAFE_ZONE = f"{SURGERY}/safe_zone.tsv"
 COMPARISON_SUMMARY = f"{SURGERY}/comparison_summary.tsv"
+PUBLISHED = f"{SURGERY}/published_comparison.tsv"
 
 
 def comparison(state: str) -> str:
@@ -29,7 +30,16 @@ def comparison(state: str) -> str:
 
 
 def outputs(config) -> list[str]:
-    return [STATES, GRID_LOAD, SAFE_ZONE, comparison("no_rc"), comparison("rtsa"), COMPARISON_SUMMARY]
+    return [STATES, GRID_LOAD, SAFE_ZONE, comparison("no_rc"), comparison("rtsa"), COMPARISON_SUMMARY, PUBLISHED]
+
+
+def published_inputs(config) -> dict[str, str]:
+    """The files the published-findings rows of the RTSA chapter read (rtsa.msk.published)."""
+    s = config["surgery"]
+    trial = s["comparison_trials"]["abduction"]
+    return {"summary": COMPARISON_SUMMARY, "comparison_rtsa": comparison("rtsa"), "safe_zone": SAFE_ZONE,
+            "grid": GRID_LOAD, "before": load_table("anatomical", trial, "active", s["model"]),
+            "after": load_table("rtsa", trial, "active", s["model"])}
 
 
 def statistics_input(config, cohort_statistics: str) -> list[str]:
