@@ -39,7 +39,7 @@ def test_stage_runs_and_reports_every_frame(repo_config, tmp_path):
     for rel in ("logs/msk/geometry/anatomical/abd01.log", "benchmarks/msk/load/anatomical/mclean/shrug01.tsv"):
         assert (wd / rel).stat().st_size > 0, rel
     motions = pd.read_csv(wd / MSK / "tab08_motions.tsv", sep="\t")
-    assert list(motions["x_axis"]) == ["shoulder_elv", "shoulder_elv", "cor_displacement"]
+    assert list(motions["x_axis"]) == ["arm_elevation", "arm_elevation", "cor_displacement"]
 
 
 def test_missing_model_stops_the_run_at_start(repo_config, tmp_path):
