@@ -156,3 +156,38 @@ def test_real_geometry_equilibrium_holds(name, tmp_path):
         # abducting against gravity loads the joint more than the passive tissue does
         assert act["R_N"].iat[-1] > pas["R_N"].iat[-1]
         assert act["a:DeltoideusScapula_M"].iat[-1] > 0.01
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_qp_dual_newton_matches_scipy_on_random_bounded_problems(seed):
+    """The dual Newton QP against scipy: SLSQP (to 1e-5) and BVLS (``lsq_linear``, the fallback,
+    forced here by ``newton_steps=0``; its penalised problem is solved less exactly, so its
+    objective is never below ours and its activations agree to 5e-3), on random problems with
+    bounded muscles and unbounded reserve-like columns, from a cold and from a warm start."""
+    from scipy.optimize import minimize
+
+    rng = np.random.default_rng(100 + seed)
+    m, n, k = int(rng.integers(3, 10)), int(rng.integers(12, 40)), int(rng.integers(0, 2)) * 3
+    A = np.hstack([rng.normal(size=(m, n)) * rng.uniform(1, 50, n), np.eye(m)[:, :k] * 0.5])
+    lo = np.concatenate([rng.uniform(0.0, 0.05, n), np.full(k, -np.inf)])
+    hi = np.concatenate([rng.uniform(0.5, 1.0, n), np.full(k, np.inf)])
+    x = np.concatenate([rng.uniform(lo[:n], hi[:n]), rng.normal(size=k)])
+    b = A @ x                                         # feasible by construction
+    q = so.qp_min_norm(A, b, lo, hi)
+    ref = so.qp_min_norm(A, b, lo, hi, newton_steps=0)  # scipy BVLS
+    assert q.feasible and ref.feasible and q.residual <= 1e-8 * (1 + np.abs(b).max())
+    assert np.all(q.a >= lo) and np.all(q.a <= hi)
+    assert np.allclose(q.a, ref.a, atol=5e-3)
+    assert q.a @ q.a <= ref.a @ ref.a + 1e-9
+    bnd = [(l if np.isfinite(l) else None, h if np.isfinite(h) else None) for l, h in zip(lo, hi)]
+    sl = minimize(lambda a: a @ a, x, jac=lambda a: 2 * a, bounds=bnd, method="SLSQP",
+                  constraints=[{"type": "eq", "fun": lambda a: A @ a - b, "jac": lambda a: A}],
+                  options={"ftol": 1e-14, "maxiter": 1000})
+    assert np.allclose(q.a, sl.x, atol=1e-5) and q.a @ q.a <= sl.fun + 1e-9
+    # warm start from a nearby problem's dual: the same optimum
+    b2 = b + rng.normal(size=m) * 0.05 * np.abs(b).max()
+    if k == 0:
+        b2 = A @ np.concatenate([np.clip(x[:n] * 1.02, lo[:n], hi[:n]), x[n:]])
+    w = so.qp_min_norm(A, b2, lo, hi, mu0=q.mu)
+    c = so.qp_min_norm(A, b2, lo, hi)
+    assert w.warm and w.feasible and not c.warm and np.allclose(w.a, c.a, atol=1e-9)

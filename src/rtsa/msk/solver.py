@@ -13,8 +13,10 @@ G^T lambda are free, so only the projected equations must hold.
 
 Each frame is a sequential QP: F(a) is linearised around the current a (exact dF/da from the
 tendon equilibrium), the QP  min |a|^2  s.t.  A a = b, a_min <= a <= a_max  is solved exactly
-as a bounded least-squares problem with a heavy penalty on A a - b (active-set BVLS, about
-0.5 ms for 33 muscles), and the step is repeated until a stops changing. The first frame starts
+by damped Newton steps on its dual (a = clip(A^T mu, a_min, a_max); a few 9 x 9 solves, warm
+started from the previous QP's mu), with a bounded least-squares fallback (heavy penalty on
+A a - b, active-set BVLS) for equations that cannot be met, and the step is repeated until a
+stops changing. The first frame starts
 from a_min, every later frame from the previous frame's activations and fibre lengths (warm
 start). In the rigid-tendon limit F is linear in a and one step is exact.
 Reserve actuators (the field's practice, e.g. OpenSim's CoordinateActuators in static
@@ -62,25 +64,72 @@ class QPResult:
     residual: float
     feasible: bool
     mu: np.ndarray | None = None   # dual: a = clip(A^T mu, lo, hi) (None if not recovered)
-    warm: bool = False             # solved by the warm-started Newton steps
+    warm: bool = False             # the dual Newton steps started from the given mu0
 
 
 def _tol(b, feasible_tol):
     return feasible_tol * (1.0 + float(np.max(np.abs(b), initial=0.0)))
 
 
+def _dual(A, b, lo, hi, mu):
+    """The concave dual of min 1/2 |a|^2 s.t. A a = b, lo <= a <= hi at ``mu``:
+    q(mu) = min over the box of 1/2 |a|^2 - mu^T (A a - b), attained at a = clip(A^T mu)."""
+    u = A.T @ mu
+    a = np.clip(u, lo, hi)
+    return u, a, float(b @ mu - u @ a + 0.5 * (a @ a))
+
+
+def _dual_newton(A, b, lo, hi, mu, tol, steps):
+    """Semismooth Newton ascent on the dual (:func:`_dual`): the gradient is the residual
+    r = b - A clip(A^T mu), the generalised Hessian -A_S A_S^T over the free set S; each step is
+    backtracked until the dual increases (Armijo), so it converges from any start when the
+    problem is feasible (with reserve actuators, whose unbounded columns keep A_S A_S^T positive
+    definite, it always is). Returns (a, mu, residual) or None when it does not converge within
+    ``steps`` (infeasible equations, a degenerate free set)."""
+    m = len(b)
+    u, a, q = _dual(A, b, lo, hi, mu)
+    eye = np.eye(m)
+    for _ in range(steps):
+        r = b - A @ a
+        res = float(np.max(np.abs(r)))
+        if res <= tol:
+            return a, mu, res
+        S = (u > lo) & (u < hi)
+        AS = A[:, S]
+        H = AS @ AS.T
+        try:
+            d = np.linalg.solve(H + (1e-12 * np.trace(H) / m + 1e-300) * eye, r)
+        except np.linalg.LinAlgError:
+            return None
+        slope = float(r @ d)
+        if not slope > 0.0:
+            return None
+        t = 1.0
+        while True:
+            mu_t = mu + t * d
+            u_t, a_t, q_t = _dual(A, b, lo, hi, mu_t)
+            if q_t >= q + 1e-4 * t * slope or np.max(np.abs(b - A @ a_t)) <= tol:
+                break
+            t *= 0.5
+            if t < 1e-10:
+                return None
+        mu, u, a, q = mu_t, u_t, a_t, q_t
+    return None
+
+
 def qp_min_norm(A, b, lo, hi, *, mu0=None, weight: float = 1e8, feasible_tol: float = 1e-9,
-                newton_steps: int = 8) -> QPResult:
+                newton_steps: int = 40) -> QPResult:
     """min sum(a^2) s.t. A a = b, lo <= a <= hi.
 
     The optimum is a = clip(A^T mu, lo, hi) for the mu that solves A a = b (KKT conditions of
-    the separable objective). Warm start: from the previous frame's ``mu0``, a few Newton steps
-    on that piecewise-linear equation (each one solve with the free set's A_S A_S^T), accepted
-    when the equations hold. Otherwise (cold start, change of active set that Newton does not
-    settle, infeasible equations) the exact fallback: the bounded least-squares problem
-    min |a|^2 + weight |A a - b|^2 by the active-set BVLS method (scipy ``lsq_linear``), whose
-    result is the least-squares compromise when the equations cannot be met within the bounds
-    (``feasible`` False). Variables with lo == hi are fixed."""
+    the separable objective). It is found by damped semismooth Newton steps on the dual
+    (:func:`_dual_newton`, each one solve with the free set's A_S A_S^T), started from the
+    previous frame's ``mu0`` (warm start) or from the least-norm multipliers (A A^T)^-1 b, and
+    accepted when the equations hold. Otherwise (infeasible equations, no convergence) the exact
+    fallback: the bounded least-squares problem min |a|^2 + weight |A a - b|^2 by the active-set
+    BVLS method (scipy ``lsq_linear``), whose result is the least-squares compromise when the
+    equations cannot be met within the bounds (``feasible`` False). Variables with lo == hi are
+    fixed."""
     A = np.asarray(A, float)
     b = np.asarray(b, float)
     lo = np.asarray(lo, float)
@@ -89,20 +138,15 @@ def qp_min_norm(A, b, lo, hi, *, mu0=None, weight: float = 1e8, feasible_tol: fl
     if m == 0:
         return QPResult(np.clip(np.zeros(A.shape[1]), lo, hi), 0.0, True, np.zeros(0))
     tol = _tol(b, feasible_tol)
-    if mu0 is not None and len(mu0) == m:
+    warm = mu0 is not None and len(mu0) == m
+    if warm:
         mu = np.asarray(mu0, float).copy()
-        for _ in range(newton_steps):
-            u = A.T @ mu
-            a = np.clip(u, lo, hi)
-            r = b - A @ a
-            if np.max(np.abs(r)) <= tol:
-                return QPResult(a, float(np.max(np.abs(r))), True, mu, True)
-            S = (u > lo) & (u < hi)
-            H = A[:, S] @ A[:, S].T
-            try:
-                mu = mu + np.linalg.solve(H + 1e-12 * np.trace(H) * np.eye(m) / m, r)
-            except np.linalg.LinAlgError:
-                break
+    else:
+        mu = np.linalg.lstsq(A @ A.T, b, rcond=None)[0]
+    newton = _dual_newton(A, b, lo, hi, mu, tol, newton_steps)
+    if newton is not None:
+        a, mu, res = newton
+        return QPResult(a, res, True, mu, warm)
     a = lo.copy()
     free = hi > lo
     rhs = b - A[:, ~free] @ lo[~free]
