@@ -30,6 +30,8 @@ class Equilibrium:
     f_pee: np.ndarray       # passive fibre force [N] (before pennation)
     iterations: int
     converged: np.ndarray   # bool, same shape
+    dl_da: np.ndarray | None = None     # dl_CE/da [m per unit activation] (implicit differentiation)
+    dl_dmtc: np.ndarray | None = None   # dl_CE/dl_MTC [-]
 
 
 def fibre(model: HillModel, l_ce, a, passive: bool = True):
@@ -53,11 +55,12 @@ def solve(model: HillModel, l_mtc, a, *, passive: bool = True, rigid: bool = Fal
         l = hi.copy()
         fce, dce, fpe, dpe = fibre(model, l, a, passive)
         f = a * fce + fpe
-        return Equilibrium(l, cos_a * f, cos_a * fce, a * fce, fpe, 0, np.ones(l.shape, bool))
+        return Equilibrium(l, cos_a * f, cos_a * fce, a * fce, fpe, 0, np.ones(l.shape, bool),
+                           np.zeros(l.shape), np.ones(l.shape))
     tendon = np.broadcast_to(tendon, l_mtc.shape)
     scale = p.f_max * tol_rel
     # lower end of the bracket: widen until F_SEE exceeds a F_max(+F_min) + F_PEE(hi)
-    fpe_hi = fibre(model, hi, a, passive)[2]
+    fpe_hi = model.pee(hi)[0] if passive else 0.0
     need = np.maximum(a, 0) * p.f_max * 1.01 + fpe_hi + 1e-9
     ls = np.where(p.l_slack > 0, p.l_slack, 1.0)
     try:  # analytic inverse of the SEE relation
@@ -80,13 +83,15 @@ def solve(model: HillModel, l_mtc, a, *, passive: bool = True, rigid: bool = Fal
         l = np.clip(np.asarray(l_guess, float), lo, hi)
     it = 0
     conv = ~tendon
+    current = False  # fce ... dse are those of the current l
     for it in range(1, max_iter + 1):
         fce, dce, fpe, dpe = fibre(model, l, a, passive)
         fse, dse = model.see(l_mtc - l)
         g = a * fce + fpe - fse
         dg = a * dce + dpe + dse
         conv = (np.abs(g) <= scale) | ~tendon | ((hi - lo) <= 1e-13)
-        if np.all(conv):
+        if conv.all():
+            current = True
             break
         lo = np.where(g < 0, l, lo)
         hi_new = np.where(g > 0, l, hi)
@@ -96,19 +101,27 @@ def solve(model: HillModel, l_mtc, a, *, passive: bool = True, rigid: bool = Fal
         ok = (dg > 0) & (newton > lo) & (newton < hi)
         l_new = np.where(ok, newton, 0.5 * (lo + hi))
         l = np.where(conv, l, l_new)
-    fce, dce, fpe, dpe = fibre(model, l, a, passive)
-    fse, dse = model.see(l_mtc - l)
+    if not current:
+        fce, dce, fpe, dpe = fibre(model, l, a, passive)
+        fse, dse = model.see(l_mtc - l)
     fib = a * fce + fpe
     den = a * dce + dpe + dse
     with np.errstate(divide="ignore", invalid="ignore"):
         dfda_t = np.where(den > 1e-12, dse * fce / den, fce)
-    # rigid or no tendon: force is the fibre force at l_MTC - l_slack
+        dl_da = np.where(den > 1e-12, -fce / den, 0.0)
+        dl_dmtc = np.where(den > 1e-12, dse / den, 1.0)
+    # rigid or no tendon: force is the fibre force at l_MTC - l_slack, where l already is (its
+    # bracket is that one point), so fce ... dpe above are those of the rigid muscle
     l = np.where(tendon, l, l_mtc - p.l_slack)
-    if not np.all(tendon):
-        fce_r, _, fpe_r, _ = fibre(model, l, a, passive)
-        fib = np.where(tendon, fib, a * fce_r + fpe_r)
-        dfda_t = np.where(tendon, dfda_t, fce_r)
-        fce = np.where(tendon, fce, fce_r)
-        fpe = np.where(tendon, fpe, fpe_r)
+    if not tendon.all():
+        dfda_t = np.where(tendon, dfda_t, fce)
+        dl_da = np.where(tendon, dl_da, 0.0)
+        dl_dmtc = np.where(tendon, dl_dmtc, 1.0)
     force = np.where(tendon, fse, fib)
-    return Equilibrium(l, cos_a * force, cos_a * dfda_t, a * fce, fpe, it, conv)
+    return Equilibrium(l, cos_a * force, cos_a * dfda_t, a * fce, fpe, it, conv, dl_da, dl_dmtc)
+
+
+def predict(eq: Equilibrium, l_mtc_from, a_from, l_mtc, a):
+    """First-order guess of l_CE at (l_mtc, a) from the equilibrium ``eq`` solved at
+    (l_mtc_from, a_from), for the next solve's ``l_guess`` (it only sets where Newton starts)."""
+    return eq.l_ce + eq.dl_da * (np.asarray(a) - a_from) + eq.dl_dmtc * (np.asarray(l_mtc) - l_mtc_from)

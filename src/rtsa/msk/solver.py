@@ -102,7 +102,7 @@ def _dual_newton(A, b, lo, hi, mu, tol, steps):
         except np.linalg.LinAlgError:
             return None
         slope = float(r @ d)
-        if not slope > 0.0:
+        if not (slope > 0.0 and np.isfinite(slope)):
             return None
         t = 1.0
         while True:
@@ -111,7 +111,7 @@ def _dual_newton(A, b, lo, hi, mu, tol, steps):
             if q_t >= q + 1e-4 * t * slope or np.max(np.abs(b - A @ a_t)) <= tol:
                 break
             t *= 0.5
-            if t < 1e-10:
+            if t < 1e-10 or not np.isfinite(q_t):
                 return None
         mu, u, a, q = mu_t, u_t, a_t, q_t
     return None
@@ -143,7 +143,8 @@ def qp_min_norm(A, b, lo, hi, *, mu0=None, weight: float = 1e8, feasible_tol: fl
         mu = np.asarray(mu0, float).copy()
     else:
         mu = np.linalg.lstsq(A @ A.T, b, rcond=None)[0]
-    newton = _dual_newton(A, b, lo, hi, mu, tol, newton_steps)
+    with np.errstate(over="ignore", invalid="ignore"):  # the dual diverges on infeasible equations
+        newton = _dual_newton(A, b, lo, hi, mu, tol, newton_steps)
     if newton is not None:
         a, mu, res = newton
         return QPResult(a, res, True, mu, warm)
@@ -264,8 +265,21 @@ class _WarmStart:
 
     a: np.ndarray
     mu: np.ndarray | None = None
-    l_guess: np.ndarray | None = None
     s: np.ndarray | None = None    # the reserve variables
+    eq: equilibrium.Equilibrium | None = None   # the last tendon equilibrium ...
+    eq_at: tuple | None = None                   # ... and its (l_MTC, a)
+
+    def l_guess(self, lmtc, a):
+        """Where the next tendon equilibrium's Newton starts: the last one's fibre lengths moved
+        to (lmtc, a) to first order."""
+        if self.eq is None:
+            return None
+        return equilibrium.predict(self.eq, *self.eq_at, lmtc, a)
+
+    def solve(self, model, lmtc, a, **kw) -> equilibrium.Equilibrium:
+        eq = equilibrium.solve(model, lmtc, a, l_guess=self.l_guess(lmtc, a), **kw)
+        self.eq, self.eq_at = eq, (lmtc, np.array(a, float))
+        return eq
 
 
 def _activations(model: HillModel, lmtc: np.ndarray, PR: np.ndarray, b0: np.ndarray, t: _Trial,
@@ -284,9 +298,7 @@ def _activations(model: HillModel, lmtc: np.ndarray, PR: np.ndarray, b0: np.ndar
     a = np.clip(warm.a, t.lo, t.hi)
     relax, last_step = 1.0, np.inf
     for outer in range(1, opts.max_outer_iterations + 1):
-        eq = equilibrium.solve(model, lmtc, a, passive=opts.passive_fibre, rigid=t.rigid,
-                               l_guess=warm.l_guess)
-        warm.l_guess = eq.l_ce
+        eq = warm.solve(model, lmtc, a, passive=opts.passive_fibre, rigid=t.rigid)
         D = eq.dforce_da
         A = np.hstack([PR * D, Pres])
         b = b0 - PR @ (eq.force - D * a)
@@ -327,9 +339,7 @@ def _solve_frame(geo: Geometry, f: int, model: HillModel, t: _Trial, opts: Solve
         outer, qp_ok, s = 0, True, None
     a = warm.a
     # the passive analysis always has the parallel elastic element
-    eq = equilibrium.solve(model, lmtc, a, passive=opts.passive_fibre or not t.active,
-                           rigid=t.rigid, l_guess=warm.l_guess)
-    warm.l_guess = eq.l_ce
+    eq = warm.solve(model, lmtc, a, passive=opts.passive_fibre or not t.active, rigid=t.rigid)
     F = eq.force
     if Pres.shape[1] == 0:
         tau_res = np.zeros(len(t.E))
