@@ -17,8 +17,9 @@ by damped Newton steps on its dual (a = clip(A^T mu, a_min, a_max); a few 9 x 9 
 started from the previous QP's mu), with a bounded least-squares fallback (heavy penalty on
 A a - b, active-set BVLS) for equations that cannot be met, and the step is repeated until a
 stops changing. The first frame starts
-from a_min, every later frame from the previous frame's activations and fibre lengths (warm
-start). In the rigid-tendon limit F is linear in a and one step is exact.
+from a_min, every later frame from the previous frame's activations and QP dual (warm start);
+each tendon equilibrium starts from the last one's fibre lengths moved to the new activations
+and lengths to first order. In the rigid-tendon limit F is linear in a and one step is exact.
 Reserve actuators (the field's practice, e.g. OpenSim's CoordinateActuators in static
 optimisation): one ideal torque per equilibrium coordinate, tau_res = F_opt r, with the cost
 w r^2 beside sum(a^2) (``reserve_optimal_force_Nm`` F_opt, ``reserve_weight`` w). They enter the
