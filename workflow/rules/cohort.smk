@@ -17,6 +17,11 @@ rule cohort_statistics:
         fit_lines=COHORT.FIT_LINES,
     params:
         cfg=config["cohort"],
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=1024,
+        runtime=2,
     log:
         "logs/cohort/statistics.log",
     benchmark:

@@ -5,6 +5,7 @@ from pathlib import Path
 
 from snakemake.exceptions import WorkflowError
 
+from rtsa import resources as RES  # threads, memory and wall time of the jobs (docs/cluster.md)
 from rtsa.cohort import targets as cohort_targets
 from rtsa.demo import targets as demo_targets
 from rtsa.figures import registry as figure_registry

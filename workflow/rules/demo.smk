@@ -11,6 +11,11 @@ rule demo_magnification:
     params:
         cfg=config["demo"]["magnification"],
         seed=config["demo"]["seed"],
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=768,
+        runtime=2,
     log:
         "logs/demo/magnification.log",
     benchmark:
@@ -28,6 +33,10 @@ rule demo_geometry:
         cfg=config["demo"]["geometry"],
         seed=config["demo"]["seed"],
         outdir=demo_targets.GEOMETRY,
+    threads: 1
+    resources:
+        mem_mb=1024,
+        runtime=2,
     log:
         "logs/demo/geometry.log",
     benchmark:

@@ -21,6 +21,13 @@ for _f in FIGURE_LIST:
             dtypes={k: dict(v) for k, v in _f.dtypes.items()},
             lists=[k for k, v in _f.inputs.items() if isinstance(v, list)],
             style=config["figures"],
+        # many small jobs: on a cluster, one job runs several of them (--group-components figures=N)
+        group:
+            "figures"
+        threads: 1
+        resources:
+            mem_mb=1024,
+            runtime=2,
         log:
             f"logs/figures/{_f.stem}.log",
         benchmark:

@@ -49,6 +49,11 @@ checkpoint geometry_sheet:
         GEO.SHEET,
     params:
         root=geometry_targets.sheet_root(config, GEO_SHEET_IN),
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=768,
+        runtime=2,
     log:
         "logs/geometry/sheet.log",
     benchmark:
@@ -66,6 +71,11 @@ rule geometry_shoulder:
     params:
         row=_shoulder_row,
         **GEO_RUN,
+    group: "shoulder"
+    threads: 1
+    resources:
+        mem_mb=lambda wc, input: RES.geometry_mem_mb(input.ct),
+        runtime=lambda wc, input: RES.geometry_runtime_min(input.ct, RES.GEOMETRY_SHOULDER_S),
     log:
         "logs/geometry/{shoulder}.log",
     benchmark:
@@ -83,6 +93,10 @@ rule geometry_search_check:
     params:
         row=_shoulder_row,
         **GEO_RUN,
+    threads: 1
+    resources:
+        mem_mb=lambda wc, input: RES.geometry_mem_mb(input.ct),
+        runtime=lambda wc, input: RES.geometry_runtime_min(input.ct, RES.GEOMETRY_SEARCH_CHECK_S),
     log:
         "logs/geometry/search_check.log",
     benchmark:
@@ -98,6 +112,11 @@ rule geometry_cohort:
     output:
         cohort=report(GEO.COHORT, caption="../report/geometry_cohort.rst", category="5.2 Geometry"),
         exclusions=report(GEO.EXCLUSIONS, caption="../report/geometry_exclusions.rst", category="5.2 Geometry"),
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=768,
+        runtime=2,
     log:
         "logs/geometry/cohort.log",
     benchmark:
@@ -112,6 +131,11 @@ rule geometry_validation:
         truth=demo_targets.GEOMETRY_TRUTH,
     output:
         report(GEO.VALIDATION, caption="../report/geometry_validation.rst", category="Validation"),
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=768,
+        runtime=2,
     log:
         "logs/geometry/validation.log",
     benchmark:
@@ -133,6 +157,11 @@ rule geometry_figure:
     params:
         stem=GEO.SHOULDER_FIGURE,
         style=config["figures"],
+    group: "shoulder"
+    threads: 1
+    resources:
+        mem_mb=768,
+        runtime=2,
     log:
         "logs/figures/geometry_{shoulder}.log",
     benchmark:
@@ -147,6 +176,11 @@ rule geometry_figures:
                           fmt=config["figures"]["formats"]),
     output:
         GEO.FIGURE_INDEX,
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=768,
+        runtime=2,
     log:
         "logs/geometry/figures.log",
     benchmark:

@@ -27,6 +27,10 @@ rule magnification_measure:
         min_points_per_edge=MAG_CFG["min_points_per_edge"],
         max_edge_angle_deg=MAG_CFG["max_edge_angle_deg"],
         main_observer=MAG_CFG["main_observer"],
+    threads: 1
+    resources:
+        mem_mb=768,
+        runtime=2,
     log:
         "logs/magnification/measure.log",
     benchmark:
@@ -43,6 +47,11 @@ rule magnification_icc:
     params:
         main_observer=MAG_CFG["main_observer"],
         include_main=MAG_CFG["icc_include_main_observer"],
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=1024,
+        runtime=2,
     log:
         "logs/magnification/icc.log",
     benchmark:
@@ -63,6 +72,11 @@ rule magnification_statistics:
         lines=MAG.FIT_LINES,
     params:
         alpha=MAG_CFG["alpha"],
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=1024,
+        runtime=2,
     log:
         "logs/magnification/statistics.log",
     benchmark:
@@ -77,6 +91,11 @@ rule magnification_validation:
         truth=demo_targets.MAGNIFICATION_TRUTH,
     output:
         report(MAG.VALIDATION, caption="../report/magnification_validation.rst", category="Validation"),
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=1024,
+        runtime=2,
     log:
         "logs/magnification/validation.log",
     benchmark:

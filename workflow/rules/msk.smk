@@ -28,6 +28,11 @@ rule msk_geometry:
         step=lambda w: MSK_CFG["step"][MSK.x_axis(config, w.trial)],
         max_frames=MSK_CFG["max_frames"],
         arm_bodies=MSK_CFG["arm_bodies"],
+    group: "msk"
+    threads: 1
+    resources:
+        mem_mb=1024,
+        runtime=2,
     log:
         "logs/msk/geometry/{state}/{trial}.log",
     benchmark:
@@ -48,6 +53,11 @@ rule msk_parameters:
     params:
         muscle_source=MSK_CFG["muscle_parameters"],
         mass_source=MSK_CFG["segment_masses"],
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=1024,
+        runtime=2,
     log:
         "logs/msk/parameters.log",
     benchmark:
@@ -64,6 +74,11 @@ rule msk_motions:
         report(MSK.TAB08, caption="../report/msk_tab08.rst", category="4.3 Musculoskeletal model"),
     params:
         trials=MSK_CFG["trials"],
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=768,
+        runtime=2,
     log:
         "logs/msk/motions.log",
     benchmark:
@@ -82,6 +97,11 @@ rule msk_curves:
         models=list(figure_registry.MSK_MODELS),  # Fig. 64-68 show all four, whatever msk.models runs
         constants=MSK_CFG["muscle_models"],
         curves=MSK_CFG["curves"],
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=768,
+        runtime=2,
     log:
         "logs/msk/curves.log",
     benchmark:
@@ -105,6 +125,11 @@ rule msk_load:
         model=MSK.MODELS,
     params:
         **MSK_SOLVER,
+    group: "msk"
+    threads: 1
+    resources:
+        mem_mb=768,
+        runtime=2,
     log:
         "logs/msk/load/{state}/{model}/{trial}.log",
     benchmark:
@@ -119,6 +144,11 @@ rule msk_load_summary:
         MSK.load_tables(config),
     output:
         report(MSK.SUMMARY, caption="../report/msk_load_summary.rst", category="5.3 Joint load"),
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=768,
+        runtime=2,
     log:
         "logs/msk/load_summary.log",
     benchmark:
@@ -154,6 +184,10 @@ rule msk_opensim_comparison:
         max_frames=MSK_OSIM["max_frames"],
         workdir=f"{MSK.MSK}/opensim/work",
         **MSK_SOLVER,
+    threads: 1
+    resources:
+        mem_mb=2048,
+        runtime=60,
     log:
         "logs/msk/opensim_comparison.log",
     benchmark:

@@ -22,6 +22,10 @@ rule report:
         raw=raw_inputs(),
         figures=figure_stems(),
         chapter_figures=figure_registry.by_stage(config),
+    threads: 1
+    resources:
+        mem_mb=1536,
+        runtime=5,
     log:
         "logs/report/dissertation.log",
     benchmark:

@@ -36,6 +36,11 @@ rule surgery_states:
         report(SURG.STATES, caption="../report/surgery_states.rst", category="5.5 Virtual RTSA"),
     params:
         cfg=SURG.state_config(config),
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=768,
+        runtime=2,
     log:
         "logs/surgery/states.log",
     benchmark:
@@ -96,6 +101,11 @@ rule surgery_grid_geometry:
         x_axis=SURG_GRID_AXES,
         arm_bodies=SURG_MSK_CFG["arm_bodies"],
         **SURG_ANGLES,
+    group: "grid"
+    threads: 1
+    resources:
+        mem_mb=1024,
+        runtime=2,
     log:
         "logs/surgery/grid/p{prol}.log",
     benchmark:
@@ -132,6 +142,10 @@ rule surgery_grid_load:
         model=SURG_CFG["model"],
         motions=SURG_MSK_CFG["trials"],
         **msk_targets.solver_params(config),
+    threads: 1
+    resources:
+        mem_mb=768,
+        runtime=2,
     log:
         "logs/surgery/grid_load_{gtrial}.log",
     benchmark:
@@ -148,6 +162,11 @@ rule surgery_safe_zone:
     output:
         grid=report(SURG.GRID_LOAD, caption="../report/surgery_grid_load.rst", category="5.6 Safe zone"),
         safe_zone=report(SURG.SAFE_ZONE, caption="../report/surgery_safe_zone.rst", category="5.6 Safe zone"),
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=768,
+        runtime=2,
     log:
         "logs/surgery/safe_zone.log",
     benchmark:
@@ -173,6 +192,11 @@ rule surgery_comparison:
     params:
         motions=SURG_MSK_CFG["trials"],
         **SURG_ANGLES,
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=768,
+        runtime=2,
     log:
         "logs/surgery/comparison.log",
     benchmark:

@@ -21,6 +21,16 @@ def _drawn(checkpoint):
     return drawn_ids(checkpoint.get().output[0])
 
 
+def _ct(wc, input):
+    """The CT series of a job's shoulder (from the checked sheet): its memory and time scale with it."""
+    return RES.ct_of(input.sheet, wc.shoulder)
+
+
+def _cells_s(wc):
+    """Measured time of one shoulder's cells of an analysis, for the configured grid."""
+    return RES.sensitivity_cells_s(wc.analysis, len(SENS_CFG["grids"][wc.analysis]))
+
+
 checkpoint verification_selection:
     input:
         sheet=VER_GEO.SHEET,
@@ -29,6 +39,11 @@ checkpoint verification_selection:
     params:
         n=config["verification"]["n_shoulders"],
         seed=config["verification"]["seed"],
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=768,
+        runtime=2,
     log:
         "logs/verification/selection.log",
     benchmark:
@@ -46,6 +61,11 @@ checkpoint sensitivity_selection:
     params:
         n=SENS_CFG["n_shoulders"],
         seed=SENS_CFG["seed"],
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=768,
+        runtime=2,
     log:
         "logs/sensitivity/selection.log",
     benchmark:
@@ -65,6 +85,10 @@ rule verification_shoulder:
         VER.VER_SHOULDER,
     params:
         **VER_RUN,
+    threads: 1
+    resources:
+        mem_mb=lambda wc, input: RES.geometry_mem_mb(_ct(wc, input)),
+        runtime=lambda wc, input: RES.geometry_runtime_min(_ct(wc, input), RES.VERIFICATION_SHOULDER_S),
     log:
         "logs/verification/shoulders/{shoulder}.log",
     benchmark:
@@ -79,6 +103,11 @@ rule verification_table:
     output:
         report(VER.VIRTUAL_SURGERY, caption="../report/verification_virtual_surgery.rst",
                category="4.2 Verification and sensitivity"),
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=768,
+        runtime=2,
     log:
         "logs/verification/virtual_surgery.log",
     benchmark:
@@ -99,6 +128,10 @@ rule sensitivity_cells:
         values=lambda w: SENS_CFG["grids"][w.analysis],
         cache=SENS_CFG["cache_scans"],
         **VER_RUN,
+    threads: 1
+    resources:
+        mem_mb=lambda wc, input: RES.geometry_mem_mb(_ct(wc, input)),
+        runtime=lambda wc, input: RES.geometry_runtime_min(_ct(wc, input), _cells_s(wc)),
     log:
         "logs/sensitivity/cells/{analysis}/{shoulder}.log",
     benchmark:
@@ -117,6 +150,11 @@ rule sensitivity_table:
         printed=VER.SENS_TABLE,
     params:
         values=lambda w: SENS_CFG["grids"][w.analysis],
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=768,
+        runtime=2,
     log:
         "logs/sensitivity/{analysis}.log",
     benchmark:
@@ -144,6 +182,10 @@ rule sensitivity_cache_check:
         analyses=CACHE_CHECK_ANALYSES,
         grids=SENS_CFG["grids"],
         **VER_RUN,
+    threads: 1
+    resources:
+        mem_mb=lambda wc, input: RES.geometry_mem_mb(RES.largest_ct(input.sheet)),
+        runtime=lambda wc, input: RES.geometry_runtime_min(RES.largest_ct(input.sheet), RES.SENSITIVITY_CACHE_CHECK_S),
     log:
         "logs/sensitivity/cache_check.log",
     benchmark:
