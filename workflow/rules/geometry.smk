@@ -115,7 +115,7 @@ rule geometry_cohort:
     localrule: True
     threads: 1
     resources:
-        mem_mb=768,
+        mem_mb=1024,
         runtime=2,
     log:
         "logs/geometry/cohort.log",
@@ -134,7 +134,7 @@ rule geometry_validation:
     localrule: True
     threads: 1
     resources:
-        mem_mb=768,
+        mem_mb=1024,
         runtime=2,
     log:
         "logs/geometry/validation.log",

@@ -77,7 +77,7 @@ rule msk_motions:
     localrule: True
     threads: 1
     resources:
-        mem_mb=768,
+        mem_mb=1024,
         runtime=2,
     log:
         "logs/msk/motions.log",
@@ -128,7 +128,7 @@ rule msk_load:
     group: "msk"
     threads: 1
     resources:
-        mem_mb=768,
+        mem_mb=1024,
         runtime=2,
     log:
         "logs/msk/load/{state}/{model}/{trial}.log",

@@ -42,7 +42,7 @@ checkpoint verification_selection:
     localrule: True
     threads: 1
     resources:
-        mem_mb=768,
+        mem_mb=1024,
         runtime=2,
     log:
         "logs/verification/selection.log",
@@ -64,7 +64,7 @@ checkpoint sensitivity_selection:
     localrule: True
     threads: 1
     resources:
-        mem_mb=768,
+        mem_mb=1024,
         runtime=2,
     log:
         "logs/sensitivity/selection.log",
