@@ -44,7 +44,7 @@ def test_rules_declare_log_and_benchmark():
     for block in blocks:
         name = block.split(":")[0].strip()
         body = block.split("\nrule ")[0]
-        if name in {"all", "figures"} or "localrule" in body:
+        if name in {"all", "figures"}:  # target rules run nothing; local rules log as the others
             continue
         if "log:" not in body or "benchmark:" not in body:
             missing.append(name)
