@@ -143,7 +143,7 @@ if ! munge -n </dev/null 2>/dev/null | unmunge >/dev/null 2>&1; then
     for _ in $(seq 20); do munge -n </dev/null 2>/dev/null | unmunge >/dev/null 2>&1 && break; sleep 0.5; done
 fi
 
-alive "$STATE/slurmctld.pid" || slurmctld -c -f "$CONF" || { cat "$STATE/slurmctld.log" >&2; exit 1; }
+alive "$STATE/slurmctld.pid" || slurmctld -f "$CONF" || { cat "$STATE/slurmctld.log" >&2; exit 1; }
 alive "$STATE/slurmd.pid" || slurmd -f "$CONF" || { cat "$STATE/slurmd.log" >&2; exit 1; }
 
 for ((i = 0; i < WAIT * 2; i++)); do
