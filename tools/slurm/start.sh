@@ -30,7 +30,8 @@ node_idle() {
     [ "$state" = "idle" ] || [ "$state" = "mix" ] || [ "$state" = "alloc" ]
 }
 
-alive() { [ -f "$1" ] && kill -0 "$(cat "$1")" 2>/dev/null; }
+# the daemon of a pid file is running (its pid not taken over by another program since)
+alive() { [ -f "$1" ] && [ "$(cat "/proc/$(cat "$1")/comm" 2>/dev/null)" = "$(basename "$1" .pid)" ]; }
 
 # The partition's limits as snakemake-executor-plugin-slurm reads them (--slurm-partition-config):
 # a job or group job that fits no partition is reported instead of waiting in the queue.

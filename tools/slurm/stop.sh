@@ -15,11 +15,11 @@ if [ ! -f "$CONF" ] || ! grep -qF "$MARK" "$CONF"; then
     exit 0
 fi
 
-stop_pid() {  # name, pid file
+stop_pid() {  # name, pid file: only that daemon, never a program that took over its pid since
     local pid
     [ -f "$2" ] || return 0
     pid="$(cat "$2")"
-    if kill -0 "$pid" 2>/dev/null; then
+    if [ "$(cat "/proc/$pid/comm" 2>/dev/null)" = "$1" ]; then
         kill -TERM "$pid"
         for _ in $(seq 40); do kill -0 "$pid" 2>/dev/null || break; sleep 0.25; done
         kill -0 "$pid" 2>/dev/null && kill -KILL "$pid"
@@ -28,7 +28,7 @@ stop_pid() {  # name, pid file
     rm -f "$2"
 }
 
-if [ -f "$STATE/slurmctld.pid" ] && kill -0 "$(cat "$STATE/slurmctld.pid")" 2>/dev/null; then
+if [ -f "$STATE/slurmctld.pid" ] && [ "$(cat "/proc/$(cat "$STATE/slurmctld.pid")/comm" 2>/dev/null)" = slurmctld ]; then
     scancel --full --quiet --partition debug 2>/dev/null || true
 fi
 stop_pid slurmd "$STATE/slurmd.pid"
