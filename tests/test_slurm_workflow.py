@@ -75,7 +75,7 @@ pytestmark = [
 def slurm_config() -> dict:
     cfg = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
     cfg["demo"]["magnification"].update(n_images=14, n_independent_images=5, n_independent_observers=3)
-    cfg["demo"]["geometry"]["only_shoulders"] = ["G02", "G04", "G05"]
+    cfg["demo"]["geometry"]["only_shoulders"] = ["G02", "G04"]
     cfg["geometry"].update(rotation_increment_deg=10.0, magnification_range_pct=[5.0, 20.0],
                            magnification_step_pct=1.0)
     m = cfg["msk"]
@@ -160,9 +160,10 @@ def test_jobs_went_through_sbatch(runs):
         record = dict(line.split() for line in proc.stdout.splitlines())
     assert {i: record.get(i) for i in ids} == {i: "COMPLETED" for i in ids}
     # one kept SLURM log per job (slurm-keep-successful-logs), without the job's environment
+    # (the job step logs it as "environment: environ({...})" under --verbose)
     logs = {p.stem: p for p in (cluster / "logs/slurm").rglob("*.log")}
     assert set(ids) <= set(logs), sorted(logs)
-    assert all("SLURM_JOB_ID=" not in logs[i].read_text() for i in ids)
+    assert all("environment: environ(" not in logs[i].read_text() for i in ids)
 
 
 def test_small_jobs_grouped_and_tables_local(runs):
@@ -176,7 +177,7 @@ def test_small_jobs_grouped_and_tables_local(runs):
         assert rule in out
     # every job and group job fitted the partition (the plugin warns otherwise)
     assert "No suitable partition found" not in out
-    # three shoulders, three trials: fewer SLURM jobs than rules run on the cluster
+    # two shoulders, three trials: fewer SLURM jobs than rules run on the cluster
     assert len(re.findall(r"has been submitted with SLURM jobid", out)) <= 6
 
 

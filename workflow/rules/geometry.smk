@@ -37,6 +37,12 @@ def _shoulder_inputs(wc):
     return {c: row[c] for c in GEO.FILE_COLUMNS} | ({"statistics": GEO_STATISTICS[0]} if GEO_STATISTICS else {})
 
 
+def _ct(input):
+    """The job's CT series, its memory and time scale with it ("" while the checked sheet that
+    names it is not written: a plan made before the geometry_sheet checkpoint)."""
+    return input.get("ct", "")
+
+
 def _shoulder_row(wc):
     row = _geometry_sheet().loc[_shoulder(wc)]
     return {c: row[c] for c in GEO.ROW_COLUMNS}
@@ -74,8 +80,8 @@ rule geometry_shoulder:
     group: "shoulder"
     threads: 1
     resources:
-        mem_mb=lambda wc, input: RES.geometry_mem_mb(input.ct),
-        runtime=lambda wc, input: RES.geometry_runtime_min(input.ct, RES.GEOMETRY_SHOULDER_S),
+        mem_mb=lambda wc, input: RES.geometry_mem_mb(_ct(input)),
+        runtime=lambda wc, input: RES.geometry_runtime_min(_ct(input), RES.GEOMETRY_SHOULDER_S),
     log:
         "logs/geometry/{shoulder}.log",
     benchmark:
@@ -95,8 +101,8 @@ rule geometry_search_check:
         **GEO_RUN,
     threads: 1
     resources:
-        mem_mb=lambda wc, input: RES.geometry_mem_mb(input.ct),
-        runtime=lambda wc, input: RES.geometry_runtime_min(input.ct, RES.GEOMETRY_SEARCH_CHECK_S),
+        mem_mb=lambda wc, input: RES.geometry_mem_mb(_ct(input)),
+        runtime=lambda wc, input: RES.geometry_runtime_min(_ct(input), RES.GEOMETRY_SEARCH_CHECK_S),
     log:
         "logs/geometry/search_check.log",
     benchmark:

@@ -21,7 +21,7 @@ def _drawn(checkpoint):
     return drawn_ids(checkpoint.get().output[0])
 
 
-def _ct(wc, input):
+def _shoulder_ct(wc, input):
     """The CT series of a job's shoulder (from the checked sheet): its memory and time scale with it."""
     return RES.ct_of(input.sheet, wc.shoulder)
 
@@ -87,8 +87,8 @@ rule verification_shoulder:
         **VER_RUN,
     threads: 1
     resources:
-        mem_mb=lambda wc, input: RES.geometry_mem_mb(_ct(wc, input)),
-        runtime=lambda wc, input: RES.geometry_runtime_min(_ct(wc, input), RES.VERIFICATION_SHOULDER_S),
+        mem_mb=lambda wc, input: RES.geometry_mem_mb(_shoulder_ct(wc, input)),
+        runtime=lambda wc, input: RES.geometry_runtime_min(_shoulder_ct(wc, input), RES.VERIFICATION_SHOULDER_S),
     log:
         "logs/verification/shoulders/{shoulder}.log",
     benchmark:
@@ -130,8 +130,8 @@ rule sensitivity_cells:
         **VER_RUN,
     threads: 1
     resources:
-        mem_mb=lambda wc, input: RES.geometry_mem_mb(_ct(wc, input)),
-        runtime=lambda wc, input: RES.geometry_runtime_min(_ct(wc, input), _cells_s(wc)),
+        mem_mb=lambda wc, input: RES.geometry_mem_mb(_shoulder_ct(wc, input)),
+        runtime=lambda wc, input: RES.geometry_runtime_min(_shoulder_ct(wc, input), _cells_s(wc)),
     log:
         "logs/sensitivity/cells/{analysis}/{shoulder}.log",
     benchmark:
