@@ -6,6 +6,7 @@ from pathlib import Path
 import pandas as pd
 from snakemake.exceptions import WorkflowError
 
+from rtsa import resources as RES  # threads, memory and wall time of the jobs (docs/cluster.md)
 from rtsa.cohort import targets as cohort_targets
 from rtsa.demo import targets as demo_targets
 from rtsa.figures import registry as figure_registry
@@ -102,3 +103,21 @@ def _shoulder_row(wc):
 
 def _drawn(checkpoint):
     return drawn_ids(checkpoint.get().output[0])
+
+
+# --------------------------------------------------------------------------- resources of the geometry jobs
+# Their memory and wall time scale with the shoulder's CT series (rtsa.resources, docs/cluster.md).
+def _ct(input):
+    """The job's CT series ("" while the checked sheet that names it is not written: a plan made
+    before the geometry_sheet checkpoint)."""
+    return input.get("ct", "")
+
+
+def _shoulder_ct(wc, input):
+    """The CT series of a stage-3 job's shoulder (from the checked sheet)."""
+    return RES.ct_of(input.sheet, wc.shoulder)
+
+
+def _cells_s(wc):
+    """Measured time of one shoulder's cells of an analysis, for the configured grid."""
+    return RES.sensitivity_cells_s(wc.analysis, len(config["sensitivity"]["grids"][wc.analysis]))

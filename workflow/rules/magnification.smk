@@ -18,6 +18,12 @@ rule magnification_autoread:
     params:
         images_root=lambda wc, input: MAG.images_root(config, input.sheet, input.images),
         cfg=MAG_CFG,
+    threads: 1
+    resources:
+        # demo: 259 MB, 39 s for 98 images of 512 x 512; full-size images (2667 x 1945) take 0.5-0.9 s each
+        # (tools/benchmark_autoread.py), so 98 of them about 90 s
+        mem_mb=1536,
+        runtime=5,
     log:
         "logs/magnification/autoread.log",
     benchmark:
@@ -49,6 +55,10 @@ rule magnification_measure:
         readings=MAG_CFG["readings"],
         auto_observer=MAG_CFG["auto_observer"],
         plausibility=config["plausibility"],
+    threads: 1
+    resources:
+        mem_mb=768,
+        runtime=2,
     log:
         "logs/magnification/measure.log",
     benchmark:
@@ -66,6 +76,11 @@ rule magnification_icc:
         main_observer=MAG_CFG["main_observer"],
         include_main=MAG_CFG["icc_include_main_observer"],
         auto_observer=MAG_CFG["auto_observer"],
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=1024,
+        runtime=2,
     log:
         "logs/magnification/icc.log",
     benchmark:
@@ -82,6 +97,11 @@ rule magnification_agreement_auto:
     params:
         main_observer=MAG_CFG["main_observer"],
         auto_observer=MAG_CFG["auto_observer"],
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=1024,
+        runtime=2,
     log:
         "logs/magnification/agreement_auto.log",
     benchmark:
@@ -102,6 +122,11 @@ rule magnification_statistics:
         lines=MAG.FIT_LINES,
     params:
         alpha=MAG_CFG["alpha"],
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=1024,
+        runtime=2,
     log:
         "logs/magnification/statistics.log",
     benchmark:
@@ -116,6 +141,11 @@ rule magnification_validation:
         truth=demo_targets.MAGNIFICATION_TRUTH,
     output:
         report(MAG.VALIDATION, caption="../report/magnification_validation.rst", category="Validation"),
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=1024,
+        runtime=2,
     log:
         "logs/magnification/validation.log",
     benchmark:

@@ -29,6 +29,11 @@ rule msk_geometry:
         max_frames=MSK_CFG["max_frames"],
         arm_bodies=MSK_CFG["arm_bodies"],
         coordinate_margin_deg=config["plausibility"]["coordinate_margin_deg"],
+    group: "msk"
+    threads: 1
+    resources:
+        mem_mb=1024,
+        runtime=2,
     log:
         "logs/msk/geometry/{state}/{trial}.log",
     benchmark:
@@ -49,6 +54,11 @@ rule msk_parameters:
     params:
         muscle_source=MSK_CFG["muscle_parameters"],
         mass_source=MSK_CFG["segment_masses"],
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=1024,
+        runtime=2,
     log:
         "logs/msk/parameters.log",
     benchmark:
@@ -65,6 +75,11 @@ rule msk_motions:
         report(MSK.TAB08, caption="../report/msk_tab08.rst", category="4.3 Musculoskeletal model"),
     params:
         trials=MSK_CFG["trials"],
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=1024,
+        runtime=2,
     log:
         "logs/msk/motions.log",
     benchmark:
@@ -83,6 +98,11 @@ rule msk_curves:
         models=list(figure_registry.MSK_MODELS),  # Fig. 64-68 show all four, whatever msk.models runs
         constants=MSK_CFG["muscle_models"],
         curves=MSK_CFG["curves"],
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=768,
+        runtime=2,
     log:
         "logs/msk/curves.log",
     benchmark:
@@ -106,6 +126,11 @@ rule msk_load:
         model=MSK.MODELS,
     params:
         **MSK_SOLVER,
+    group: "msk"
+    threads: 1
+    resources:
+        mem_mb=1024,
+        runtime=2,
     log:
         "logs/msk/load/{state}/{model}/{trial}.log",
     benchmark:
@@ -122,6 +147,11 @@ rule msk_load_summary:
         report(MSK.SUMMARY, caption="../report/msk_load_summary.rst", category="5.3 Joint load"),
     params:
         body_mass_kg=MSK_CFG["body_mass_kg"],
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=768,
+        runtime=2,
     log:
         "logs/msk/load_summary.log",
     benchmark:
@@ -144,6 +174,11 @@ rule msk_published_comparison:
         x_axis=MSK_CFG["x_axis"],
         reference_model=MSK_CFG["reference_model"],
         tolerance=config["surgery"]["safe_zone"]["angle_tolerance_deg"],
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=768,
+        runtime=2,
     log:
         "logs/msk/published_comparison.log",
     benchmark:
@@ -171,6 +206,10 @@ rule msk_feasibility:
     params:
         models=MSK_CFG["models"],
         **MSK_SOLVER,
+    threads: 1
+    resources:
+        mem_mb=1024,
+        runtime=6,
     log:
         "logs/msk/feasibility.log",
     benchmark:
@@ -201,6 +240,10 @@ rule msk_opensim_comparison:
         max_frames=MSK_OSIM["max_frames"],
         workdir=f"{MSK.MSK}/opensim/work",
         **MSK_SOLVER,
+    threads: 1
+    resources:
+        mem_mb=2048,
+        runtime=60,
     log:
         "logs/msk/opensim_comparison.log",
     benchmark:
