@@ -5,7 +5,8 @@ cluster of tools/slurm/start.sh, against the same workflow run locally.
 Checks that the jobs went through sbatch (their SLURM ids in Snakemake's output, in SLURM's job
 record and as kept SLURM logs), that small jobs ran as group jobs and tables on the submitting
 host, that no job was too big for the partition, and that every file under results/ is
-byte-identical to the local run's (the joint-load tables less their solver-timing columns).
+byte-identical to the local run's (tables less their wall-clock columns: the solver's timing in
+the joint-load tables, the automatic edge reading's time per image).
 Skipped where no SLURM answers (`.ci/run` starts one when it can)."""
 
 from __future__ import annotations
@@ -43,8 +44,9 @@ TARGETS = [
     "results/figures/fig71_magnification_histogram.png",
     "results/figures/fig72_magnification_regression.png",
 ]
-# wall-clock columns of the joint-load tables (how long the solver took), different in any two runs
-TIMING_COLUMNS = {"solve_ms", "solve_cpu_ms", "solve_ms_per_frame", "solve_cpu_ms_per_frame"}
+# wall-clock columns (how long the solver took per frame, the edge reader per image, a sensitivity
+# cell or the search check), different in any two runs
+TIMING_COLUMNS = {"solve_ms", "solve_cpu_ms", "solve_ms_per_frame", "solve_cpu_ms_per_frame", "seconds", "cpu_s"}
 
 
 def slurm_node_state() -> str | None:

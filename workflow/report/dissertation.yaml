@@ -207,9 +207,9 @@ chapters:
       - title: "Joint load per trial, model and mode (convergence, reserve use, residual, solver time)"
         file: results/msk/load_summary.tsv
         columns: [model, trial, mode, frames, converged, reserve_flagged, max_reserve_Nm, max_reserve_fraction, peak_R_N, peak_R_pct_bw, x_at_peak, mean_R_N, solve_cpu_ms_per_frame]
-      - title: "Published finding | regenerated value | agrees? (thesis 5.3-5.4 and discussion; results/msk/published_comparison.tsv)"
+      - title: "Published finding | regenerated value | agrees? (thesis 5.3-5.4 and discussion; the results files each row read are in results/msk/published_comparison.tsv)"
         file: results/msk/published_comparison.tsv
-        columns: [finding, thesis, published, regenerated, agrees, note, thesis_reason, files]
+        columns: [finding, thesis, published, regenerated, agrees, note, thesis_reason]
       - title: "Muscle-parameter settings: active frames the muscles cannot carry without reserve actuators"
         file: results/msk/feasibility.tsv
         where: {trial: [all]}
@@ -244,6 +244,6 @@ chapters:
       - title: "Safe zone: largest prolongation below the anatomical load [mm]"
         file: results/surgery/safe_zone.tsv
         columns: [motion, angle_deg, mode, anatomical_R_N, largest_prolongation_lat0_mm, best_lateral_mm, largest_prolongation_best_mm, not_converged, reserve_flagged, parameter_source]
-      - title: "Published finding | regenerated value | agrees? (thesis 5.5-5.6 and conclusions; results/surgery/published_comparison.tsv)"
+      - title: "Published finding | regenerated value | agrees? (thesis 5.5-5.6 and conclusions; the results files each row read are in results/surgery/published_comparison.tsv)"
         file: results/surgery/published_comparison.tsv
-        columns: [finding, thesis, published, regenerated, agrees, note, thesis_reason, files]
+        columns: [finding, thesis, published, regenerated, agrees, note, thesis_reason]
