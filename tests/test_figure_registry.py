@@ -50,7 +50,7 @@ def test_no_caption_file_without_a_figure(figures, root):
 def test_chapters_of_the_document_are_the_stages_of_the_figures(repo_config, root):
     spec = yaml.safe_load((root / "workflow" / "report" / "dissertation.yaml").read_text())
     chapters = {c["id"] for c in spec["chapters"]}
-    assert set(registry.by_stage(repo_config)) <= chapters
+    assert set(registry.by_stage(registry.figures(repo_config))) <= chapters
     assert not any("figures" in c for c in spec["chapters"]), "figures are placed from the registry"
 
 

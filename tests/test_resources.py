@@ -4,7 +4,6 @@ components; the CT-scaled resources of rtsa.resources (docs/cluster.md)."""
 
 from __future__ import annotations
 
-from pathlib import Path
 
 import pytest
 import yaml

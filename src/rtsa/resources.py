@@ -15,10 +15,11 @@ demo run, with headroom:
 
 from __future__ import annotations
 
-import csv
 import math
 import os
 from pathlib import Path
+
+from rtsa.geometry.targets import sheet_rows
 
 #: MB a SLURM job needs besides the rule's own process (two Snakemake processes)
 JOB_OVERHEAD_MB = 450
@@ -84,8 +85,7 @@ def folder_mb(path) -> float:
 
 def _ct_column(sheet) -> dict[str, str]:
     try:
-        with open(sheet, newline="") as fh:
-            return {r["shoulder_id"]: r["ct"] for r in csv.DictReader(fh, delimiter="\t")}
+        return {sid: r["ct"] for sid, r in sheet_rows(sheet).items()}
     except FileNotFoundError:
         return {}
 

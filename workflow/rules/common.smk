@@ -3,7 +3,6 @@
 # each stage's targets module (rtsa.<stage>.targets); the figures in rtsa.figures.registry.
 from pathlib import Path
 
-import pandas as pd
 from snakemake.exceptions import WorkflowError
 
 from rtsa import resources as RES  # threads, memory and wall time of the jobs (docs/cluster.md)
@@ -77,13 +76,12 @@ GEO_STATISTICS = geometry_targets.statistics_input(config)
 
 
 def _geometry_sheet():
-    df = pd.read_csv(checkpoints.geometry_sheet.get().output[0], sep="\t", dtype=str, keep_default_na=False)
-    return df.set_index("shoulder_id", drop=False)
+    """The checked geometry sheet's rows (read once per version of the file)."""
+    return geometry_targets.sheet_rows(checkpoints.geometry_sheet.get().output[0])
 
 
 def geometry_included():
-    df = _geometry_sheet()
-    return list(df.loc[df["excluded"] != "True", "shoulder_id"])
+    return [sid for sid, row in _geometry_sheet().items() if row["excluded"] != "True"]
 
 
 def _shoulder(wc):
@@ -92,12 +90,12 @@ def _shoulder(wc):
 
 
 def _shoulder_inputs(wc):
-    row = _geometry_sheet().loc[_shoulder(wc)]
+    row = _geometry_sheet()[_shoulder(wc)]
     return {c: row[c] for c in geometry_targets.FILE_COLUMNS} | ({"statistics": GEO_STATISTICS[0]} if GEO_STATISTICS else {})
 
 
 def _shoulder_row(wc):
-    row = _geometry_sheet().loc[_shoulder(wc)]
+    row = _geometry_sheet()[_shoulder(wc)]
     return {c: row[c] for c in geometry_targets.ROW_COLUMNS}
 
 

@@ -21,7 +21,7 @@ rule report:
         config=config,
         raw=raw_inputs(),
         figures=figure_stems(),
-        chapter_figures=figure_registry.by_stage(config),
+        chapter_figures=figure_registry.by_stage(FIGURE_LIST),
     threads: 1
     resources:
         mem_mb=1536,

@@ -181,10 +181,10 @@ def figures(config) -> list[Figure]:
     return sorted(out, key=lambda f: f.number)
 
 
-def by_stage(config) -> dict[str, list[str]]:
-    """Stage (= chapter id) -> the stems of its figures, by number."""
+def by_stage(figure_list) -> dict[str, list[str]]:
+    """Stage (= chapter id) -> the stems of its figures (of :func:`figures`), by number."""
     out: dict[str, list[str]] = {}
-    for f in figures(config):
+    for f in figure_list:
         out.setdefault(f.stage, []).append(f.stem)
     return out
 

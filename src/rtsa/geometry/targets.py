@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import csv
+import functools
+import os
 from pathlib import Path
 
 from rtsa.demo import targets as demo
@@ -55,3 +58,17 @@ def run_params(config) -> dict:
 def outputs(config) -> list[str]:
     out = [COHORT, EXCLUSIONS, FIGURE_INDEX, SEARCH_CHECK]
     return out + ([VALIDATION] if demo.uses_demo(config, "geometry") else [])
+
+
+def sheet_rows(path) -> dict[str, dict[str, str]]:
+    """shoulder_id -> row (text values, file order) of the checked geometry sheet. Read once per
+    version of the file: the rules' input, parameter and resource functions ask for it per job.
+    The rows are shared: read them, don't change them."""
+    st = os.stat(path)
+    return _sheet_rows(str(path), st.st_mtime_ns, st.st_size)
+
+
+@functools.lru_cache(maxsize=8)
+def _sheet_rows(path: str, mtime_ns: int, size: int) -> dict[str, dict[str, str]]:
+    with open(path, newline="") as fh:
+        return {r["shoulder_id"]: r for r in csv.DictReader(fh, delimiter="\t")}

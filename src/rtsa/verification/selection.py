@@ -15,7 +15,7 @@ import numpy as np
 import pandas as pd
 
 from rtsa.errors import InputDataError
-from rtsa.geometry.targets import FILE_COLUMNS
+from rtsa.geometry.targets import FILE_COLUMNS, sheet_rows
 
 SELECTION_COLUMNS = ["label", "shoulder_id", "patient_id", "side", "glenosphere", "draw_seed", "draw_index"]
 
@@ -131,9 +131,6 @@ def drawn_ids(selection_path) -> list[str]:
 
 def sheet_files(sheet_path, shoulder_id: str) -> list[str]:
     """The raw files of one shoulder from a checked sheet (so that a changed file re-runs its jobs)."""
-    with open(sheet_path, newline="") as fh:
-        for r in csv.DictReader(fh, delimiter="\t"):
-            if r["shoulder_id"] == shoulder_id:
-                return [r[c] for c in FILE_COLUMNS]
-    return []
+    row = sheet_rows(sheet_path).get(shoulder_id)
+    return [row[c] for c in FILE_COLUMNS] if row else []
 
