@@ -292,7 +292,15 @@ surgery:                         # stage 6: virtual RTSA and the safe zone (thes
 geometry:                        # stage 2: per-shoulder geometry (thesis 4.2.3-4.2.10; docs/geometry.md)
   bone_threshold_hu: 400.0       # bone threshold of the CT segmentation [HU] (thesis 4.2.3)
   mesh_nodes: 10000              # quadric edge collapse target (thesis 10 000)
-  head_band_mm: 25.0             # sphere fit: points within this of the top of the head
+  head_band_mm: 25.0             # sphere fit: points within this of the top of the head [mm] (the trimmed method's starting set)
+  sphere_method: trimmed         # articular sphere: trimmed (robust: outliers of the band dropped) | band (every band node, thesis)
+  sphere_keep_fraction: 0.5      # trimmed, stage 1: least trimmed squares over this fraction of the band [-] (tolerates up to 50 % non-articular nodes)
+  sphere_trim_k: 3.0             # trimmed, stage 2: band nodes beyond this many robust SDs (1.4826 MAD) of the residuals are outliers [-]
+  sphere_trim_floor_mm: 0.05     # trimmed: residuals below this are never outliers [mm] (exact meshes have MAD ~ 0)
+  sphere_normal_max_deg: 30.0    # trimmed and the margin cut: surface normal within this of the radial direction [deg]; null = normals not used
+  sphere_max_iterations: 100     # trimmed: at most this many refits per stage [-]
+  segmentation_unit: px          # unit of the segmentation CSVs' X, Y: px | mm (Fiji on a calibrated DICOM); the sheet's segmentation_unit column overrides per shoulder
+  stl_orientation: rotate        # an STL in the sheet's ct column whose long axis is not z or whose head is not at the top: rotate (logged) | refuse (input error)
   distal_band_mm: [10.0, 20.0]   # axis: mean of the points this far from the distal end
   rotation_increment_deg: 5.0    # 72 views
   magnification_range_pct: []    # empty = observed min/max of results/magnification/statistics.tsv
@@ -301,15 +309,17 @@ geometry:                        # stage 2: per-shoulder geometry (thesis 4.2.3-
   clavicle_ratio_step: 0.01      # step of the clavicle scan [-] (thesis 1 %)
   clavicle_refine_step: 0.001    # finer step around the best clavicle ratio [-]; null = no refinement
   postop_magnification: clavicle # postop scale = preop magnification and clavicle ratio | scan
-  postop_model: resected         # postop contour vs the model without its articular surface | full
+  postop_model: resected         # postop contour vs the model with its head resected (resection_rule) | full
+  resection_rule: articular      # resected model: articular (the head = nodes within articular_tolerance_mm of the sphere; thesis) | margin (plane at the articular margin, normal to the neck axis)
+  resection_offset_mm: 0.0       # margin rule: cut plane this far beyond the articular margin towards the shaft [mm] (negative: towards the head)
   postop_view_window_deg: 30.0   # postop views within this of the preop view (thesis 4.2.2 selection)
   contour_outline: hull          # compare hull with hull | segmented
   search: pruned                 # pruned | exhaustive (same optimum, see docs/geometry.md)
   eccentric_offset_mm: 4.0       # inferior offset of the eccentric glenosphere [mm] (thesis 4.2.9)
   fixed_magnification_pct: null  # [%] both radiographs at this M instead of the scan; null = scan (sensitivity Tab. 4 sets it)
   fixed_clavicle_ratio: null     # [-] postop -> preop image scale instead of the clavicle scan; null = scan (Tab. 5 sets it)
-  articular_tolerance_mm: 1.5    # model nodes this close to the fitted sphere are articular surface [mm] (postop_model: resected)
-  model_resection_depth: null    # [head radii] also cut the resected model this far below the centre, normal to the neck axis; null = articular surface only
+  articular_tolerance_mm: 1.5    # model nodes this close to the fitted sphere are articular surface [mm] (both resection rules)
+  model_resection_depth: null    # articular rule: [head radii] also cut this far below the centre, normal to the neck axis; null = articular surface only
   keep_views: 6                  # views kept after the coarse pass of the pruned search
   min_axis_angle_deg: 10.0       # smallest angle between the implant axes [deg]; below it the edges are an input error (thesis 4.2.9)
   min_iou_humerus: 0.85          # humerus fits below this IoU do not converge -> exclusion [-]
@@ -331,6 +341,7 @@ sensitivity:                     # stage 3: one setting varied at a time, Tab. 3
     ratio: [91, 94, 95, 97, 100, 102, 103, 104, 106, 109, 112, 115]   # clavicle mutual magnification [%]
     sphere_area: [5, 10, 15, 20, 25, 30, 35, 40, 50, 60, 80, 100]     # band from the top of the head [mm]
     nodes: [60000, 45000, 30000, 15000, 10000, 8000]             # mesh node count
+    resection: [0.5, 1.0, 1.5, 2.0, 3.0, 4.0]                    # articular tolerance of the resected postop model [mm] (not in analyses: on demand)
 
 figures:                         # style shared by every figure
   preset: double_column          # name of the preset in presets (width and font size)

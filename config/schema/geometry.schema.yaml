@@ -3,7 +3,9 @@ title: geometry
 description: Settings of the per-shoulder geometry method (thesis 4.2.3-4.2.10; docs/geometry.md).
 type: object
 additionalProperties: false
-required: [bone_threshold_hu, mesh_nodes, head_band_mm, distal_band_mm, rotation_increment_deg,
+required: [bone_threshold_hu, mesh_nodes, head_band_mm, sphere_method, sphere_keep_fraction, sphere_trim_k,
+           sphere_trim_floor_mm, sphere_normal_max_deg, sphere_max_iterations, segmentation_unit,
+           stl_orientation, resection_rule, resection_offset_mm, distal_band_mm, rotation_increment_deg,
            magnification_range_pct, magnification_step_pct, fixed_magnification_pct,
            clavicle_ratio_range, clavicle_ratio_step, clavicle_refine_step, fixed_clavicle_ratio,
            postop_magnification, postop_model, articular_tolerance_mm, model_resection_depth,
@@ -13,6 +15,28 @@ properties:
   bone_threshold_hu: {type: number, description: "Bone threshold of the CT segmentation [HU]."}
   mesh_nodes: {type: integer, minimum: 100, description: "Node count after quadric edge collapse decimation [-] (thesis 10000)."}
   head_band_mm: {type: number, exclusiveMinimum: 0, description: "Sphere-fit points lie within this vertical distance of the top of the head [mm]."}
+  sphere_method:
+    type: string
+    enum: [trimmed, band]
+    description: "Articular sphere: fitted to every node of the head band (band, thesis) or to the band's articular nodes, outliers trimmed (trimmed; rtsa.geometry.sphere, docs/geometry.md)."
+  sphere_keep_fraction: {type: number, exclusiveMinimum: 0, maximum: 1, description: "Trimmed, stage 1: least trimmed squares over this fraction of the band nodes [-]."}
+  sphere_trim_k: {type: number, exclusiveMinimum: 0, description: "Trimmed, stage 2: band nodes beyond this many robust SDs (1.4826 x MAD) of the inliers' residuals are outliers [-]."}
+  sphere_trim_floor_mm: {type: number, minimum: 0, description: "Trimmed: residuals below this are never outliers [mm]."}
+  sphere_normal_max_deg: {type: ["number", "null"], exclusiveMinimum: 0, maximum: 180, description: "Trimmed and the margin cut: a node's surface normal must lie within this of the radial direction [deg]; null = normals not used."}
+  sphere_max_iterations: {type: integer, minimum: 1, description: "Trimmed: at most this many refits per stage [-]."}
+  segmentation_unit:
+    type: string
+    enum: [px, mm]
+    description: "Unit of the segmentation CSVs' X and Y: pixels, or mm as Fiji reports a calibrated DICOM (converted with its PixelSpacing); the sheet's optional segmentation_unit column overrides it per shoulder."
+  stl_orientation:
+    type: string
+    enum: [rotate, refuse]
+    description: "An STL given in the sheet's ct column whose longest extent is not along z, or whose head is at the bottom: rotated into place with a log line (rotate) or an input error (refuse)."
+  resection_rule:
+    type: string
+    enum: [margin, articular]
+    description: "Resected model of the postoperative fit: a plane cut at the articular margin normal to the neck axis (margin) or the nodes near the sphere removed (articular, thesis; with model_resection_depth a neck cut)."
+  resection_offset_mm: {type: number, description: "Margin rule: the cut plane this far beyond the articular margin towards the shaft [mm]; negative = towards the head."}
   distal_band_mm: {type: array, items: {type: number}, minItems: 2, maxItems: 2, description: "Distance band from the distal end whose mean is the second axis point [mm]."}
   rotation_increment_deg: {type: number, exclusiveMinimum: 0, description: "Rotation increment of the model about its axis [deg] (5 = 72 views)."}
   magnification_range_pct:
@@ -33,7 +57,7 @@ properties:
   postop_model:
     type: string
     enum: [resected, full]
-    description: "Postoperative contour fitted to the model without its articular surface (resected) or to the whole model (full)."
+    description: "Postoperative contour fitted to the model with its head resected (resected; resection_rule) or to the whole model (full)."
   articular_tolerance_mm: {type: number, minimum: 0, description: "Model nodes this close to the fitted sphere are articular surface [mm]."}
   model_resection_depth: {type: ["number", "null"], description: "Resected model also cut perpendicular to the estimated neck axis this many head radii below the centre [-]; null = articular surface only."}
   postop_view_window_deg: {type: ["number", "null"], description: "Postoperative views searched within this angle of the preoperative view [deg]; null = full circle."}

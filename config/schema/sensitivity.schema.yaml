@@ -19,7 +19,7 @@ properties:
     description: "Seed of numpy.random.default_rng for the draw (shoulders sorted by id, drawn without replacement)."
   analyses:
     type: array
-    items: {type: string, enum: [rotation, magnification, ratio, sphere_area, nodes]}
+    items: {type: string, enum: [rotation, magnification, ratio, sphere_area, nodes, resection]}
     uniqueItems: true
     description: "Analyses that `all` builds (each has its table and figure rule regardless)."
   cache_scans:
@@ -28,7 +28,7 @@ properties:
   grids:
     type: object
     additionalProperties: false
-    required: [rotation, magnification, ratio, sphere_area, nodes]
+    required: [rotation, magnification, ratio, sphere_area, nodes, resection]
     properties:
       rotation:
         $ref: "#/definitions/grid"
@@ -45,4 +45,7 @@ properties:
       nodes:
         $ref: "#/definitions/grid"
         description: "Tab. 7 - node count of the decimated humerus mesh [-]."
+      resection:
+        $ref: "#/definitions/grid"
+        description: "Beyond the thesis - articular tolerance of the resected postoperative model, geometry.articular_tolerance_mm [mm]."
 required: [n_shoulders, seed, analyses, cache_scans, grids]

@@ -96,7 +96,7 @@ def _shoulder_inputs(wc):
 
 def _shoulder_row(wc):
     row = _geometry_sheet()[_shoulder(wc)]
-    return {c: row[c] for c in geometry_targets.ROW_COLUMNS}
+    return {c: row.get(c, "") for c in geometry_targets.ROW_COLUMNS}
 
 
 def _drawn(checkpoint):

@@ -81,11 +81,13 @@ def _magnification(config) -> list[Figure]:
 
 def _sensitivity(config) -> list[Figure]:
     run = set(verification.analyses(config))
-    return [Figure(51 + i, f"sensitivity_{a}", stage="verification", draw="rtsa.figures.sensitivity:sensitivity_figure",
+    # Fig. 51-55 are the thesis's Tab. 3-7; the resection analysis is beyond the thesis (109)
+    number = {a: (51 + i if i < 5 else 109) for i, a in enumerate(ANALYSES)}
+    return [Figure(number[a], f"sensitivity_{a}", stage="verification", draw="rtsa.figures.sensitivity:sensitivity_figure",
                    inputs={"long": verification.SENS_LONG.format(analysis=a)}, params={"analysis": a},
                    dtypes={"long": SENSITIVITY_DTYPES}, category="4.2 Verification and sensitivity",
                    enabled=a in run)
-            for i, a in enumerate(ANALYSES)]
+            for a in ANALYSES]
 
 
 def _cohort(config) -> list[Figure]:

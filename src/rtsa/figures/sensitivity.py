@@ -16,7 +16,7 @@ from matplotlib.patches import Rectangle
 from rtsa.figures.style import new_figure, save
 from rtsa.verification.sensitivity import ANALYSES, VALUE_LABEL
 
-RECTANGLE = {"rotation", "sphere_area", "nodes"}
+RECTANGLE = {"rotation", "sphere_area", "nodes", "resection"}
 
 
 def _label_index(label: str) -> int:

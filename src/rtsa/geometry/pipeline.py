@@ -16,9 +16,11 @@ import pandas as pd
 
 from rtsa.errors import InputDataError
 from rtsa.geometry.mesh import ct_to_mesh, decimate
+from rtsa.geometry.segmentation import UNITS as SEGMENTATION_UNITS
 from rtsa.geometry.segmentation import read_segmentation
 from rtsa.geometry.shoulder import OUTPUT_COLUMNS, GeometrySettings, RadiographInput, measure_shoulder
-from rtsa.io.ct import read_ct_series, read_stl
+from rtsa.geometry.stl import read_humerus_stl
+from rtsa.io.ct import read_ct_series
 from rtsa.io.dicom import read_radiograph
 from rtsa.geometry.targets import FILE_COLUMNS
 from rtsa.io.sheets import numeric_columns, read_table
@@ -49,32 +51,57 @@ def read_shoulder_sheet(path) -> pd.DataFrame:
     if "bmi_kg_m2" not in df:
         df["bmi_kg_m2"] = np.nan
     df["bmi_kg_m2"] = df["bmi_kg_m2"].fillna(df["weight_kg"] / (df["height_cm"] / 100.0) ** 2)
-    for col, default in (("exclude", "no"), ("exclusion_reason", "")):
+    for col, default in (("exclude", "no"), ("exclusion_reason", ""), ("segmentation_unit", "")):
         if col not in df:
             df[col] = default
+    df["segmentation_unit"] = df["segmentation_unit"].str.lower()
+    bad = df[~df["segmentation_unit"].isin({"", *SEGMENTATION_UNITS})]
+    if len(bad):
+        raise InputDataError(path, f"shoulder_id {bad.iloc[0]['shoulder_id']}: column segmentation_unit must be "
+                                   f"empty (geometry.segmentation_unit) or one of {list(SEGMENTATION_UNITS)}, "
+                                   f"got {bad.iloc[0]['segmentation_unit']!r}")
     df["excluded"] = df["exclude"].str.lower().isin({"yes", "true", "1", "y"})
     return df
 
 
-def load_humerus(path, *, threshold_hu: float, n_nodes: int | None):
-    """A CT series folder -> humerus mesh; an ``.stl`` file is taken as it is (then decimated).
-    ``threshold_hu``: config geometry.bone_threshold_hu; ``n_nodes``: geometry.mesh_nodes (None: as given)."""
+def load_humerus(path, *, threshold_hu: float, n_nodes: int | None, stl_orientation: str = "rotate"):
+    """A CT series folder -> humerus mesh; an ``.stl`` file is checked (closed, head at +z:
+    :mod:`rtsa.geometry.stl`) and decimated. ``threshold_hu``: config geometry.bone_threshold_hu;
+    ``n_nodes``: geometry.mesh_nodes (None: as given); ``stl_orientation``: geometry.stl_orientation
+    (the stage passes it; callers that don't get ``rotate``)."""
     path = Path(path)
     if path.suffix.lower() == ".stl":
-        mesh = read_stl(path)
+        mesh = read_humerus_stl(path, stl_orientation=stl_orientation)
         if n_nodes is not None and len(mesh.vertices) > n_nodes:
             mesh = decimate(mesh, n_nodes)
         return mesh
     return ct_to_mesh(read_ct_series(path), threshold_hu, n_nodes)
 
 
+def calibration_spacing(dicom_path) -> tuple[float, float] | None:
+    """(row, column) spacing in mm with which ImageJ / Fiji calibrates a DICOM: PixelSpacing,
+    else ImagerPixelSpacing (None: neither)."""
+    from rtsa.io.dicom import open_dicom
+
+    ds = open_dicom(dicom_path)
+    for tag in ("PixelSpacing", "ImagerPixelSpacing"):
+        v = ds.get(tag)
+        if v is not None and len(v) == 2 and all(float(x) > 0 for x in v):
+            return float(v[0]), float(v[1])
+    return None
+
+
 def load_radiograph(dicom_path, segmentation_path, *, postop: bool, spacing_tag: str, spacing_fallback: bool,
-                    device_correction: float, min_contour_points: int) -> RadiographInput:
+                    device_correction: float, min_contour_points: int, segmentation_unit: str = "px") -> RadiographInput:
     """A radiograph's segmentation in image mm; the spacing arguments are config ``magnification``'s
-    (as the geometry rule passes them), ``min_contour_points`` is geometry.min_contour_points."""
+    (as the geometry rule passes them), ``min_contour_points`` is geometry.min_contour_points,
+    ``segmentation_unit`` the unit of the CSV's X, Y (px | mm; :mod:`rtsa.geometry.segmentation`;
+    :func:`run_shoulder` passes the sheet's or geometry.segmentation_unit)."""
     rad = read_radiograph(dicom_path, spacing_tag, spacing_fallback, device_correction)
     seg = read_segmentation(segmentation_path, required=(0, 1, 2, 3, 4, 5) if postop else (0, 1),
                             min_contour_points=min_contour_points)
+    calib = calibration_spacing(dicom_path) if segmentation_unit == "mm" else None
+    seg = seg.to_pixels(segmentation_unit, calib, rad.rows, rad.columns, str(dicom_path))
     sp = rad.spacing_mm
     return RadiographInput(
         humerus=seg.mm(0, sp), clavicle=seg.mm(1, sp),
@@ -84,14 +111,27 @@ def load_radiograph(dicom_path, segmentation_path, *, postop: bool, spacing_tag:
     )
 
 
+def segmentation_unit(row: dict, settings: GeometrySettings) -> str:
+    """The unit of a shoulder's segmentation CSVs: the sheet's segmentation_unit cell, else
+    geometry.segmentation_unit."""
+    v = str(row.get("segmentation_unit", "") or "").strip().lower()
+    return v if v and v != "nan" else settings.segmentation_unit
+
+
+def radiograph_kwargs(row: dict, radiograph_kw: dict, settings: GeometrySettings) -> dict:
+    """:func:`load_radiograph`'s reader arguments for this shoulder (with its segmentation unit)."""
+    return {**radiograph_kw, "segmentation_unit": segmentation_unit(row, settings)}
+
+
 def run_shoulder(row: dict, root, settings: GeometrySettings, *, threshold_hu: float, radiograph_kw: dict):
     """One shoulder from its sheet row (paths relative to ``root``) -> (result, mesh).
 
     ``threshold_hu`` is config geometry.bone_threshold_hu, ``radiograph_kw`` the spacing arguments
     of :func:`load_radiograph` (config magnification.spacing_tag, spacing_fallback, device_correction)."""
     root = Path(root)
-    kw = dict(radiograph_kw)
-    mesh = load_humerus(root / row["ct"], threshold_hu=threshold_hu, n_nodes=settings.mesh_nodes)
+    kw = radiograph_kwargs(row, radiograph_kw, settings)
+    mesh = load_humerus(root / row["ct"], threshold_hu=threshold_hu, n_nodes=settings.mesh_nodes,
+                        stl_orientation=settings.stl_orientation)
     pre = load_radiograph(root / row["preop_radiograph"], root / row["preop_segmentation"], postop=False,
                           min_contour_points=settings.min_contour_points, **kw)
     post = None
@@ -101,6 +141,7 @@ def run_shoulder(row: dict, root, settings: GeometrySettings, *, threshold_hu: f
     res = measure_shoulder(mesh, pre, post, side=row["side"], glenosphere=row["glenosphere"], settings=settings)
     res["shoulder_id"] = row["shoulder_id"]
     res["patient_id"] = row["patient_id"]
+    res["segmentation_unit"] = kw["segmentation_unit"]
     res["pixel_spacing"] = {name: {"spacing_mm": list(r.spacing_mm), "source": r.spacing_source}
                             for name, r in (("preop", pre), ("postop", post)) if r is not None}
     return res, mesh
@@ -121,7 +162,8 @@ def cohort_tables(sheet: pd.DataFrame, results: dict) -> tuple[pd.DataFrame, pd.
             continue
         if not res["converged"]:
             excl.append({"shoulder_id": r.shoulder_id, "patient_id": r.patient_id, "stage": "geometry",
-                         "reason": "fit did not converge: " + ", ".join(res["not_converged"])})
+                         "reason": "fit did not converge: " + "; ".join(res.get("not_converged_detail")
+                                                                         or res["not_converged"])})
             continue
         row = {c: getattr(r, c) for c in COVARIATES}
         row.update(res["results"])

@@ -36,7 +36,7 @@ from rtsa.geometry.implant import intersect, midline, offset_inferior
 from rtsa.geometry.mesh import decimate
 from rtsa.geometry.overlap import Pose, check_contour
 from rtsa.geometry.projection import View, view_angles, view_hulls
-from rtsa.geometry.sphere import HumerusAxis, humerus_axis
+from rtsa.geometry.sphere import HumerusAxis, SphereMethod, humerus_axis
 from rtsa.lines import Line
 
 OUTPUT_COLUMNS = ["cor_medial_mm", "cor_inferior_mm", "prolongation_axial_mm", "prolongation_lateral_mm",
@@ -61,13 +61,21 @@ class GeometrySettings:
     fixed_clavicle_ratio: float | None  # postop -> preop image scale, no scan
     postop_magnification: str  # "clavicle" (M_pre and the ratio) | "scan" (independent)
     postop_head_mask: float = 0.0  # not a config key: postop fit ignores the projected head disc of this x radius (0: off)
-    postop_model: str  # postop fit against the model "full" | "resected" (articular surface removed)
+    postop_model: str  # postop fit against the model "full" | "resected" (head removed, resection_rule)
+    resection_rule: str  # "margin" (plane at the articular margin) | "articular" (nodes near the sphere, thesis)
+    resection_offset_mm: float  # margin rule: the plane this far beyond the margin towards the shaft [mm]
     articular_tolerance_mm: float  # vertices this close to the fitted sphere are articular surface
-    model_resection_depth: float | None  # optional model cut perpendicular to the neck axis, x head radius below the centre
+    model_resection_depth: float | None  # articular rule: optional cut normal to the neck axis, x head radius below the centre
     postop_view_window_deg: float | None  # postop views within this of the preop view (None: all)
     clavicle_refine_step: float | None  # refine the clavicle ratio around the best step (None: off)
     contour_outline: str  # humerus contour as "hull" (its convex hull) | "segmented" (as clicked)
     head_band_mm: float
+    sphere_method: str  # "band" (every node of the head band, thesis) | "trimmed" (robust, rtsa.geometry.sphere)
+    sphere_keep_fraction: float  # trimmed: least-trimmed-squares fraction of the band
+    sphere_trim_k: float  # trimmed: outliers beyond this many robust SDs
+    sphere_trim_floor_mm: float  # trimmed: residuals below this are never outliers
+    sphere_normal_max_deg: float | None  # trimmed (and the margin rule): normal within this of radial (None: off)
+    sphere_max_iterations: int  # trimmed: fits per stage at most
     distal_band_mm: tuple[float, float]
     mesh_nodes: int | None  # decimation of the given mesh (None: as given)
     eccentric_offset_mm: float
@@ -77,6 +85,8 @@ class GeometrySettings:
     min_iou_humerus: float
     min_iou_clavicle: float
     min_contour_points: int
+    segmentation_unit: str  # default unit of the segmentation CSVs: "px" | "mm" (the sheet's column overrides)
+    stl_orientation: str  # an STL given as the CT: "rotate" into place (logged) | "refuse"
     # not config keys: the verification stage switches the virtual surgery on (thesis 4.2.11)
     virtual_surgery: bool = False  # postop := preop with the head removed (thesis 4.2.11)
     virtual_resection_mm: float = 0.3  # the cut: this fraction of the head radius from its centre
@@ -109,26 +119,98 @@ def _line_map(line: Line, fn) -> Line:
     return Line(a, d / np.linalg.norm(d))
 
 
-def resected_nodes(verts: np.ndarray, axis, s: GeometrySettings) -> np.ndarray:
-    """Model nodes that remain after a resection of the head (for the postoperative fit).
+@dataclass(frozen=True)
+class Resection:
+    """The resected humerus model (for the postoperative fit): which nodes remain, and the cut."""
 
-    The articular surface = nodes within ``articular_tolerance_mm`` of the fitted sphere; its
-    mean direction from the centre estimates the neck axis n. With ``model_resection_depth`` d,
-    every node with (v - c).n > -d R is removed (a cut at the anatomical neck, perpendicular to
-    the neck axis); with d = None, the articular nodes only.
+    keep: np.ndarray  # boolean mask over the model's nodes
+    rule: str
+    neck_axis: np.ndarray | None  # unit vector from the head centre towards the articular surface
+    plane_mm: float | None  # the cut plane: nodes with (v - c).n >= plane_mm are removed
+    n_articular: int
+
+    def as_dict(self) -> dict:
+        return {"rule": self.rule, "n_nodes_kept": int(self.keep.sum()), "n_articular": self.n_articular,
+                "neck_axis": None if self.neck_axis is None else self.neck_axis.tolist(), "plane_mm": self.plane_mm}
+
+
+def _articular_surface(verts: np.ndarray, axis, s: GeometrySettings, normals, edges) -> np.ndarray:
+    """Nodes of the whole model on the articular surface: within a tolerance of the fitted
+    sphere - the trimmed fit's own inlier threshold (``sphere_trim_k`` robust SDs of its
+    residuals), or ``articular_tolerance_mm`` for the band fit - with the normal within
+    ``sphere_normal_max_deg`` of the radial direction (when normals are given), and - with the
+    mesh edges - the connected patch of such nodes that holds most of the nodes the sphere was
+    fitted to."""
+    c, r = axis.sphere.centre, axis.sphere.radius
+    rel = verts - c
+    dist = np.linalg.norm(rel, axis=1)
+    tol = axis.sphere.inlier_tol_mm if axis.sphere.inlier_tol_mm is not None else s.articular_tolerance_mm
+    art = np.abs(dist - r) <= tol
+    if normals is not None and s.sphere_normal_max_deg is not None:
+        nrm = np.asarray(normals, float)
+        cos = np.einsum("ij,ij->i", nrm, rel) / np.maximum(np.linalg.norm(nrm, axis=1) * dist, 1e-12)
+        art &= cos >= np.cos(np.radians(s.sphere_normal_max_deg))
+    if edges is not None and art.sum() >= 3:
+        from scipy.sparse import coo_matrix
+        from scipy.sparse.csgraph import connected_components
+
+        e = np.asarray(edges)
+        e = e[art[e[:, 0]] & art[e[:, 1]]]
+        g = coo_matrix((np.ones(len(e)), (e[:, 0], e[:, 1])), shape=(len(verts), len(verts)))
+        _, lab = connected_components(g, directed=False)
+        seeds = art if axis.articular is None else (art & axis.articular)
+        if not seeds.any():
+            seeds = art
+        best = np.bincount(lab[seeds]).argmax()
+        art &= lab == best
+    return art
+
+
+def resection(verts: np.ndarray, axis, s: GeometrySettings, *, normals=None, edges=None) -> Resection:
+    """The model nodes that remain after a resection of the head (config ``resection_rule``).
+
+    ``margin`` (default): the articular surface (:func:`_articular_surface`) estimates the neck
+    axis n (its mean direction from the head centre c) and the articular margin (its node
+    lowest along n, at height h = min (v - c).n); every node with (v - c).n >= h -
+    ``resection_offset_mm`` is removed: a plane cut at the anatomical neck, normal to the neck
+    axis, that takes the whole head (and whatever bone rises above that plane).
+
+    ``articular`` (thesis): the nodes within ``articular_tolerance_mm`` of the sphere are
+    removed; with ``model_resection_depth`` d, every node with (v - c).n > -d R instead, n from
+    those nodes.
     """
     c, r = axis.sphere.centre, axis.sphere.radius
     rel = verts - c
-    dist = np.abs(np.linalg.norm(rel, axis=1) - r)
-    art = dist <= s.articular_tolerance_mm
-    keep = ~art
-    if s.model_resection_depth is not None and art.sum() >= 3:
-        n = rel[art].mean(axis=0)
+    if s.resection_rule == "margin":
+        art = _articular_surface(verts, axis, s, normals, edges)
+        if art.sum() < 3:
+            raise ValueError("no articular surface near the fitted sphere: the head cannot be resected")
+        u = rel[art] / np.linalg.norm(rel[art], axis=1, keepdims=True)
+        n = u.mean(axis=0)
         n /= np.linalg.norm(n)
-        keep = rel @ n <= -s.model_resection_depth * r
+        plane = float((rel[art] @ n).min()) - s.resection_offset_mm
+        keep = rel @ n < plane
+        out = Resection(keep, "margin", n, plane, int(art.sum()))
+    elif s.resection_rule == "articular":
+        dist = np.abs(np.linalg.norm(rel, axis=1) - r)
+        art = dist <= s.articular_tolerance_mm
+        keep, n, plane = ~art, None, None
+        if s.model_resection_depth is not None and art.sum() >= 3:
+            n = rel[art].mean(axis=0)
+            n /= np.linalg.norm(n)
+            plane = -s.model_resection_depth * r
+            keep = rel @ n <= plane
+        out = Resection(keep, "articular", n, plane, int(art.sum()))
+    else:
+        raise ValueError(f"resection_rule must be 'margin' or 'articular', got {s.resection_rule!r}")
     if keep.sum() < 10:
         raise ValueError("the resected model has fewer than 10 nodes")
-    return verts[keep]
+    return out
+
+
+def resected_nodes(verts: np.ndarray, axis, s: GeometrySettings, *, normals=None, edges=None) -> np.ndarray:
+    """The nodes of :func:`resection`."""
+    return verts[resection(verts, axis, s, normals=normals, edges=edges).keep]
 
 
 def _outline(points: np.ndarray, s: GeometrySettings) -> np.ndarray:
@@ -182,6 +264,7 @@ class _Model:
 
     mesh: object  # the (decimated) mesh
     verts: np.ndarray
+    normals: np.ndarray  # unit vertex normals (outward)
     axis: HumerusAxis
     angles: np.ndarray  # view angles, deg
     views: list[View]
@@ -193,10 +276,17 @@ def _model(mesh, s: GeometrySettings) -> _Model:
     if s.mesh_nodes is not None and len(mesh.vertices) > s.mesh_nodes:
         mesh = decimate(mesh, s.mesh_nodes)
     verts = np.asarray(mesh.vertices)
-    axis = humerus_axis(verts, s.head_band_mm, tuple(s.distal_band_mm))
+    normals = np.asarray(mesh.vertex_normals)
+    axis = humerus_axis(verts, s.head_band_mm, tuple(s.distal_band_mm), method=sphere_method(s), normals=normals)
     angles = view_angles(s.rotation_increment_deg)
     views = view_hulls(verts, axis, s.rotation_increment_deg)
-    return _Model(mesh, verts, axis, angles, views, [v.hull for v in views])
+    return _Model(mesh, verts, normals, axis, angles, views, [v.hull for v in views])
+
+
+def sphere_method(s: GeometrySettings) -> SphereMethod:
+    """The articular-sphere settings of ``s`` (rtsa.geometry.sphere)."""
+    return SphereMethod(s.sphere_method, s.sphere_keep_fraction, s.sphere_trim_k, s.sphere_trim_floor_mm,
+                        s.sphere_normal_max_deg, s.sphere_max_iterations)
 
 
 def _magnifications(s: GeometrySettings) -> np.ndarray:
@@ -250,11 +340,11 @@ def _postop_magnifications(pre_fit: ScanResult, cl: ClavicleResult, mags: np.nda
 
 
 def _fit_postop(postop: RadiographInput, model: _Model, pre_fit: ScanResult, m_post,
-                s: GeometrySettings) -> tuple[ScanResult, list[np.ndarray]]:
+                s: GeometrySettings) -> tuple[ScanResult, list[np.ndarray], Resection | None]:
     """Postoperative humerus fit (4.2.7): against the resected (or full) model's views, within
     ``postop_view_window_deg`` of the preoperative view, with the projected head masked if set.
 
-    Returns the fit and the model views it was fitted against."""
+    Returns the fit, the model views it was fitted against and the resection (None: full model)."""
     axis = model.axis
     mask = (shapely.Point(0.0, 0.0).buffer(s.postop_head_mask * axis.sphere.radius, quad_segs=16)
             if s.postop_head_mask > 0 else None)
@@ -262,15 +352,17 @@ def _fit_postop(postop: RadiographInput, model: _Model, pre_fit: ScanResult, m_p
     if s.postop_view_window_deg is not None and s.postop_view_window_deg < 180:
         diff = (model.angles - pre_fit.angle_deg + 180.0) % 360.0 - 180.0
         window = np.flatnonzero(np.abs(diff) <= s.postop_view_window_deg + 1e-9)
+    res = None
     if s.postop_model == "resected":
-        post_hulls = [v.hull for v in view_hulls(resected_nodes(model.verts, axis, s), axis, s.rotation_increment_deg)]
+        res = resection(model.verts, axis, s, normals=model.normals, edges=model.mesh.edges_unique)
+        post_hulls = [v.hull for v in view_hulls(model.verts[res.keep], axis, s.rotation_increment_deg)]
     elif s.postop_model == "full":
         post_hulls = model.hulls
     else:
         raise ValueError(f"postop_model must be 'full' or 'resected', got {s.postop_model!r}")
     post_fit = scan_humerus(_outline(postop.humerus, s), post_hulls, model.angles, m_post, search=s.search,
                             keep_views=s.keep_views, min_iou=s.min_iou_humerus, mask=mask, views=window)
-    return post_fit, post_hulls
+    return post_fit, post_hulls, res
 
 
 @dataclass(frozen=True)
@@ -357,6 +449,28 @@ def _decomposition(cor_preop: np.ndarray, cor_postop: np.ndarray, head_centre_po
     }
 
 
+def fit_problems(pre_fit, post_fit, cl, s: GeometrySettings) -> list[str]:
+    """One sentence per fit that did not converge: which fit, its IoU, the threshold and the
+    config key that governs it (and, for the postoperative humerus, the model it was fitted to)."""
+    out = []
+    post_model = (f"the resected model (geometry.resection_rule {s.resection_rule}, "
+                  f"resection_offset_mm {s.resection_offset_mm:g})" if s.postop_model == "resected"
+                  else "the full model (geometry.postop_model full)")
+    for name, fit, iou, key, thr, extra in (
+            ("preoperative humerus", pre_fit.converged, pre_fit.fit.iou, "min_iou_humerus", s.min_iou_humerus, ""),
+            ("postoperative humerus", post_fit.converged, post_fit.fit.iou, "min_iou_humerus", s.min_iou_humerus,
+             f", fitted against {post_model}"),
+            ("clavicle", cl.converged, cl.fit.iou, "min_iou_clavicle", s.min_iou_clavicle, "")):
+        if fit:
+            continue
+        if iou < thr:
+            why = f"IoU {iou:.3f} < {thr:g} (geometry.{key})"
+        else:
+            why = f"the optimiser did not converge (IoU {iou:.3f}, threshold {thr:g}, geometry.{key})"
+        out.append(f"{name} fit: {why}{extra}")
+    return out
+
+
 def _closed_outline(points, fn) -> list:
     """An outline mapped by ``fn`` into the common frame, closed, rounded to 4 decimals (for the figure)."""
     return fn(np.vstack([points, points[:1]])).round(4).tolist()
@@ -381,7 +495,7 @@ def measure_shoulder(mesh, preop: RadiographInput, postop: RadiographInput | Non
         raise ValueError("postop segmentation is required unless virtual_surgery is set")
     cl = _fit_clavicle(preop, postop, s)
     m_post = _postop_magnifications(pre_fit, cl, mags, s)
-    post_fit, post_hulls = _fit_postop(postop, model, pre_fit, m_post, s)
+    post_fit, post_hulls, res = _fit_postop(postop, model, pre_fit, m_post, s)
     pose_post = post_fit.fit.pose
     frame = _CommonFrame(pose_pre.scale, cl.fit.pose)
     hp = _humerus_points(model, pose_pre, pose_post, frame)
@@ -390,6 +504,7 @@ def measure_shoulder(mesh, preop: RadiographInput, postop: RadiographInput | Non
     converged = bool(pre_fit.converged and post_fit.converged and cl.converged)
     problems = [w for w, f in (("preoperative humerus", pre_fit.converged),
                                ("postoperative humerus", post_fit.converged), ("clavicle", cl.converged)) if not f]
+    details = fit_problems(pre_fit, post_fit, cl, s)
     scanned = m_post if s.postop_magnification == "clavicle" else mags
     axis, verts = model.axis, model.verts
     hull_pre = pose_pre.inverse(model.hulls[pre_fit.view_index])
@@ -398,6 +513,7 @@ def measure_shoulder(mesh, preop: RadiographInput, postop: RadiographInput | Non
         "results": out,
         "converged": converged,
         "not_converged": problems,
+        "not_converged_detail": details,
         "settings": {k: (list(v) if isinstance(v, tuple) else v) for k, v in asdict(s).items()},
         "side": side,
         "glenosphere": glenosphere,
@@ -408,6 +524,8 @@ def measure_shoulder(mesh, preop: RadiographInput, postop: RadiographInput | Non
                  "length_mm": axis.length},
         "n_views": int(len(model.views)),
         "magnifications_scanned_pct": [float(m) for m in np.atleast_1d(scanned)],
+        "sphere_method": s.sphere_method,
+        "resection": None if res is None else res.as_dict(),
         "preop_fit": pre_fit.as_dict(),
         "postop_fit": post_fit.as_dict(),
         "clavicle_fit": cl.as_dict(),

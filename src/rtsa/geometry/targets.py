@@ -21,7 +21,7 @@ VALIDATION = f"{DIR}/validation.tsv"
 SEARCH_CHECK = f"{DIR}/search_check.tsv"
 FIGURE_INDEX = f"{DIR}/shoulder_complex_figures.tsv"
 FILE_COLUMNS = ("ct", "preop_radiograph", "postop_radiograph", "preop_segmentation", "postop_segmentation")
-ROW_COLUMNS = ("shoulder_id", "patient_id", "side", "glenosphere")
+ROW_COLUMNS = ("shoulder_id", "patient_id", "side", "glenosphere", "segmentation_unit")  # segmentation_unit: optional
 
 
 def sheet_input(config) -> str:

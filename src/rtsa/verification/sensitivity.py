@@ -12,7 +12,12 @@ magnification  contour scale in % (80 .. 105)        ``fixed_magnification_pct =
 ratio          mutual magnification in % (91 .. 115) ``fixed_clavicle_ratio = value / 100``
 sphere_area    distance from the top of the head mm  ``head_band_mm = value``
 nodes          mesh node count (60 000 .. 8 000)     ``mesh_nodes = value``
+resection      articular tolerance in mm (0.5 .. 4)  ``articular_tolerance_mm = value``
 =============  ====================================  ========================================
+
+``resection`` (beyond the thesis, not in ``all`` by default) varies how deep the postoperative
+model's resection reaches: the nodes within that distance of the articular sphere are the head
+(geometry ``resection_rule: articular``; docs/geometry.md).
 
 Tab. 4 prints the humerus magnification as 80-105 %, while the magnification of thesis 4.1 is
 M = (image / true - 1) x 100 % (5.7-20.3 % in the cohort); the printed values are the scale that
@@ -52,13 +57,14 @@ import pandas as pd
 
 log = logging.getLogger(__name__)
 
-ANALYSES = ("rotation", "magnification", "ratio", "sphere_area", "nodes")
+ANALYSES = ("rotation", "magnification", "ratio", "sphere_area", "nodes", "resection")
 VALUE_LABEL = {
     "rotation": "Number of increments to full circle",
     "magnification": "Humerus magnification (contour scale) [%]",
     "ratio": "Preop-postop magnification ratio (clavicle) [%]",
     "sphere_area": "Sphere-fit area: vertical distance from the top of the head [mm]",
     "nodes": "Number of nodes of the humerus model",
+    "resection": "Resection: articular tolerance of the postoperative model [mm]",
 }
 RESULT_COLUMNS = ["change_total_mm", "change_medial_mm", "change_inferior_mm", "cor_medial_mm", "cor_inferior_mm",
                   "prolongation_axial_mm", "prolongation_lateral_mm", "prolongation_total_mm"]
@@ -91,6 +97,10 @@ def overrides(analysis: str, value: float) -> dict:
         if v < 4 or abs(v - round(v)) > 1e-9:
             raise ValueError(f"nodes: the node count must be an integer >= 4, got {value}")
         return {"mesh_nodes": int(round(v))}
+    if analysis == "resection":
+        if v < 0:
+            raise ValueError(f"resection: the articular tolerance must be >= 0 mm, got {value}")
+        return {"articular_tolerance_mm": v}
     raise ValueError(f"unknown sensitivity analysis {analysis!r}; one of {', '.join(ANALYSES)}")
 
 
@@ -117,6 +127,8 @@ def default_value(analysis: str, base, default_result: dict | None = None) -> fl
         return 360.0 / base.rotation_increment_deg
     if analysis == "sphere_area":
         return float(base.head_band_mm)
+    if analysis == "resection":
+        return float(base.articular_tolerance_mm)
     if analysis == "nodes":
         return None if base.mesh_nodes is None else float(base.mesh_nodes)
     if default_result is None:
@@ -394,7 +406,7 @@ def value_text(analysis: str, value: float) -> str:
         return f"{n} ({inc:g} deg)"
     if analysis in ("magnification", "ratio"):
         return f"{value:.4g} %"
-    if analysis == "sphere_area":
+    if analysis in ("sphere_area", "resection"):
         return f"{value:g} mm"
     return f"{int(round(value))}"
 
@@ -431,12 +443,13 @@ def display_table(long: pd.DataFrame, analysis: str) -> pd.DataFrame:
 
 
 def _inputs_for(sheet_path, shoulder_id: str, run):
+    from rtsa.geometry.pipeline import radiograph_kwargs
     from rtsa.verification.selection import sheet_row
 
     base = run.settings()
     row = sheet_row(sheet_path, shoulder_id)
     inputs = load_inputs(row, run.root, min_contour_points=base.min_contour_points, threshold_hu=run.threshold_hu,
-                         radiograph_kw=run.radiograph_kw)
+                         radiograph_kw=radiograph_kwargs(row, run.radiograph_kw, base))
     return inputs, base
 
 
