@@ -294,6 +294,9 @@ def cheap_settings(**kw) -> GeometrySettings:
     return geometry_settings(**base)
 
 
+CASE_MARGIN_PX = 100.0
+
+
 def write_case_files(folder, n_shoulders: int = 3, *, excluded=()):
     """A geometry sheet with STL 'CT's, DICOM radiographs and Fiji-style CSVs (pixels)."""
     from rtsa.io.ct import write_stl
@@ -310,15 +313,18 @@ def write_case_files(folder, n_shoulders: int = 3, *, excluded=()):
         write_stl(mesh, d / "humerus.stl")
         pre, post, _ = synthetic_case(mesh, rot_pre=0.0, rot_post=30.0, prolong=15.0 + 3 * i)
         for name, r in (("preop", pre), ("postop", post)):
-            write_radiograph(d / f"{name}.dcm", np.zeros((32, 32)), patient_id=f"TP{i + 1}", sex="F", age_years=70,
-                             study_date=dt.date(2016, 1, 1), pixel_spacing_mm=SPACING)
             parts = [(0, r.humerus), (1, r.clavicle)]
             if r.component_edges is not None:
                 parts += [(2, r.component_edges[0]), (3, r.component_edges[1]), (4, r.anchor_edges[0]),
                           (5, r.anchor_edges[1])]
             pts = np.vstack([p for _, p in parts])
             ctr = np.concatenate([[k] * len(p) for k, p in parts])
-            pd.DataFrame({" ": np.arange(1, len(pts) + 1), "X": pts[:, 0] / SPACING, "Y": -pts[:, 1] / SPACING,
+            # pixels, shifted into the image (the method is translation invariant); the image holds every point
+            x, y = pts[:, 0] / SPACING + CASE_MARGIN_PX, -pts[:, 1] / SPACING
+            shape = (int(np.ceil(y.max() + CASE_MARGIN_PX)), int(np.ceil(x.max() + CASE_MARGIN_PX)))
+            write_radiograph(d / f"{name}.dcm", np.zeros(shape, np.uint16), patient_id=f"TP{i + 1}", sex="F",
+                             age_years=70, study_date=dt.date(2016, 1, 1), pixel_spacing_mm=SPACING)
+            pd.DataFrame({" ": np.arange(1, len(pts) + 1), "X": x, "Y": y,
                           "Counter": ctr}).to_csv(d / f"{name}.csv", index=False)
         base = f"shoulders/{sid}"
         rows.append({"shoulder_id": sid, "patient_id": f"TP{i + 1}", "side": "L", "sex": "F", "age_years": 70,

@@ -226,6 +226,149 @@ def test_bad_stl_is_an_error_naming_it(tmp_path, case):
         read_stl(path)
 
 
+def _humerus_stl(tmp_path, rotation=None, name="humerus.stl"):
+    from conftest import synthetic_mesh
+    from rtsa.io.ct import write_stl
+
+    mesh = synthetic_mesh()
+    if rotation is not None:
+        t = np.eye(4)
+        t[:3, :3] = rotation
+        mesh.apply_transform(t)
+    return write_stl(mesh, tmp_path / name), mesh
+
+
+Y_UP = np.array([[1.0, 0, 0], [0, 0, 1.0], [0, -1.0, 0]])  # z -> y: a y-up export
+UPSIDE_DOWN = np.diag([1.0, -1.0, -1.0])
+
+
+@pytest.mark.parametrize("rotation", [Y_UP, UPSIDE_DOWN, Y_UP @ UPSIDE_DOWN])
+def test_misoriented_stl_is_rotated_with_a_log_line(tmp_path, rotation, caplog):
+    import logging
+
+    from rtsa.geometry.pipeline import load_humerus
+
+    path, mesh = _humerus_stl(tmp_path)
+    ref = load_humerus(path, threshold_hu=400.0, n_nodes=None, stl_orientation="rotate")
+    bad, _ = _humerus_stl(tmp_path, rotation, "bad.stl")
+    with caplog.at_level(logging.INFO, logger="rtsa.geometry.stl"):
+        out = load_humerus(bad, threshold_hu=400.0, n_nodes=None, stl_orientation="rotate")
+    assert "bad.stl" in caplog.text and "rotated" in caplog.text
+    assert np.allclose(out.bounds[:, 2], ref.bounds[:, 2], atol=1e-4)  # long axis z, head at the top
+    assert out.volume == pytest.approx(ref.volume, rel=1e-6) and out.is_watertight
+    assert not caplog.text.count("humerus.stl")  # the well-oriented file is taken as it is
+
+
+def test_misoriented_stl_is_refused_when_so_configured(tmp_path):
+    from rtsa.geometry.pipeline import load_humerus
+
+    bad, _ = _humerus_stl(tmp_path, Y_UP, "yup.stl")
+    with pytest.raises(InputDataError, match=r"yup.stl: .*found long axis y, head at the \+y end"):
+        load_humerus(bad, threshold_hu=400.0, n_nodes=None, stl_orientation="refuse")
+
+
+def test_stl_whose_head_end_cannot_be_told_is_refused(tmp_path):
+    import trimesh
+
+    from rtsa.geometry.pipeline import load_humerus
+
+    path = tmp_path / "rod.stl"
+    trimesh.creation.cylinder(radius=10.0, height=120.0).export(path, file_type="stl")
+    with pytest.raises(InputDataError, match="rod.stl: cannot tell the head end"):
+        load_humerus(path, threshold_hu=400.0, n_nodes=None, stl_orientation="rotate")
+
+
+def test_open_stl_in_the_ct_column_names_the_file_and_the_open_edges(tmp_path):
+    import trimesh
+
+    from rtsa.geometry.pipeline import load_humerus
+
+    path, mesh = _humerus_stl(tmp_path)
+    trimesh.Trimesh(mesh.vertices, mesh.faces[:-3]).export(path, file_type="stl")
+    with pytest.raises(InputDataError, match=r"humerus.stl: STL surface is not closed: \d+ open"):
+        load_humerus(path, threshold_hu=400.0, n_nodes=None, stl_orientation="rotate")
+
+
+def _case_radiograph(tmp_path, unit, change=None):
+    from conftest import write_case_files
+    from rtsa.geometry.pipeline import load_radiograph
+
+    write_case_files(tmp_path, n_shoulders=1)
+    d = tmp_path / "shoulders" / "T01"
+    if change is not None:
+        df = pd.read_csv(d / "preop.csv")
+        change(df)
+        df.to_csv(d / "preop.csv", index=False)
+    return load_radiograph(d / "preop.dcm", d / "preop.csv", postop=False, spacing_tag="PixelSpacing",
+                           spacing_fallback=True, device_correction=1.0515, min_contour_points=8,
+                           segmentation_unit=unit)
+
+
+def test_segmentation_in_mm_gives_the_pixel_result(tmp_path):
+    px = _case_radiograph(tmp_path / "px", "px")
+
+    def to_mm(df):  # Fiji on the calibrated DICOM: X, Y times PixelSpacing
+        df["X"] *= SPACING
+        df["Y"] *= SPACING
+
+    mm = _case_radiograph(tmp_path / "mm", "mm", to_mm)
+    assert np.allclose(mm.humerus, px.humerus) and np.allclose(mm.clavicle, px.clavicle)
+
+
+@pytest.mark.parametrize("unit,words", [("px", r"data row 3 .*X=-5, Y=\S+ px lies outside"),
+                                        ("mm", "data row 1 .* mm = .* px lies outside")])
+def test_segmentation_point_outside_the_image_is_an_error(tmp_path, unit, words):
+    def outside(df):
+        df.loc[2, "X"] = -5.0  # left of the image
+
+    change = outside if unit == "px" else None  # pixel values read as mm fall outside the image
+    with pytest.raises(InputDataError, match=f"preop.csv: point of {words}"):
+        _case_radiograph(tmp_path, unit, change)
+
+
+def test_unknown_segmentation_unit_in_the_sheet_is_an_error(tmp_path):
+    from conftest import write_case_files
+    from rtsa.geometry.pipeline import read_shoulder_sheet
+
+    sheet = write_case_files(tmp_path, n_shoulders=2)
+    df = pd.read_csv(sheet, sep="\t", dtype=str, keep_default_na=False)
+    df["segmentation_unit"] = ["mm", "cm"]
+    df.to_csv(sheet, sep="\t", index=False)
+    with pytest.raises(InputDataError, match="shoulder_id T02: column segmentation_unit .* got 'cm'"):
+        read_shoulder_sheet(sheet)
+
+
+def test_sheet_segmentation_unit_overrides_the_config(tmp_path):
+    from conftest import geometry_settings
+    from rtsa.geometry.pipeline import segmentation_unit
+
+    s = geometry_settings(segmentation_unit="px")
+    assert segmentation_unit({"segmentation_unit": "mm"}, s) == "mm"
+    assert segmentation_unit({"segmentation_unit": ""}, s) == "px" and segmentation_unit({}, s) == "px"
+
+
+def test_exclusion_names_the_fit_its_iou_the_threshold_and_the_setting():
+    from types import SimpleNamespace as NS
+
+    from conftest import geometry_settings
+    from rtsa.geometry.pipeline import cohort_tables
+    from rtsa.geometry.shoulder import fit_problems
+
+    s = geometry_settings()
+    ok = NS(converged=True, fit=NS(iou=0.97))
+    low = NS(converged=False, fit=NS(iou=0.781))
+    msgs = fit_problems(ok, low, ok, s)
+    assert len(msgs) == 1
+    assert msgs[0].startswith("postoperative humerus fit: IoU 0.781 < 0.85 (geometry.min_iou_humerus)")
+    assert "geometry.resection_rule" in msgs[0]
+    assert fit_problems(ok, ok, NS(converged=False, fit=NS(iou=0.9)), s) == [
+        "clavicle fit: the optimiser did not converge (IoU 0.900, threshold 0.8, geometry.min_iou_clavicle)"]
+    sheet = pd.DataFrame([{"shoulder_id": "A", "patient_id": "P", "excluded": False, "exclusion_reason": ""}])
+    _, excl = cohort_tables(sheet, {"A": {"converged": False, "not_converged": ["postoperative humerus"],
+                                          "not_converged_detail": msgs}})
+    assert excl["reason"].iloc[0] == "fit did not converge: " + msgs[0]
+
+
 # ------------------------------------------------------------------------------ segmentations, implant
 def test_self_intersecting_contour_is_an_error():
     from rtsa.geometry.overlap import check_contour
