@@ -150,3 +150,18 @@ def test_resection_offset_moves_the_plane(tuberosity_bone):
     r3 = resection(v, ax, s3, normals=mesh.vertex_normals, edges=mesh.edges_unique)
     assert r3.plane_mm == pytest.approx(r0.plane_mm - 3.0)
     assert r3.keep.sum() < r0.keep.sum() and not (r3.keep & ~r0.keep).any()
+
+
+def test_resection_sensitivity_varies_the_articular_tolerance(tuberosity_bone):
+    from rtsa.verification.sensitivity import default_value, overrides, settings_for
+
+    assert overrides("resection", 2.0) == {"articular_tolerance_mm": 2.0}
+    with pytest.raises(ValueError):
+        overrides("resection", -1.0)
+    base = geometry_settings()
+    assert default_value("resection", base) == base.articular_tolerance_mm
+    mesh, _ = tuberosity_bone
+    v = np.asarray(mesh.vertices)
+    ax = humerus_axis(v, 25.0, method=sphere_method(base), normals=mesh.vertex_normals)
+    kept = [resection(v, ax, settings_for("resection", t, base)).keep.sum() for t in (0.5, 1.5, 4.0)]
+    assert kept[0] > kept[1] > kept[2]  # a larger tolerance takes more of the bone around the head

@@ -10,7 +10,8 @@ from conftest import run_snakemake, write_case_files
 from rtsa.io.tables import read_tsv
 from rtsa.io.tables import read_json
 
-GRIDS = {"rotation": [6, 12], "magnification": [89], "ratio": [100], "sphere_area": [20, 25], "nodes": [5000, 2000]}
+GRIDS = {"rotation": [6, 12], "magnification": [89], "ratio": [100], "sphere_area": [20, 25], "nodes": [5000, 2000],
+         "resection": [1.5]}
 FIGS = ["fig51_sensitivity_rotation", "fig53_sensitivity_ratio"]
 
 
