@@ -144,7 +144,8 @@ def test_resection_removes_the_whole_head_and_keeps_the_shaft(tuberosity_bone, r
 def test_resection_offset_moves_the_plane(tuberosity_bone):
     mesh, _ = tuberosity_bone
     v = np.asarray(mesh.vertices)
-    s0, s3 = geometry_settings(resection_offset_mm=0.0), geometry_settings(resection_offset_mm=3.0)
+    s0 = geometry_settings(resection_rule="margin", resection_offset_mm=0.0)
+    s3 = geometry_settings(resection_rule="margin", resection_offset_mm=3.0)
     ax = humerus_axis(v, 25.0, method=sphere_method(s0), normals=mesh.vertex_normals)
     r0 = resection(v, ax, s0, normals=mesh.vertex_normals, edges=mesh.edges_unique)
     r3 = resection(v, ax, s3, normals=mesh.vertex_normals, edges=mesh.edges_unique)
