@@ -50,7 +50,7 @@ SENSITIVITY_CELLS_S_PER_VALUE = {
     "ratio": 15.9 / 12,
     "sphere_area": 67.0 / 12,
     "nodes": 33.1 / 6,
-    "resection": 15.5 / 6,  # not measured in the demo run (not in `all`): one geometry_shoulder job per value
+    "resection": 29.0 / 6,  # on demand (not in `all`): measured on the demo, 2 cores shared
 }
 #: sensitivity_cache_check (on demand, not in the demo run): the first shoulder's ratio and nodes
 #: analyses without the scan cache, estimated as three times their cached cells
