@@ -48,6 +48,8 @@ demo:                            # synthetic demo cohort (used while `data` is e
     pixel_spacing_mm: 0.136      # PixelSpacing written to the DICOM files [mm]
     imager_pixel_spacing_mm: 0.143 # ImagerPixelSpacing written [mm]
   geometry:                      # geometry cohort (thesis 4.2.1, 5.2); see config/schema/demo_geometry.schema.yaml
+    anatomy: opensim             # opensim: bones from data.msk.model_dir's humerus/scapula/clavicle.vtp | analytic: primitives (fast tests)
+    projection: orthographic     # orthographic: one magnification per film (the thesis's model) | point_source (opensim only)
     n_patients: 34               # one of them operated on both sides: 35 shoulders
     n_flagged: 3                 # poor radiograph quality -> 31 patients, 32 shoulders
     indication_counts: {CTA: 20, OA: 7, PTD: 3, RA: 2, OCD: 1, PA: 1}   # per patient, before exclusions
@@ -90,7 +92,22 @@ demo:                            # synthetic demo cohort (used while `data` is e
     shaft_radius_mm: [11.0, 13.5]    # proximal shaft radius
     shaft_taper: [0.1, 0.3]          # relative taper of the shaft radius over the CT length [-]
     ct_length_mm: 140.0          # humerus in the CT, from the top of the head [mm]
-    ct_bone_hu: 800.0            # HU inside bone (soft tissue 0) [HU]
+    ct_bone_hu: 800.0            # HU inside bone (soft tissue 0); opensim: cancellous bone and glenoid [HU]
+    ct_noise_hu: 12.0            # SD of the CT's noise [HU]
+    # opensim anatomy (docs/geometry.md "Demo anatomy"): the template deformed per shoulder, uniform draws from [min, max]
+    size_scale: [1.0, 1.15]      # overall scale of the template humerus (head radius 20.2 mm, 326 mm long) [-]
+    tuberosity_gap_mm: [1.5, 8.0]  # head apex above the top of the greater tuberosity [mm]
+    glenoid_gap_mm: [3.0, 5.0]   # joint gap: head surface to the nearest glenoid point on the CT [mm]
+    neck_cut_depth_mm: [0.0, 4.0]  # resection plane below the articular margin, normal to the neck axis [mm] (opensim; analytic: resection_depth)
+    ct_cortical_hu: 1400.0       # HU of the cortical shell [HU]
+    ct_cortical_mm: 1.5          # thickness of the cortical shell [mm]
+    clavicle_depth_mm: [20.0, 40.0]  # lateral half of the clavicle anterior of the head centre (towards the source) [mm]
+    click_spacing_shape: 3.0     # gaps between an operator's clicks ~ Gamma(shape): smaller = more irregular [-]
+    collimation_fraction: 0.3    # share of the films collimated on the medial side (cuts the clavicle) [-]
+    collimation_medial_mm: [60.0, 110.0]  # distance of that collimation edge medial of the joint, true size [mm]
+    # point-source films (projection: point_source; docs/geometry.md "Demo radiographs")
+    sid_mm: [1000.0, 1150.0]     # source-image distance, per film (DistanceSourceToDetector) [mm]
+    centring_sd_mm: 10.0         # SD of the joint's offset from the nominal central ray, per axis and film [mm]
     # radiographs: magnification, pose and implant
     magnification_mean_pct: 11.91    # drawn radiographic magnification [%] (thesis 5.1)
     magnification_sd_pct: 3.24   # [%]

@@ -3,7 +3,9 @@ title: demo.geometry
 description: Calibration of the synthetic geometry cohort (thesis 4.2.1, 5.2; docs/geometry.md).
 type: object
 additionalProperties: false
-required: [n_patients, n_flagged, flag_indications, indication_counts, n_female_included,
+required: [anatomy, projection, size_scale, tuberosity_gap_mm, glenoid_gap_mm, neck_cut_depth_mm,
+           ct_noise_hu, ct_cortical_hu, ct_cortical_mm, clavicle_depth_mm, click_spacing_shape,
+           collimation_fraction, collimation_medial_mm, sid_mm, centring_sd_mm, n_patients, n_flagged, flag_indications, indication_counts, n_female_included,
            n_left_included, n_eccentric_included, surgeon_counts_included, n_operators,
            operator_noise_mm, age_mean_years, age_sd_years, age_min_years, age_max_years, bmi_mean,
            bmi_sd, bmi_min, bmi_max, cor_medial_mean_mm, cor_medial_sd_mm, cor_inferior_mean_mm,
@@ -16,6 +18,21 @@ required: [n_patients, n_flagged, flag_indications, indication_counts, n_female_
            anchor_tilt_deg, resection_depth, rows, columns, pixel_spacing_mm, imager_pixel_spacing_mm,
            contour_points_humerus, contour_points_clavicle, only_shoulders]
 properties:
+  anatomy: {type: string, enum: [opensim, analytic], description: "Demo bones: opensim = the OpenSim model's humerus, scapula (glenoid) and clavicle from data.msk.model_dir, deformed per shoulder (docs/geometry.md); analytic = convex primitives (fast tests)."}
+  projection: {type: string, enum: [orthographic, point_source], description: "Radiograph projection: orthographic = one magnification per film (the thesis's model); point_source = source-image distance, per-film centring, magnification by depth (needs anatomy opensim)."}
+  size_scale: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 2, maxItems: 2, description: "opensim: range of the overall scale of the template humerus [-]."}
+  tuberosity_gap_mm: {type: array, items: {type: number, minimum: 0}, minItems: 2, maxItems: 2, description: "opensim: range of the height of the head's apex above the greater tuberosity [mm]."}
+  glenoid_gap_mm: {type: array, items: {type: number, exclusiveMinimum: 1.5}, minItems: 2, maxItems: 2, description: "opensim: range of the joint gap between the head and the glenoid on the CT [mm]."}
+  neck_cut_depth_mm: {type: array, items: {type: number}, minItems: 2, maxItems: 2, description: "opensim: range of the resection plane's depth below the articular margin, normal to the neck axis [mm]."}
+  ct_noise_hu: {type: number, minimum: 0, description: "SD of the CT noise [HU]."}
+  ct_cortical_hu: {type: number, exclusiveMinimum: 0, description: "opensim: HU of the cortical shell [HU]."}
+  ct_cortical_mm: {type: number, minimum: 0, description: "opensim: thickness of the cortical shell [mm]."}
+  clavicle_depth_mm: {type: array, items: {type: number}, minItems: 2, maxItems: 2, description: "opensim: range of the depth of the clavicle's lateral half anterior of the head centre (towards the source of an AP film) [mm]."}
+  click_spacing_shape: {type: number, exclusiveMinimum: 0, description: "opensim: gaps between an operator's clicks along an outline ~ Gamma(shape); smaller = more irregular [-]."}
+  collimation_fraction: {type: number, minimum: 0, maximum: 1, description: "opensim: share of the films collimated on the medial side [-]."}
+  collimation_medial_mm: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 2, maxItems: 2, description: "opensim: range of the collimation edge's distance medial of the joint, true size [mm]."}
+  sid_mm: {type: array, items: {type: number, exclusiveMinimum: 200}, minItems: 2, maxItems: 2, description: "point_source: range of the source-image distance per film (DistanceSourceToDetector) [mm]."}
+  centring_sd_mm: {type: number, minimum: 0, description: "point_source: SD of the joint's offset from the nominal central ray, per axis and film [mm]."}
   n_patients: {type: integer, minimum: 8, description: "Patients (one of them operated on both sides, so n_patients + 1 shoulders)."}
   n_flagged: {type: integer, minimum: 0, description: "Patients flagged in the sheet for poor radiograph quality (excluded)."}
   flag_indications: {type: array, items: {type: string}, description: "Indications the flagged patients are drawn from."}

@@ -24,7 +24,24 @@ rule demo_magnification:
         "../scripts/demo_magnification.py"
 
 
+def demo_geometry_bones(wc=None):
+    """The OpenSim bones the opensim demo anatomy reads (none for the analytic one); a missing
+    file stops the plan with its name and the switch (rtsa.demo.anatomy.check_model_files)."""
+    if config["demo"]["geometry"]["anatomy"] != "opensim":
+        return []
+    from rtsa.demo.anatomy import check_model_files
+    from rtsa.errors import InputDataError
+
+    try:
+        files = check_model_files(config["data"]["msk"]["model_dir"], config["data"]["msk"]["model_file"])
+    except InputDataError as exc:
+        raise WorkflowError(f"demo_geometry: {exc}") from None
+    return [str(f) for f in files.values()]
+
+
 rule demo_geometry:
+    input:
+        bones=demo_geometry_bones,
     output:
         sheet=demo_targets.GEOMETRY_SHEET,
         truth=demo_targets.GEOMETRY_TRUTH,
@@ -33,9 +50,11 @@ rule demo_geometry:
         cfg=config["demo"]["geometry"],
         seed=config["demo"]["seed"],
         outdir=lambda wc, output: str(Path(output.sheet).parent),
+        model_dir=config["data"]["msk"]["model_dir"],
+        model_file=config["data"]["msk"]["model_file"],
     threads: 1
     resources:
-        mem_mb=1024,
+        mem_mb=1536,
         runtime=2,
     log:
         "logs/demo/geometry.log",

@@ -476,7 +476,6 @@ def _write_ct(ct_dir: Path, hum: Humerus, row, cfg: Mapping, rng: np.random.Gene
     glenoid (a separate bone), with noise, on the demo's grid in a box around the humerus.
 
     Returns the head centre (the local origin) in patient LPS mm."""
-    side = row.side
     px, sl = float(cfg["ct_pixel_mm"]), float(cfg["ct_slice_mm"])
     R = hum.head_radius
     glenoid = Primitive("ellipsoid", np.array([-(R + 3.5 + 9.0), 0.0, -0.1 * R]), np.array([9.0, 14.0, 18.0]))
@@ -488,7 +487,16 @@ def _write_ct(ct_dir: Path, hum: Humerus, row, cfg: Mapping, rng: np.random.Gene
     gz, gy, gx = np.meshgrid(zs, ys, xs, indexing="ij")
     loc = np.stack([gx, gy, gz], -1)
     sdf = np.minimum(hum.sdf(loc), glenoid.sdf(loc))
-    hu = float(cfg["ct_bone_hu"]) / (1 + np.exp(np.clip(sdf / 0.35, -50, 50))) + rng.normal(0, 12.0, sdf.shape)
+    hu = (float(cfg["ct_bone_hu"]) / (1 + np.exp(np.clip(sdf / 0.35, -50, 50)))
+          + rng.normal(0, float(cfg["ct_noise_hu"]), sdf.shape))
+    return _write_volume(ct_dir, hu, xs, ys, zs, row, rng, seed, px, sl)
+
+
+def _write_volume(ct_dir: Path, hu, xs, ys, zs, row, rng: np.random.Generator, seed: int, px: float,
+                  sl: float) -> np.ndarray:
+    """Write a (z, y_local, x_local) HU volume as the CT series in patient LPS; return the head
+    centre (the local origin) in LPS mm."""
+    side = row.side
     # local -> patient LPS: x_LPS = -x_local (right arm) / +x_local (left), y_LPS = -y_local
     sx = -1.0 if side == "R" else 1.0
     table_z = rng.uniform(-300, -200)
@@ -711,13 +719,26 @@ def make_shoulder(row, cfg: Mapping, rng: np.random.Generator, outdir: Path, see
     return _truth(row, poses, hum_post, head_lps, noise, hum)
 
 
-def generate(cfg: Mapping, seed: int, outdir: str | Path, magnification_range_pct=None) -> dict[str, Path]:
+def generate(cfg: Mapping, seed: int, outdir: str | Path, magnification_range_pct=None, *, model_dir=None,
+             model_file=None) -> dict[str, Path]:
     """Write the whole demo geometry cohort; return the paths written.
 
     ``magnification_range_pct`` (min, max) bounds the drawn magnifications (the magnification
     study's observed range, so that the analysis's scan can find them); default from config.
+    ``model_dir`` / ``model_file`` (config data.msk) hold the OpenSim bones that the ``opensim``
+    anatomy reads (rtsa.demo.anatomy); the ``analytic`` anatomy needs neither.
     """
     outdir = Path(outdir)
+    anatomy_kind = cfg["anatomy"]
+    if anatomy_kind not in ("analytic", "opensim"):
+        raise ValueError(f"demo.geometry.anatomy must be analytic or opensim, got {anatomy_kind!r}")
+    if anatomy_kind == "analytic" and cfg["projection"] != "orthographic":
+        raise ValueError("demo.geometry.projection: point_source needs demo.geometry.anatomy: opensim")
+    template = None
+    if anatomy_kind == "opensim":
+        from rtsa.demo.anatomy import load_template
+
+        template = load_template(str(model_dir or ""), str(model_file or ""))
     rng = np.random.default_rng([seed, 2])  # stream 2: geometry cohort
     cohort = draw_cohort(cfg, rng)
     mag_range = tuple(magnification_range_pct or cfg["magnification_range_pct"])
@@ -727,7 +748,13 @@ def generate(cfg: Mapping, seed: int, outdir: str | Path, magnification_range_pc
         srng = np.random.default_rng([seed, 2, int(row.shoulder_id[1:])])
         if only and row.shoulder_id not in only:
             continue
-        truths.append(make_shoulder(row, cfg, srng, outdir, seed, mag_range))
+        if template is None:
+            truths.append(make_shoulder(row, cfg, srng, outdir, seed, mag_range))
+        else:
+            from rtsa.demo import films
+
+            xrng = np.random.default_rng([seed, 2, int(row.shoulder_id[1:]), 1])  # anatomy, films, cuts
+            truths.append(films.make_shoulder(row, cfg, srng, xrng, outdir, seed, mag_range, template))
         base = f"shoulders/{row.shoulder_id}"
         sheet.append({
             "shoulder_id": row.shoulder_id, "patient_id": row.patient_id, "side": row.side, "sex": row.sex,
