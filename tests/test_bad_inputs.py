@@ -455,6 +455,7 @@ def _kill_config() -> dict:
     cfg = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
     cfg["demo"]["magnification"].update(n_images=12, n_independent_images=4, n_independent_observers=2)
     cfg["demo"]["geometry"]["only_shoulders"] = ["G02", "G04", "G05", "G06"]
+    cfg["demo"]["geometry"]["anatomy"] = "analytic"  # fast
     cfg["geometry"].update(rotation_increment_deg=20.0, magnification_range_pct=[5.0, 20.0],
                            magnification_step_pct=2.0, mesh_nodes=3000)
     return cfg

@@ -13,7 +13,6 @@ import numpy as np
 import pandas as pd
 import pydicom
 import pytest
-import shapely
 import trimesh
 
 from conftest import MSK_DIR, MSK_MODEL, project_config
@@ -272,3 +271,14 @@ def test_silhouette_of_a_concave_mesh_keeps_the_concavity():
     sil = anatomy.silhouette_2d(mesh.vertices[:, [0, 2]], mesh)
     assert sil.area == pytest.approx(30 * 10 + 10 * 30, rel=0.01)  # not its convex hull
     assert sil.convex_hull.area > sil.area + 100
+
+
+def test_demo_rule_reads_the_bones_only_for_the_opensim_anatomy(repo_config):
+    from rtsa.demo.targets import geometry_bones
+
+    repo_config["demo"]["geometry"]["anatomy"] = "analytic"
+    assert geometry_bones(repo_config) == []
+    repo_config["demo"]["geometry"]["anatomy"] = "opensim"
+    repo_config["data"]["msk"]["model_dir"] = "/nonexistent/msk"
+    with pytest.raises(InputDataError, match="/nonexistent/msk/.*demo.geometry.anatomy: analytic"):
+        geometry_bones(repo_config)

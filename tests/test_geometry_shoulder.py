@@ -16,7 +16,8 @@ from rtsa.geometry.shoulder import OUTPUT_COLUMNS
 
 
 def demo_config(**override) -> dict:
-    return {**project_config()["demo"]["geometry"], **override}
+    # the analytic anatomy: fast, and calibrated for the tolerances below (tests/test_demo_geometry.py tests the opensim one)
+    return {**project_config()["demo"]["geometry"], "anatomy": "analytic", **override}
 
 
 SMALL = dict(rotation_increment_deg=10.0, magnification_range_pct=(5.0, 20.0), magnification_step_pct=1.0)

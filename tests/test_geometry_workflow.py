@@ -21,6 +21,7 @@ IDS = ["G02", "G05"]
 def small_run(tmp_path_factory):
     cfg = load_config()
     cfg["demo"]["geometry"]["only_shoulders"] = IDS
+    cfg["demo"]["geometry"]["anatomy"] = "analytic"  # fast; the error bounds below are the analytic demo's
     cfg["geometry"].update(rotation_increment_deg=10.0, magnification_range_pct=[5.0, 20.0],
                            magnification_step_pct=1.0)
     cfg["figures"]["formats"] = ["png"]

@@ -26,6 +26,7 @@ def small_config() -> dict:
     cfg["demo"]["magnification"].update(n_images=14, n_independent_images=5, n_independent_observers=3)
     # enough shoulders for every group comparison (>= 2 per group), G17 is flagged in the sheet
     cfg["demo"]["geometry"]["only_shoulders"] = ["G02", "G04", "G05", "G06", "G09", "G12", "G13", "G17"]
+    cfg["demo"]["geometry"]["anatomy"] = "analytic"  # fast
     cfg["geometry"].update(rotation_increment_deg=10.0, magnification_range_pct=[5.0, 20.0],
                            magnification_step_pct=1.0)
     cfg["verification"]["n_shoulders"] = 1

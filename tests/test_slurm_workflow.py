@@ -78,6 +78,7 @@ def slurm_config() -> dict:
     cfg = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
     cfg["demo"]["magnification"].update(n_images=14, n_independent_images=5, n_independent_observers=3)
     cfg["demo"]["geometry"]["only_shoulders"] = ["G02", "G04"]
+    cfg["demo"]["geometry"]["anatomy"] = "analytic"  # fast
     cfg["geometry"].update(rotation_increment_deg=10.0, magnification_range_pct=[5.0, 20.0],
                            magnification_step_pct=1.0)
     m = cfg["msk"]

@@ -24,24 +24,9 @@ rule demo_magnification:
         "../scripts/demo_magnification.py"
 
 
-def demo_geometry_bones(wc=None):
-    """The OpenSim bones the opensim demo anatomy reads (none for the analytic one); a missing
-    file stops the plan with its name and the switch (rtsa.demo.anatomy.check_model_files)."""
-    if config["demo"]["geometry"]["anatomy"] != "opensim":
-        return []
-    from rtsa.demo.anatomy import check_model_files
-    from rtsa.errors import InputDataError
-
-    try:
-        files = check_model_files(config["data"]["msk"]["model_dir"], config["data"]["msk"]["model_file"])
-    except InputDataError as exc:
-        raise WorkflowError(f"demo_geometry: {exc}") from None
-    return [str(f) for f in files.values()]
-
-
 rule demo_geometry:
     input:
-        bones=demo_geometry_bones,
+        bones=lambda wc: demo_targets.geometry_bones(config),  # the OpenSim bones of anatomy: opensim
     output:
         sheet=demo_targets.GEOMETRY_SHEET,
         truth=demo_targets.GEOMETRY_TRUTH,

@@ -23,3 +23,14 @@ def data_path(config, section: str, key: str) -> str:
 def uses_demo(config, section: str) -> bool:
     """The stage reads the generated demo when its real-data sheet is not configured."""
     return data_path(config, section, "sheet") == ""
+
+
+def geometry_bones(config) -> list[str]:
+    """The OpenSim files the demo's ``opensim`` anatomy reads (none for ``analytic``); a missing
+    one is an input error naming the file and the switch (rtsa.demo.anatomy.check_model_files)."""
+    if config["demo"]["geometry"]["anatomy"] != "opensim":
+        return []
+    from rtsa.demo.anatomy import check_model_files
+
+    msk = config["data"]["msk"]
+    return [str(f) for f in check_model_files(msk["model_dir"], msk["model_file"]).values()]
