@@ -13,6 +13,7 @@ import numpy as np
 import pandas as pd
 import pydicom
 import pytest
+import shapely
 import trimesh
 
 from conftest import MSK_DIR, MSK_MODEL, project_config
@@ -282,3 +283,15 @@ def test_demo_rule_reads_the_bones_only_for_the_opensim_anatomy(repo_config):
     repo_config["data"]["msk"]["model_dir"] = "/nonexistent/msk"
     with pytest.raises(InputDataError, match="/nonexistent/msk/.*demo.geometry.anatomy: analytic"):
         geometry_bones(repo_config)
+
+
+def test_operator_traces_a_thin_outline_irregularly_without_crossing():
+    rng = np.random.default_rng(5)
+    thin = shapely.Polygon([(0, 0), (120, 0), (120, 10), (0, 10)])
+    gaps = []
+    for _ in range(30):
+        pts = films.operator_trace(thin, 60, 0.4, 3.0, rng)
+        assert shapely.LinearRing(pts).is_simple
+        d = np.linalg.norm(np.diff(np.vstack([pts, pts[:1]]), axis=0), axis=1)
+        gaps.append(d.std() / d.mean())
+    assert np.mean(gaps) > 0.3  # irregular spacing (regular clicks: ~0.1)

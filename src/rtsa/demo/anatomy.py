@@ -537,9 +537,16 @@ def silhouette_2d(points2d: np.ndarray, mesh: trimesh.Trimesh) -> shapely.Polygo
     lines = shapely.multilinestrings(points2d[edges])
     noded = shapely.union_all(lines)
     polys = shapely.get_parts(shapely.polygonize(shapely.get_parts(noded)))
-    if len(polys) == 0:
-        raise ValueError("the projected outline of the mesh does not close")
-    shape = shapely.union_all(shapely.make_valid(polys))
-    if shape.geom_type != "Polygon":
-        shape = max((g for g in shapely.get_parts(shape) if g.geom_type == "Polygon"), key=lambda g: g.area)
+    shape = None
+    if len(polys):
+        shape = shapely.union_all(shapely.make_valid(polys))
+        if shape.geom_type != "Polygon":
+            parts = [g for g in shapely.get_parts(shape) if g.geom_type == "Polygon"]
+            shape = max(parts, key=lambda g: g.area) if parts else None
+    # the contour generator did not close (rounding at a crossing): the union of the faces
+    if shape is None or not shapely.contains_xy(shape.buffer(0.05), *points2d[np.unique(mesh.faces)].T).all():
+        front = tri[area > 0]
+        shape = shapely.union_all(shapely.polygons(np.concatenate([front, front[:, :1]], axis=1)), grid_size=1e-4)
+        if shape.geom_type != "Polygon":
+            shape = max(shapely.get_parts(shape), key=lambda g: g.area)
     return shapely.Polygon(shape.exterior)

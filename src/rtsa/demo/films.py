@@ -174,17 +174,19 @@ def operator_trace(poly: shapely.Polygon, n: int, noise: float, shape: float, rn
     length / n), noise ~ N(0, ``noise``) normal to the outline (same units as ``poly``)."""
     ring = shapely.LinearRing(poly.exterior)
     length = ring.length
-    gaps = rng.gamma(shape, 1.0, n)
-    t = (np.cumsum(gaps) / gaps.sum() * length + rng.uniform(0, length)) % length
-    t = np.sort(t)
-    pts = np.array([ring.interpolate(v).coords[0] for v in t])
-    nxt = np.array([ring.interpolate((v + 0.5) % length).coords[0] for v in t])
-    tang = nxt - pts
-    tang /= np.maximum(np.linalg.norm(tang, axis=1, keepdims=True), 1e-9)
-    normal = np.column_stack([tang[:, 1], -tang[:, 0]])
-    out = pts + normal * rng.normal(0.0, noise, (n, 1))
-    if not shapely.LinearRing(out).is_simple:  # a noisy click crossed a neighbour: take it back
-        out = pts + normal * np.clip(rng.normal(0.0, noise, (n, 1)), -0.5 * noise, 0.5 * noise)
+    out = None
+    for attempt in range(20):  # an operator does not click a contour that crosses itself: redraw
+        gaps = rng.gamma(shape, 1.0, n) if attempt < 19 else np.ones(n)
+        t = np.sort((np.cumsum(gaps) / gaps.sum() * length + rng.uniform(0, length)) % length)
+        pts = np.array([ring.interpolate(v).coords[0] for v in t])
+        nxt = np.array([ring.interpolate((v + 0.5) % length).coords[0] for v in t])
+        tang = nxt - pts
+        tang /= np.maximum(np.linalg.norm(tang, axis=1, keepdims=True), 1e-9)
+        normal = np.column_stack([tang[:, 1], -tang[:, 0]])
+        scale = 1.0 if attempt < 10 else 0.5
+        out = pts + normal * np.clip(rng.normal(0.0, noise, (n, 1)), -3 * scale * noise, 3 * scale * noise)
+        if shapely.LinearRing(out).is_simple:
+            return out
     return out
 
 
