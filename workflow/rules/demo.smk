@@ -25,6 +25,8 @@ rule demo_magnification:
 
 
 rule demo_geometry:
+    input:
+        bones=lambda wc: demo_targets.geometry_bones(config),  # the OpenSim bones of anatomy: opensim
     output:
         sheet=demo_targets.GEOMETRY_SHEET,
         truth=demo_targets.GEOMETRY_TRUTH,
@@ -33,9 +35,11 @@ rule demo_geometry:
         cfg=config["demo"]["geometry"],
         seed=config["demo"]["seed"],
         outdir=lambda wc, output: str(Path(output.sheet).parent),
+        model_dir=config["data"]["msk"]["model_dir"],
+        model_file=config["data"]["msk"]["model_file"],
     threads: 1
     resources:
-        mem_mb=1024,
+        mem_mb=1536,
         runtime=2,
     log:
         "logs/demo/geometry.log",
