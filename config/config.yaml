@@ -344,3 +344,4 @@ figures:                         # style shared by every figure
 
 report:                          # stage 7: the dissertation document (docs/report.md)
   pdf: true                      # also write results/report/dissertation.pdf (WeasyPrint)
+  raw_inputs_depth: 2            # the document lists the raw inputs per folder, at most this many levels below each raw-input folder (2: one row per demo shoulder; 0: one per raw-input folder) [levels]; every file's SHA-256 is in results/report/raw_inputs.tsv

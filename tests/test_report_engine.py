@@ -46,13 +46,14 @@ def test_missing_chapter_is_a_statement_and_the_rest_builds(tmp_path):
              "missing": "no musculoskeletal model configured", "figures": ["fig82_load"]},
         ],
     }
-    prov = collect_provenance({"a": 1}, root=tmp_path, raw_inputs=[tmp_path / "results" / "x"])
+    prov = collect_provenance({"a": 1}, root=tmp_path, raw_inputs=[tmp_path / "results" / "x"], depth=2)
     page = build_html(spec, {"a": 1}, root=tmp_path, report_dir=tmp_path / "captions",
                       schema_dir=ROOT / "config" / "schema", provenance=prov)
     assert "Sentence one." in page and "Sentence two." in page
     assert "This part was not built: no musculoskeletal model configured" in page
     assert "results/msk/load.tsv" in page
-    assert prov["n_inputs"] == 1 and "stats.tsv" in prov["inputs_html"]
+    assert prov["n_inputs"] == 1 and prov["n_input_folders"] == 1
+    assert "results/x" in prov["inputs_html"] and "stats.tsv" in set(prov["inputs_table"]["file"].str.rsplit("/", n=1).str[-1])
 
 
 def test_left_over_results_of_another_configuration_are_not_reported(tmp_path):
@@ -61,7 +62,7 @@ def test_left_over_results_of_another_configuration_are_not_reported(tmp_path):
     (tmp_path / "captions").mkdir()
     spec = {"title": "T", "chapters": [{"id": "one", "title": "One", "requires": ["results/x/stats.tsv"],
                                         "missing": "stage switched off", "sentences": [{"file": "results/x/stats.tsv"}]}]}
-    prov = collect_provenance({"a": 1}, root=tmp_path, raw_inputs=[])
+    prov = collect_provenance({"a": 1}, root=tmp_path, raw_inputs=[], depth=2)
     kw = dict(root=tmp_path, report_dir=tmp_path / "captions", schema_dir=ROOT / "config" / "schema", provenance=prov)
     page = build_html(spec, {"a": 1}, registered=["results/other.tsv"], **kw)
     assert "This part was not built: stage switched off" in page and "Sentence one." not in page
@@ -84,7 +85,7 @@ def test_unlisted_figures_are_still_included(tmp_path):
     (tmp_path / "captions" / "fig99.rst").write_text("Caption with {{ snakemake.config['k'] }} steps.")
     page = build_html({"title": "T", "chapters": []}, {"k": 7}, root=tmp_path, report_dir=tmp_path / "captions",
                       schema_dir=ROOT / "config" / "schema",
-                      provenance=collect_provenance({}, root=tmp_path, raw_inputs=[]))
+                      provenance=collect_provenance({}, root=tmp_path, raw_inputs=[], depth=2))
     assert "Fig. 99" in page and "Caption with 7 steps." in page and "data:image/png;base64," in page
 
 

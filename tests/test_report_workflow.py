@@ -79,8 +79,11 @@ def test_document_builds_complete(built):
     assert "14 radiographs &rarr; 4 excluded &rarr; 10 patients" in page
     assert "8 shoulders &rarr; 1 excluded &rarr; 7 shoulders analysed" in page
     # provenance
-    assert "config SHA-256" in page and "pingouin" in page and "TSM_subject_noWeight.osim" in page
+    assert "config SHA-256" in page and "pingouin" in page and 'href="raw_inputs.tsv"' in page
     assert re.search(r"[0-9a-f]{64}", page)
+    # the document lists the raw inputs per folder, the TSV beside it every file
+    raw = (built / "results/report/raw_inputs.tsv").read_text()
+    assert "TSM_subject_noWeight.osim" in raw and "slice_" in raw and "slice_" not in page
 
 
 def test_snakemake_report_archive(built):

@@ -1,6 +1,7 @@
 # Stage 7: the dissertation document (HTML, and PDF via WeasyPrint), built from the outputs
 # that the other rule files registered. Include this file last.
 
+from rtsa.report import targets as report_targets
 from rtsa.report.document import TEMPLATES as _REPORT_TEMPLATES
 
 REPORT_SPEC = "workflow/report/dissertation.yaml"
@@ -15,8 +16,10 @@ rule report:
         template=str(REPORT_TEMPLATE),
         captions=sorted(str(p) for p in Path("workflow/report").glob("*.rst")),
     output:
-        html="results/report/dissertation.html",
-        pdf=(["results/report/dissertation.pdf"] if config["report"]["pdf"] else []),
+        html=report_targets.HTML,
+        # every raw input file's SHA-256 and size (the document summarises them per folder)
+        raw_inputs=report_targets.RAW_INPUTS,
+        pdf=([report_targets.PDF] if config["report"]["pdf"] else []),
     params:
         config=config,
         raw=raw_inputs(),

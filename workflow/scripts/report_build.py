@@ -10,6 +10,7 @@ with logged(snakemake.log[0]) as log:
         schema_dir="config/schema",
         raw_inputs=snakemake.params.raw,
         html_path=snakemake.output.html,
+        inputs_tsv=snakemake.output.raw_inputs,
         pdf_path=snakemake.output.pdf[0] if snakemake.output.pdf else None,
         expected_figures=snakemake.params.figures,
         chapter_figures=snakemake.params.chapter_figures,

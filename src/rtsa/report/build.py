@@ -2,20 +2,27 @@
 
 from __future__ import annotations
 
+import os
 import time
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 
 import yaml
 
+from rtsa.io.tables import write_tsv
 from rtsa.report import provenance as prov
 from rtsa.report.document import build_html, table_html, write_pdf
 
 
 def collect_provenance(config: Mapping, *, root: str | Path, raw_inputs: Iterable[str | Path],
-                       benchmarks: str | Path = "benchmarks") -> dict:
+                       depth: int, benchmarks: str | Path = "benchmarks", inputs_link: str = "") -> dict:
+    """Provenance of the build. The raw inputs are shown per folder (``depth`` levels below each
+    registered raw-input folder, config ``report.raw_inputs_depth``; files, size, combined
+    digest); the per-file list is ``inputs_table``, written beside the document
+    (``inputs_link``, relative to it)."""
     root = Path(root)
-    inputs = prov.raw_input_checksums(raw_inputs, root=root)
+    inputs = prov.raw_input_checksums(raw_inputs, root=root, depth=depth)
+    folders = prov.summarise_by_folder(inputs)
     times = prov.benchmark_times(root / benchmarks)
     by_stage = (times.groupby("stage", as_index=False).agg(jobs=("job", "count"), seconds=("seconds", "sum"))
                 if len(times) else times)
@@ -27,27 +34,34 @@ def collect_provenance(config: Mapping, *, root: str | Path, raw_inputs: Iterabl
         "run_time": f"{total:.1f} s summed over {len(times)} jobs (benchmark files); wall time is lower with parallel jobs",
         "times_html": table_html(by_stage, digits=1) if len(times) else "<p>No benchmark files.</p>",
         "packages_html": table_html(prov.package_versions()),
-        "inputs_html": table_html(inputs) if len(inputs) else "<p>No raw input files.</p>",
+        "inputs_html": table_html(folders) if len(folders) else "<p>No raw input files.</p>",
+        "inputs_table": inputs,
+        "inputs_link": inputs_link,
         "n_inputs": int(len(inputs)),
+        "n_input_folders": int(len(folders)),
+        "inputs_depth": depth,
     }
 
 
 def build_report(spec_path: str | Path, config: Mapping, *, root: str | Path, report_dir: str | Path,
                  schema_dir: str | Path, raw_inputs: Iterable[str | Path], html_path: str | Path,
-                 pdf_path: str | Path | None = None, expected_figures: Iterable[str] | None = None,
+                 inputs_tsv: str | Path, pdf_path: str | Path | None = None, expected_figures: Iterable[str] | None = None,
                  registered: Iterable[str] | None = None, chapter_figures: Mapping | None = None,
                  log=None) -> list[str]:
     start = time.perf_counter()
     spec = yaml.safe_load(Path(spec_path).read_text())
-    provenance = collect_provenance(config, root=root, raw_inputs=raw_inputs)
+    html_path = Path(html_path)
+    provenance = collect_provenance(config, root=root, raw_inputs=raw_inputs, depth=int(config["report"]["raw_inputs_depth"]),
+                                    inputs_link=Path(os.path.relpath(inputs_tsv, html_path.parent)).as_posix())
+    # the per-file checksums: the reproducibility record (the document shows them per folder)
+    write_tsv(provenance["inputs_table"], inputs_tsv)
     page = build_html(spec, config, root=root, report_dir=report_dir, schema_dir=schema_dir, provenance=provenance,
                       expected_figures=expected_figures, registered=registered, chapter_figures=chapter_figures)
-    html_path = Path(html_path)
     html_path.parent.mkdir(parents=True, exist_ok=True)
     tmp = html_path.with_suffix(".html.part")
     tmp.write_text(page, encoding="utf-8")
     tmp.replace(html_path)
-    written = [str(html_path)]
+    written = [str(inputs_tsv), str(html_path)]
     if pdf_path:
         written.append(write_pdf(page, pdf_path))
     if log:

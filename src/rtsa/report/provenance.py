@@ -60,25 +60,71 @@ def sha256_file(path: str | Path, chunk: int = 1 << 20) -> str:
     return h.hexdigest()
 
 
-def raw_input_checksums(paths: Iterable[str | Path], root: str | Path = ".") -> pd.DataFrame:
-    """SHA-256 and size of every file under the given files/folders (sorted, relative to root)."""
+def raw_input_checksums(paths: Iterable[str | Path], root: str | Path = ".", *, depth: int | None = None) -> pd.DataFrame:
+    """SHA-256 and size of every file under the given files/folders (sorted, relative to root).
+
+    With ``depth``, a column ``folder`` names the folder each file is summarised under
+    (:func:`summarise_by_folder`): the file's own folder, cut off ``depth`` levels below the
+    given folder it was found in (the most specific one); a file given by itself is
+    summarised under its own folder. ``depth`` 0 gives one row per given folder."""
     root = Path(root).resolve()
-    files: set[Path] = set()
+    found: dict[Path, tuple[Path, Path | None]] = {}  # absolute file -> (file as found, given folder)
     for p in paths:
         p = Path(p)
         if p.is_dir():
-            files.update(f for f in p.rglob("*") if f.is_file())
+            base = p.resolve()
+            for f in p.rglob("*"):
+                if f.is_file():
+                    key = f.resolve()
+                    held = found.get(key)
+                    if held is None or held[1] is None or len(base.parts) > len(held[1].parts):
+                        found[key] = (f, base)
         elif p.is_file():
-            files.add(p)
-    rows = []
-    for f in sorted(files, key=lambda q: q.as_posix()):
-        absolute = f.resolve()
+            found.setdefault(p.resolve(), (p, None))
+
+    def shown(path: Path) -> str:
         try:
-            shown = absolute.relative_to(root).as_posix()
+            return path.relative_to(root).as_posix()
         except ValueError:
-            shown = absolute.as_posix()
-        rows.append({"file": shown, "bytes": absolute.stat().st_size, "sha256": sha256_file(absolute)})
-    return pd.DataFrame(rows, columns=["file", "bytes", "sha256"])
+            return path.as_posix()
+
+    rows = []
+    for absolute, (as_found, base) in sorted(found.items(), key=lambda kv: shown(kv[0])):
+        row = {"file": shown(absolute), "bytes": absolute.stat().st_size, "sha256": sha256_file(absolute)}
+        if depth is not None:
+            if base is None:
+                folder = absolute.parent
+            else:
+                below = as_found.parent.resolve().relative_to(base).parts[:depth]
+                folder = base.joinpath(*below)
+            row["folder"] = shown(folder)
+        rows.append(row)
+    columns = ["file", "bytes", "sha256"] + (["folder"] if depth is not None else [])
+    return pd.DataFrame(rows, columns=columns)
+
+
+def folder_digest(files: Iterable[tuple[str, str]]) -> str:
+    """One SHA-256 for a folder from its files' digests: the SHA-256 of the text with one line
+    ``<sha256 of the file>  <path inside the folder>`` per file (two spaces, LF line ends), the
+    lines sorted by path (code-point order, i.e. the byte order of UTF-8). It is the digest of
+    ``sha256sum``'s output for the sorted file list, run inside the folder:
+    ``find . -type f -printf '%P\\n' | LC_ALL=C sort | xargs sha256sum | sha256sum``.
+    ``files``: (path inside the folder, sha256 hex) pairs."""
+    lines = "".join(f"{digest}  {name}\n" for name, digest in sorted(files))
+    return hashlib.sha256(lines.encode("utf-8")).hexdigest()
+
+
+def summarise_by_folder(files: pd.DataFrame) -> pd.DataFrame:
+    """One row per ``folder`` of :func:`raw_input_checksums` (``depth`` given): its number of
+    files, their total size and the combined digest of :func:`folder_digest` (paths inside the
+    folder), so that a changed, added, removed or renamed file changes its folder's digest."""
+    rows = []
+    for folder, group in files.groupby("folder", sort=True):
+        prefix = folder.rstrip("/") + "/"
+        inside = [(f[len(prefix):] if f.startswith(prefix) else f, d) for f, d in zip(group["file"], group["sha256"])]
+        rows.append({"folder": folder, "files": int(len(group)), "bytes": int(group["bytes"].sum()),
+                     "sha256": folder_digest(inside)})
+    return pd.DataFrame(rows, columns=["folder", "files", "bytes", "sha256"])
 
 
 def benchmark_times(benchmark_dir: str | Path) -> pd.DataFrame:

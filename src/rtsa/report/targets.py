@@ -1,0 +1,14 @@
+"""File names of the document stage (workflow/rules/report.smk)."""
+
+from __future__ import annotations
+
+DIR = "results/report"
+HTML = f"{DIR}/dissertation.html"
+PDF = f"{DIR}/dissertation.pdf"
+# SHA-256 and size of every raw input file: the reproducibility record beside the document,
+# which shows them per folder (report.raw_inputs_depth)
+RAW_INPUTS = f"{DIR}/raw_inputs.tsv"
+
+
+def outputs(config) -> list[str]:
+    return [HTML, RAW_INPUTS] + ([PDF] if config["report"]["pdf"] else [])

@@ -1,0 +1,112 @@
+"""The document's raw-input table: one row per folder (files, bytes, combined digest), while every
+file's SHA-256 stays in the TSV beside the document."""
+
+from __future__ import annotations
+
+import hashlib
+import subprocess
+
+import pandas as pd
+import pytest
+
+from rtsa.report import provenance as prov
+
+
+def _series(root, shoulder, n):
+    ct = root / "raw" / "shoulders" / shoulder / "ct"
+    ct.mkdir(parents=True)
+    for i in range(n):
+        (ct / f"slice_{i:03d}.dcm").write_bytes(f"{shoulder} slice {i}".encode() * (i + 1))
+    (ct.parent / "preop.csv").write_text(f"{shoulder} x,y\n")
+    return ct
+
+
+def _summary(root, depth=2):
+    files = prov.raw_input_checksums([root / "raw"], root=root, depth=depth)
+    return files, prov.summarise_by_folder(files)
+
+
+def test_a_folder_of_n_files_is_one_row_whose_digest_follows_each_file(tmp_path):
+    n = 12
+    ct = _series(tmp_path, "G01", n)
+    _series(tmp_path, "G02", 5)
+    (tmp_path / "raw" / "sheet.tsv").write_text("shoulder_id\nG01\nG02\n")
+    files, summary = _summary(tmp_path)
+    # every file keeps its own row in the per-file table
+    assert len(files) == n + 1 + 5 + 1 + 1
+    assert list(summary["folder"]) == ["raw", "raw/shoulders/G01", "raw/shoulders/G02"]
+    g01 = summary.set_index("folder").loc["raw/shoulders/G01"]
+    assert g01["files"] == n + 1
+    assert g01["bytes"] == sum(p.stat().st_size for p in ct.parent.rglob("*") if p.is_file())
+    before = summary.set_index("folder")["sha256"]
+
+    # one changed slice changes that shoulder's digest and no other
+    (ct / "slice_007.dcm").write_bytes(b"edited")
+    after = _summary(tmp_path)[1].set_index("folder")["sha256"]
+    assert after["raw/shoulders/G01"] != before["raw/shoulders/G01"]
+    assert after.drop("raw/shoulders/G01").equals(before.drop("raw/shoulders/G01"))
+
+    # a renamed file with the same content changes it too (the paths are part of the digest)
+    (ct / "slice_007.dcm").rename(ct / "slice_007b.dcm")
+    renamed = _summary(tmp_path)[1].set_index("folder")["sha256"]
+    assert renamed["raw/shoulders/G01"] != after["raw/shoulders/G01"]
+
+
+def test_folder_digest_is_sha256sum_of_the_sorted_file_list(tmp_path):
+    ct = _series(tmp_path, "G01", 4)
+    files, summary = _summary(tmp_path)
+    folder = ct.parent
+    # recomputed independently: sha256sum's lines for the sorted relative paths, hashed
+    names = sorted(p.relative_to(folder).as_posix() for p in folder.rglob("*") if p.is_file())
+    text = "".join(f"{hashlib.sha256((folder / n).read_bytes()).hexdigest()}  {n}\n" for n in names)
+    want = hashlib.sha256(text.encode()).hexdigest()
+    assert summary.set_index("folder").loc["raw/shoulders/G01", "sha256"] == want
+    try:
+        out = subprocess.run(f"find . -type f -printf '%P\\n' | LC_ALL=C sort | xargs sha256sum | sha256sum",
+                             shell=True, cwd=folder, capture_output=True, text=True, check=True).stdout.split()[0]
+    except (OSError, subprocess.CalledProcessError):
+        pytest.skip("no GNU find / sha256sum")
+    assert out == want
+
+
+def test_depth_sets_the_rows_and_single_files_go_under_their_folder(tmp_path):
+    _series(tmp_path, "G01", 3)
+    _series(tmp_path, "G02", 3)
+    model = tmp_path / "model" / "m.osim"
+    model.parent.mkdir()
+    model.write_text("<OpenSimDocument/>")
+    files = prov.raw_input_checksums([tmp_path / "raw", model], root=tmp_path, depth=0)
+    summary = prov.summarise_by_folder(files)
+    assert list(summary["folder"]) == ["model", "raw"]
+    assert summary.set_index("folder").loc["raw", "files"] == 2 * (3 + 1)
+    deep = prov.summarise_by_folder(prov.raw_input_checksums([tmp_path / "raw"], root=tmp_path, depth=3))
+    assert "raw/shoulders/G01/ct" in set(deep["folder"]) and "raw/shoulders/G01" in set(deep["folder"])
+    assert deep["files"].sum() == 8
+
+
+def test_a_file_under_two_registered_folders_is_counted_once_in_the_more_specific(tmp_path):
+    _series(tmp_path, "G01", 3)
+    files = prov.raw_input_checksums([tmp_path / "raw", tmp_path / "raw" / "shoulders" / "G01" / "ct"],
+                                     root=tmp_path, depth=0)
+    assert files["file"].is_unique and len(files) == 4
+    summary = prov.summarise_by_folder(files).set_index("folder")
+    assert summary.loc["raw/shoulders/G01/ct", "files"] == 3 and summary.loc["raw", "files"] == 1
+
+
+def test_build_report_writes_the_per_file_table_beside_the_document(tmp_path):
+    from conftest import ROOT
+    from rtsa.report.build import build_report
+
+    _series(tmp_path, "G01", 6)
+    spec = tmp_path / "spec.yaml"
+    spec.write_text("title: T\nchapters: []\n")
+    (tmp_path / "captions").mkdir()
+    out = tmp_path / "results" / "report"
+    build_report(spec, {"report": {"pdf": False, "raw_inputs_depth": 2}}, root=tmp_path,
+                 report_dir=tmp_path / "captions", schema_dir=ROOT / "config" / "schema",
+                 raw_inputs=[tmp_path / "raw"], html_path=out / "d.html", inputs_tsv=out / "raw_inputs.tsv")
+    table = pd.read_csv(out / "raw_inputs.tsv", sep="\t")
+    assert len(table) == 7 and table["sha256"].str.fullmatch(r"[0-9a-f]{64}").all()
+    page = (out / "d.html").read_text()
+    assert "7 files in 1 folder)" in page and 'href="raw_inputs.tsv"' in page
+    assert "slice_003.dcm" not in page  # the per-file list is in the TSV, not in the document
