@@ -22,9 +22,10 @@ of its own and passes an overlay config (``--configfile``) that
 Then it runs, with ``--cores`` (default 1), one after the other:
 
 1. the demo and the checked geometry sheet (checkpoint ``geometry_sheet``): demo times;
-2. ``snakemake -l`` (parse only) and ``snakemake -n`` (parse and the whole DAG, with every
-   shoulder's jobs now known): the DAG time is their difference;
-3. mode ``sample``: the geometry job and shoulder figure of ``--sample`` shoulders drawn at
+2. ``snakemake -l`` (parse only) and ``snakemake -n --forcerun geometry_shoulder`` (parse and
+   the DAG of every shoulder's jobs and what follows, known once the checked sheet exists),
+   wall and CPU: the DAG time is their difference;
+3. mode ``sample`` (no radiograph demo: the geometry's scan range is fixed): the geometry job and shoulder figure of ``--sample`` shoulders drawn at
    random (seeded) from the included ones; mode ``full``: the whole default target ``all``
    (the magnification study, every shoulder, the cohort tables and statistics, the figures and
    the document), then a no-op ``snakemake -n``.
@@ -68,7 +69,8 @@ FAST = {
 
 COLUMNS = [
     "shoulders", "radiographs", "mode", "shoulders_in_sheet", "shoulder_jobs_run",
-    "demo_geometry_s", "demo_magnification_s", "parse_s", "plan_s", "dag_s", "plan_jobs",
+    "demo_geometry_s", "demo_magnification_s", "parse_s", "parse_cpu_s", "plan_s", "plan_cpu_s",
+    "dag_s", "dag_cpu_s", "plan_jobs",
     "shoulder_s_median", "shoulder_s_max", "shoulder_cpu_s_median", "shoulder_rss_mb_median", "shoulder_rss_mb_max",
     "figure_s_median", "figure_rss_mb_max", "magnification_autoread_s", "magnification_measure_s",
     "geometry_cohort_s", "cohort_statistics_s", "report_s", "report_cpu_s", "report_rss_mb",
@@ -176,9 +178,9 @@ def total_jobs(out: str) -> int | None:
 
 
 def measure(shoulders: int, radiographs: int, mode: str, *, base: dict, workroot: Path, cores: int,
-            sample: int, seed: int, log) -> dict:
+            sample: int, seed: int, log, reuse: bool = False) -> dict:
     wd = workroot / f"s{shoulders}_i{radiographs}"
-    if wd.exists():
+    if wd.exists() and not reuse:
         shutil.rmtree(wd)
     copy_workflow(wd)
     overlay = wd / "scaling_overlay.yaml"
@@ -186,8 +188,9 @@ def measure(shoulders: int, radiographs: int, mode: str, *, base: dict, workroot
     row = {"shoulders": shoulders, "radiographs": radiographs, "mode": mode}
 
     log(f"[{shoulders}/{radiographs}] demo and checked sheet")
+    # mode sample runs no magnification job (the geometry's scan range is fixed): no radiograph demo
     run(wd, overlay, cores, "--quiet", "rules",
-        targets=["results/geometry/shoulders.tsv", "results/demo/magnification/radiographs.tsv"])
+        targets=["results/geometry/shoulders.tsv"] + (["results/demo/magnification/radiographs.tsv"] if mode == "full" else []))
     for key, rel in (("demo_geometry_s", "demo/geometry.tsv"), ("demo_magnification_s", "demo/magnification.tsv")):
         b = bench(wd, rel)
         row[key] = float(b["s"]) if b is not None else math.nan
@@ -198,11 +201,7 @@ def measure(shoulders: int, radiographs: int, mode: str, *, base: dict, workroot
         log(f"  note: {len(included)} included shoulders in the checked sheet")
 
     log(f"[{shoulders}/{radiographs}] parse and plan")
-    row["parse_s"] = min(run(wd, overlay, cores, "-l")[0] for _ in range(2))
-    plans = [run(wd, overlay, cores, "-n") for _ in range(2)]
-    row["plan_s"] = min(p[0] for p in plans)
-    row["dag_s"] = row["plan_s"] - row["parse_s"]
-    row["plan_jobs"] = total_jobs(plans[0][2])
+    row.update(measure_plan(wd, overlay, cores))
 
     if mode == "sample":
         rng = np.random.default_rng(seed)
@@ -248,6 +247,21 @@ def measure(shoulders: int, radiographs: int, mode: str, *, base: dict, workroot
     return row
 
 
+def measure_plan(wd: Path, overlay: Path, cores: int, repeat: int = 2) -> dict:
+    """Parse only (``snakemake -l``) and the plan of every shoulder's jobs and what follows them
+    (``snakemake -n --forcerun geometry_shoulder``: once the checked sheet exists, the same DAG
+    whatever is already built; ``--forceall`` would re-run the checkpoint and plan without the
+    shoulders), best of ``repeat``, wall and CPU seconds; the DAG is their difference."""
+    parse = [run(wd, overlay, cores, "-l")[:2] for _ in range(repeat)]
+    plans = [run(wd, overlay, cores, "-n", "--forcerun", "geometry_shoulder") for _ in range(repeat)]
+    out = {"parse_s": min(p[0] for p in parse), "parse_cpu_s": min(p[1] for p in parse),
+           "plan_s": min(p[0] for p in plans), "plan_cpu_s": min(p[1] for p in plans),
+           "plan_jobs": total_jobs(plans[0][2])}
+    out["dag_s"] = out["plan_s"] - out["parse_s"]
+    out["dag_cpu_s"] = out["plan_cpu_s"] - out["parse_cpu_s"]
+    return out
+
+
 def measure_inputs(wd: Path, config: dict) -> dict:
     """The document's raw-input part at the cohort's full size, in any mode: wall time of the
     checksums and per-folder summary (collect_provenance), and of WeasyPrint laying out the
@@ -256,6 +270,8 @@ def measure_inputs(wd: Path, config: dict) -> dict:
     from rtsa.report.document import build_html, write_pdf
 
     t0 = time.perf_counter()
+    if not (wd / "results/demo/magnification/radiographs.tsv").is_file():
+        return {}  # no radiograph demo (mode sample): not the document's raw inputs
     prov = collect_provenance(config, root=wd, raw_inputs=[wd / r for r in RAW],
                               depth=int(config["report"]["raw_inputs_depth"]), benchmarks="benchmarks")
     hash_s = time.perf_counter() - t0
@@ -279,11 +295,12 @@ def plot(table: pd.DataFrame, png: Path) -> None:
                   {"preset": "single_column", "formats": ["png"], "dpi": 150})
     fig, ax = new_figure(style, aspect=0.8)
     x = table["shoulders"].astype(float)
-    series = [("plan_s", "snakemake -n (parse + DAG)", "o-"), ("dag_s", "DAG building", "s--"),
-              ("shoulder_s_median", "one shoulder's geometry job (median)", "^-"),
-              ("demo_geometry_s", "demo geometry generation", "v:"),
-              ("geometry_cohort_s", "geometry cohort table", "D-"),
-              ("report_s", "document (HTML + PDF)", "P-")]
+    series = [("plan_cpu_s", "snakemake -n: parse + DAG (CPU)", "o-"), ("dag_cpu_s", "DAG building (CPU)", "s--"),
+              ("plan_s", "snakemake -n (wall, loaded machine)", "o:"),
+              ("shoulder_cpu_s_median", "one shoulder's geometry job, median (CPU)", "^-"),
+              ("demo_geometry_s", "demo geometry generation (wall)", "v:"),
+              ("inputs_hash_s", "raw-input checksums (wall)", "x-"),
+              ("report_cpu_s", "document, HTML + PDF (CPU)", "P-")]
     for col, label, fmt in series:
         y = table[col].astype(float)
         ok = y.notna() & (y > 0)
@@ -295,7 +312,7 @@ def plot(table: pd.DataFrame, png: Path) -> None:
     ax.set_xticklabels([str(int(v)) for v in x])
     ax.minorticks_off()
     ax.set_xlabel("included shoulders of the demo cohort")
-    ax.set_ylabel("wall time [s]")
+    ax.set_ylabel("time [s]")
     ax.legend(fontsize="x-small", frameon=False)
     save(fig, png.with_suffix(""), style)
 
@@ -313,21 +330,26 @@ def main(argv=None) -> int:
     ap.add_argument("--workdir", type=Path, default=None, help="folder of the cohorts' copies (default: a temporary one, removed)")
     ap.add_argument("--tsv", type=Path, default=ROOT / "docs/performance/scaling.tsv")
     ap.add_argument("--png", type=Path, default=ROOT / "docs/performance/scaling.png")
+    ap.add_argument("--reuse", action="store_true", help="keep a cohort's folder of an earlier run (its demo) in --workdir")
     ap.add_argument("--plot-only", action="store_true", help="draw the figure from --tsv and stop")
     ap.add_argument("--inputs-only", action="store_true",
                     help="measure the raw-input part again in the cohorts' folders of --workdir, update --tsv")
+    ap.add_argument("--plan-only", action="store_true",
+                    help="measure parse and plan again in the cohorts' folders of --workdir, update --tsv")
     args = ap.parse_args(argv)
 
     if args.plot_only:
         plot(pd.read_csv(args.tsv, sep="\t"), args.png)
         return 0
     base = yaml.safe_load((ROOT / "config/config.yaml").read_text())
-    if args.inputs_only:
+    if args.inputs_only or args.plan_only:
         table = pd.read_csv(args.tsv, sep="\t").reindex(columns=COLUMNS)
         for k, r in table.iterrows():
             wd = args.workdir / f"s{int(r['shoulders'])}_i{int(r['radiographs'])}"
-            config = merge(base, yaml.safe_load((wd / "scaling_overlay.yaml").read_text()))
-            for key, v in measure_inputs(wd, config).items():
+            overlay = wd / "scaling_overlay.yaml"
+            config = merge(base, yaml.safe_load(overlay.read_text()))
+            new = measure_inputs(wd, config) if args.inputs_only else measure_plan(wd, overlay, args.cores)
+            for key, v in new.items():
                 table.loc[k, key] = v
         table.to_csv(args.tsv, sep="\t", index=False, float_format="%.4g")
         return 0
@@ -345,7 +367,7 @@ def main(argv=None) -> int:
             if mode not in ("full", "sample"):
                 raise SystemExit(f"--cohorts: mode {mode!r} is neither full nor sample")
             rows.append(measure(int(s), int(i), mode, base=base, workroot=workroot, cores=args.cores,
-                                sample=args.sample, seed=args.seed, log=log))
+                                sample=args.sample, seed=args.seed, log=log, reuse=args.reuse))
             table = pd.DataFrame(rows, columns=COLUMNS)
             if args.tsv.is_file():  # cohorts of earlier runs stay unless measured again
                 earlier = pd.read_csv(args.tsv, sep="\t")
