@@ -28,7 +28,7 @@ Then it runs, with ``--cores`` (default 1), one after the other:
 3. mode ``sample`` (no radiograph demo: the geometry's scan range is fixed): the geometry job and shoulder figure of ``--sample`` shoulders drawn at
    random (seeded) from the included ones; mode ``full``: the whole default target ``all``
    (the magnification study, every shoulder, the cohort tables and statistics, the figures and
-   the document), then a no-op ``snakemake -n``.
+   the document), then a no-op ``snakemake -n``; mode ``plan``: steps 1 and 2 only.
 
 Per shoulder: wall time, CPU time and max RSS of ``geometry_shoulder`` and ``geometry_figure``
 (benchmark files; median and max over the shoulders run). Cohort stage: ``geometry_cohort`` and
@@ -178,7 +178,7 @@ def total_jobs(out: str) -> int | None:
 
 
 def measure(shoulders: int, radiographs: int, mode: str, *, base: dict, workroot: Path, cores: int,
-            sample: int, seed: int, log, reuse: bool = False) -> dict:
+            sample: int, seed: int, log, reuse: bool = False, repeat: int = 2) -> dict:
     wd = workroot / f"s{shoulders}_i{radiographs}"
     if wd.exists() and not reuse:
         shutil.rmtree(wd)
@@ -201,7 +201,9 @@ def measure(shoulders: int, radiographs: int, mode: str, *, base: dict, workroot
         log(f"  note: {len(included)} included shoulders in the checked sheet")
 
     log(f"[{shoulders}/{radiographs}] parse and plan")
-    row.update(measure_plan(wd, overlay, cores))
+    row.update(measure_plan(wd, overlay, cores, repeat))
+    if mode == "plan":
+        return row
 
     if mode == "sample":
         rng = np.random.default_rng(seed)
@@ -323,13 +325,14 @@ def plot(table: pd.DataFrame, png: Path) -> None:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--cohorts", default="32:100:full,128:400:full,512:1600:sample",
-                    help="comma-separated SHOULDERS:RADIOGRAPHS:MODE, MODE full (the whole workflow) or sample")
+                    help="comma-separated SHOULDERS:RADIOGRAPHS:MODE, MODE full (the whole workflow), sample or plan")
     ap.add_argument("--sample", type=int, default=16, help="shoulders run in mode sample")
     ap.add_argument("--seed", type=int, default=20251216, help="seed of the sample")
     ap.add_argument("--cores", type=int, default=1)
     ap.add_argument("--workdir", type=Path, default=None, help="folder of the cohorts' copies (default: a temporary one, removed)")
     ap.add_argument("--tsv", type=Path, default=ROOT / "docs/performance/scaling.tsv")
     ap.add_argument("--png", type=Path, default=ROOT / "docs/performance/scaling.png")
+    ap.add_argument("--repeat", type=int, default=2, help="parse and plan timed this many times (the best is kept)")
     ap.add_argument("--reuse", action="store_true", help="keep a cohort's folder of an earlier run (its demo) in --workdir")
     ap.add_argument("--plot-only", action="store_true", help="draw the figure from --tsv and stop")
     ap.add_argument("--inputs-only", action="store_true",
@@ -348,7 +351,7 @@ def main(argv=None) -> int:
             wd = args.workdir / f"s{int(r['shoulders'])}_i{int(r['radiographs'])}"
             overlay = wd / "scaling_overlay.yaml"
             config = merge(base, yaml.safe_load(overlay.read_text()))
-            new = measure_inputs(wd, config) if args.inputs_only else measure_plan(wd, overlay, args.cores)
+            new = measure_inputs(wd, config) if args.inputs_only else measure_plan(wd, overlay, args.cores, args.repeat)
             for key, v in new.items():
                 table.loc[k, key] = v
         table.to_csv(args.tsv, sep="\t", index=False, float_format="%.4g")
@@ -364,10 +367,10 @@ def main(argv=None) -> int:
     try:
         for spec in args.cohorts.split(","):
             s, i, mode = spec.split(":")
-            if mode not in ("full", "sample"):
-                raise SystemExit(f"--cohorts: mode {mode!r} is neither full nor sample")
+            if mode not in ("full", "sample", "plan"):
+                raise SystemExit(f"--cohorts: mode {mode!r} is not full, sample or plan")
             rows.append(measure(int(s), int(i), mode, base=base, workroot=workroot, cores=args.cores,
-                                sample=args.sample, seed=args.seed, log=log, reuse=args.reuse))
+                                sample=args.sample, seed=args.seed, log=log, reuse=args.reuse, repeat=args.repeat))
             table = pd.DataFrame(rows, columns=COLUMNS)
             if args.tsv.is_file():  # cohorts of earlier runs stay unless measured again
                 earlier = pd.read_csv(args.tsv, sep="\t")
