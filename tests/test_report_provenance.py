@@ -62,7 +62,7 @@ def test_folder_digest_is_sha256sum_of_the_sorted_file_list(tmp_path):
     want = hashlib.sha256(text.encode()).hexdigest()
     assert summary.set_index("folder").loc["raw/shoulders/G01", "sha256"] == want
     try:
-        out = subprocess.run(f"find . -type f -printf '%P\\n' | LC_ALL=C sort | xargs sha256sum | sha256sum",
+        out = subprocess.run("find . -type f -printf '%P\\n' | LC_ALL=C sort | xargs sha256sum | sha256sum",
                              shell=True, cwd=folder, capture_output=True, text=True, check=True).stdout.split()[0]
     except (OSError, subprocess.CalledProcessError):
         pytest.skip("no GNU find / sha256sum")
