@@ -23,7 +23,8 @@ try:
     # Later stages own their schema files: config/schema/<section>.schema.yaml for a top-level
     # section, demo_<section>.schema.yaml for demo.<section>, data_<section>.schema.yaml for
     # data.<section>.
-    for _section in ("plausibility", "geometry", "cohort", "verification", "sensitivity", "msk", "surgery", "report"):
+    for _section in ("plausibility", "geometry", "cohort", "verification", "sensitivity", "msk", "surgery", "report",
+                     "uncertainty"):
         for _prefix, _parent, _where in (("", config, ""), ("demo_", config["demo"], "demo."),
                                          ("data_", config["data"], "data.")):
             _schema = _SCHEMAS / f"{_prefix}{_section}.schema.yaml"
@@ -47,6 +48,7 @@ include: "workflow/rules/verification.smk"
 include: "workflow/rules/cohort.smk"
 include: "workflow/rules/msk.smk"
 include: "workflow/rules/surgery.smk"
+include: "workflow/rules/uncertainty.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/report.smk"
 

@@ -344,3 +344,15 @@ figures:                         # style shared by every figure
 
 report:                          # stage 7: the dissertation document (docs/report.md)
   pdf: true                      # also write results/report/dissertation.pdf (WeasyPrint)
+
+uncertainty:                     # on demand (target `uncertainty`): each shoulder's measurement uncertainty by Monte Carlo (docs/uncertainty.md)
+  in_document: false             # true: `all` builds it and the document has its chapter; false: only `snakemake uncertainty`
+  draws: 40                      # perturbed segmentations refitted per shoulder [-]
+  seed: 4216                     # seed of numpy.random.default_rng, with a hash of the shoulder id
+  level: 0.95                    # level of each shoulder's interval (percentile points of the draws) and of the coverage CIs [-]
+  components: [cor_medial_mm, cor_inferior_mm, prolongation_axial_mm, prolongation_lateral_mm] # outputs given an interval (geometry outputs) [mm]
+  contour_noise_mm: 0.35         # SD of a traced humerus / clavicle outline point normal to the outline, true size [mm] (about 1.3 pixels of 0.27 mm)
+  edge_noise_mm: null            # SD of an implant-edge click perpendicular to the edge, image [mm]; null = the magnification observers' pooled scatter about their edges (results/uncertainty/edge_noise.tsv)
+  magnification_window_steps: 3  # refits scan the default preoperative magnification +- this many geometry.magnification_step_pct [-]
+  clavicle_window_steps: 2       # ... and the default clavicle ratio +- this many geometry.clavicle_ratio_step [-]
+  jitter_grid: true              # shift each draw's magnification grid by a uniform phase of +- half a step (the grid's quantisation enters the spread)

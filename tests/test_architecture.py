@@ -22,11 +22,12 @@ SCHEMA_DIR = ROOT / "config" / "schema"
 # The sections the Snakefile validates with config/schema/<section>.schema.yaml (top level),
 # demo_<section>.schema.yaml (demo.<section>) and data_<section>.schema.yaml (data.<section>);
 # config.schema.yaml validates the whole file.
-SCHEMA_SECTIONS = ("plausibility", "geometry", "cohort", "verification", "sensitivity", "msk", "surgery", "report")
+SCHEMA_SECTIONS = ("plausibility", "geometry", "cohort", "verification", "sensitivity", "msk", "surgery", "report",
+                   "uncertainty")
 SCHEMA_PARENTS = {"": (), "demo_": ("demo",), "data_": ("data",)}
 # Target rules that only collect the outputs of other rules: no job runs for them, so they have
 # no log and no benchmark. Any other rule without shell/script/run must be listed here.
-COLLECTORS = {"all", "figures"}
+COLLECTORS = {"all", "figures", "uncertainty"}
 # The one lint the project accepts: a pinned pip environment replaces per-rule conda
 # environments (README "Conventions").
 CONDA_LINT = "Specify a conda environment or container for each rule."

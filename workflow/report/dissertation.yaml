@@ -247,3 +247,39 @@ chapters:
       - title: "Published finding | regenerated value | agrees? (thesis 5.5-5.6 and conclusions; the results files each row read are in results/surgery/published_comparison.tsv)"
         file: results/surgery/published_comparison.tsv
         columns: [finding, thesis, published, regenerated, agrees, note, thesis_reason]
+
+  - id: uncertainty
+    title: Each shoulder's measurement uncertainty
+    thesis: "beyond the thesis"
+    when: uncertainty.in_document
+    requires:
+      - results/uncertainty/cohort.tsv
+      - results/uncertainty/summary.tsv
+      - results/uncertainty/statistics.tsv
+    missing: "the uncertainty target needs the geometry stage and the magnification study's annotations"
+    method: |
+      The annotation noise is propagated into each shoulder's geometry change by Monte Carlo:
+      {{ cfg("uncertainty.draws") }} draws per shoulder, each moving every traced humerus and
+      clavicle outline point along its normal (SD {{ cfg("uncertainty.contour_noise_mm") }} mm, true
+      size) and every implant-edge click perpendicular to its edge (SD
+      {{ value("results/uncertainty/summary.tsv", "edge_noise_mm", digits=3, component=cfg("cohort.outcome")) }} mm:
+      the magnification study's observers' scatter about the edges unless configured), then refitting
+      the shoulder warm-started from its own solution (magnification window
+      +-{{ cfg("uncertainty.magnification_window_steps") }} steps, its grid shifted per draw:
+      {{ cfg("uncertainty.jitter_grid") }}). Intervals are the {{ cfg("uncertainty.level") }} percentile
+      intervals of the draws; they hold the annotation noise, not the method's bias
+      (docs/uncertainty.md).
+    parameters:
+      - uncertainty.draws
+      - uncertainty.contour_noise_mm
+      - uncertainty.edge_noise_mm
+      - uncertainty.level
+      - uncertainty.components
+    tables:
+      - title: "Intervals per component (each shoulder's in results/uncertainty/cohort.tsv)"
+        file: results/uncertainty/summary.tsv
+      - title: "The cohort's t-tests of the outcome across the draws"
+        file: results/uncertainty/statistics.tsv
+      - title: "Demo: coverage of the intervals (fraction of shoulders whose interval holds the true value)"
+        file: results/uncertainty/coverage.tsv
+        optional: true

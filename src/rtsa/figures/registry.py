@@ -28,6 +28,7 @@ from rtsa.magnification import targets as magnification
 from rtsa.msk import targets as msk
 from rtsa.surgery import targets as surgery
 from rtsa.surgery.states import fmt
+from rtsa.uncertainty import targets as uncertainty
 from rtsa.verification import targets as verification
 from rtsa.verification.sensitivity import ANALYSES
 
@@ -45,7 +46,7 @@ SENSITIVITY_DTYPES = {"shoulder_id": "str", "patient_id": "str", "label": "str",
 class Figure:
     number: int
     name: str  # the stem without its "fig<number>_" prefix
-    stage: str  # magnification | verification | cohort | msk | surgery (= the document's chapter id)
+    stage: str  # magnification | verification | cohort | msk | surgery | uncertainty (= the document's chapter id)
     draw: str  # "module:function"; called as function(**tables, **params, stem=..., style=...)
     inputs: Mapping[str, str | list[str]]  # argument name -> table (a list of files: a list of tables)
     category: str  # category in `snakemake --report`
@@ -172,9 +173,18 @@ def _surgery(config) -> list[Figure]:
     return out
 
 
+def _uncertainty(config) -> list[Figure]:
+    # beyond the thesis, on demand: in `all` and the document only with uncertainty.in_document
+    u = config["uncertainty"]
+    return [Figure(109, "uncertainty_intervals", stage="uncertainty", draw="rtsa.figures.uncertainty:fig109_intervals",
+                   inputs={"cohort": uncertainty.COHORT}, params={"components": list(u["components"]), "level": u["level"]},
+                   dtypes={"cohort": COHORT_DTYPES}, category="Uncertainty", enabled=uncertainty.in_document(config))]
+
+
 def figures(config) -> list[Figure]:
     """Every numbered figure with this configuration's inputs and parameters, by number."""
-    out = _magnification(config) + _sensitivity(config) + _cohort(config) + _msk(config) + _surgery(config)
+    out = (_magnification(config) + _sensitivity(config) + _cohort(config) + _msk(config) + _surgery(config)
+           + _uncertainty(config))
     numbers = [f.number for f in out]
     if len(set(numbers)) != len(numbers):
         raise ValueError(f"figure numbers declared twice: {sorted({n for n in numbers if numbers.count(n) > 1})}")

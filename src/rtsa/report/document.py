@@ -315,8 +315,9 @@ def build_html(spec: Mapping, config: Mapping, *, root: str | Path, report_dir: 
                   expected_figures=None if expected_figures is None else set(expected_figures),
                   registered=None if registered is None else {Path(r).as_posix() for r in registered})
     chapter_figures = dict(chapter_figures or {})
+    # a chapter with `when: <config key>` is in the document only while that setting is true
     chapters = [chapter_block(ctx, {**ch, "figures": chapter_figures.get(ch["id"], ch.get("figures", []))}, figures_dir)
-                for ch in spec["chapters"]]
+                for ch in spec["chapters"] if not ch.get("when") or cfg_value(config, ch["when"])]
     # every figure the workflow made appears: those no chapter lists go to a last chapter
     made = sorted({p.stem for p in ctx.path(figures_dir).glob("*.png")}) if ctx.path(figures_dir).is_dir() else []
     extra = [s for s in made if s not in ctx.used_figures]

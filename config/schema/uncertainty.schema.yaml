@@ -1,0 +1,50 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: each shoulder's measurement uncertainty (on-demand target `uncertainty`, beyond the thesis)
+description: "Validates config[uncertainty]: Monte Carlo over perturbed segmentations with warm-started refits of the geometry method (docs/uncertainty.md). The method runs with the geometry stage's settings (config[geometry])."
+type: object
+additionalProperties: false
+properties:
+  in_document:
+    type: boolean
+    description: "true: the target `all` builds the uncertainty outputs and the document has their chapter; false: they are built only by `snakemake uncertainty`."
+  draws:
+    type: integer
+    minimum: 2
+    description: "Perturbed segmentations refitted per shoulder [draws]; each costs about one refit (docs/uncertainty.md)."
+  seed:
+    type: integer
+    minimum: 0
+    description: "Seed of numpy.random.default_rng; each shoulder's stream is (seed, CRC-32 of its id)."
+  level:
+    type: number
+    exclusiveMinimum: 0
+    exclusiveMaximum: 1
+    description: "Level of each shoulder's interval (the (1 - level)/2 and (1 + level)/2 points of its draws) and of the coverage's Clopper-Pearson intervals [-]."
+  components:
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items: {type: string, enum: [cor_medial_mm, cor_inferior_mm, prolongation_axial_mm, prolongation_lateral_mm,
+                                 prolongation_total_mm, change_medial_mm, change_inferior_mm, change_total_mm]}
+    description: "Geometry outputs given an interval [mm]; the cohort outcome (cohort.outcome) must be one of them for the t-tests across the draws."
+  contour_noise_mm:
+    type: number
+    minimum: 0
+    description: "SD of a traced humerus or clavicle outline point normal to the outline, true size [mm]; on the image it is multiplied by (1 + M/100) of the radiograph's fitted magnification."
+  edge_noise_mm:
+    type: [number, "null"]
+    minimum: 0
+    description: "SD of a click on an implant edge perpendicular to the edge, image [mm]; null = the magnification study's observers' pooled scatter about their fitted edges (results/uncertainty/edge_noise.tsv)."
+  magnification_window_steps:
+    type: integer
+    minimum: 0
+    description: "Warm start: the refit scans the default preoperative magnification +- this many steps of geometry.magnification_step_pct [steps]."
+  clavicle_window_steps:
+    type: integer
+    minimum: 0
+    description: "Warm start: the refit scans the default clavicle ratio +- this many steps of geometry.clavicle_ratio_step (then refines as configured) [steps]."
+  jitter_grid:
+    type: boolean
+    description: "Shift each draw's magnification grid by a uniform phase of +- half a step, so the grid's quantisation enters the spread of the draws."
+required: [in_document, draws, seed, level, components, contour_noise_mm, edge_noise_mm, magnification_window_steps,
+           clavicle_window_steps, jitter_grid]

@@ -1,0 +1,34 @@
+"""Figure of the uncertainty stage (beyond the thesis): each shoulder's interval per component.
+Drawn from results/uncertainty/cohort.tsv only."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from rtsa.cohort.statistics import axis_label
+from rtsa.figures.style import new_figure, save
+
+
+def fig109_intervals(*, cohort: pd.DataFrame, components, level: float, stem, style=None):
+    """One panel per component: every shoulder's value (dot) and its interval of the draws
+    (bar), shoulders ordered by their value."""
+    n = len(components)
+    ncols = 2 if n > 1 else 1
+    nrows = int(np.ceil(n / ncols))
+    fig, axes = new_figure(style, nrows, ncols, aspect=0.62 if nrows > 1 else 0.4, squeeze=False)
+    for ax, c in zip(axes.ravel(), components):
+        df = cohort.sort_values(c).reset_index(drop=True)
+        x = np.arange(len(df))
+        v = df[c].to_numpy(float)
+        lo, hi = df[f"{c}_lo"].to_numpy(float), df[f"{c}_hi"].to_numpy(float)
+        ax.errorbar(x, v, yerr=[np.clip(v - lo, 0, None), np.clip(hi - v, 0, None)], fmt="o", ms=2.5,
+                    elinewidth=0.8, capsize=1.5)
+        ax.set_ylabel(axis_label(c))
+        ax.set_xticks(x)
+        ax.set_xticklabels(df["shoulder_id"].astype(str), rotation=90, fontsize="x-small")
+        ax.set_title(f"median width {np.nanmedian(hi - lo):.2f} mm", fontsize="small")
+    for ax in axes.ravel()[n:]:
+        ax.set_visible(False)
+    fig.suptitle(f"{round(100 * level)} % intervals of the Monte Carlo draws, per shoulder", fontsize="small")
+    return save(fig, stem, style)

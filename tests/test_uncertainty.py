@@ -1,0 +1,350 @@
+"""The uncertainty stage (docs/uncertainty.md): the noise model and its perturbations, the
+warm-started refit, the cohort statistics across draws, the coverage of the intervals on a
+synthetic case with known truth, and how the on-demand target is wired into the workflow."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pandas as pd
+import pytest
+from scipy import stats as sps
+
+from conftest import copy_workflow, geometry_run_kw, geometry_settings, load_config, project_config
+from rtsa.geometry.implant import intersect, midline
+from rtsa.magnification.annotations import write_edge_annotation
+from rtsa.uncertainty import summary
+from rtsa.uncertainty.noise import (edge_scatter, outline_normals, perturb_contour, perturb_edge,
+                                    pooled_edge_sd, within_edge_sd)
+from rtsa.uncertainty.refit import Noise, Window, interval_table, warm_settings
+
+COMPONENTS = ["cor_medial_mm", "cor_inferior_mm", "prolongation_axial_mm", "prolongation_lateral_mm"]
+
+
+# ------------------------------------------------------------------------------ noise model
+
+
+def _circle(n=400, r=30.0):
+    t = np.linspace(0, 2 * np.pi, n, endpoint=False)
+    return np.column_stack([r * np.cos(t), r * np.sin(t)])
+
+
+def test_contour_perturbation_moves_points_along_the_normal_by_the_sd():
+    p = _circle()
+    rng = np.random.default_rng(1)
+    n = outline_normals(p)
+    # on a circle the outline normal is radial
+    assert np.allclose(np.abs(np.sum(n * p / 30.0, axis=1)), 1.0, atol=1e-3)
+    d = np.vstack([perturb_contour(p, 0.35, rng) - p for _ in range(50)])
+    nn = np.tile(n, (50, 1))
+    normal = np.sum(d * nn, axis=1)
+    tangential = d[:, 0] * nn[:, 1] - d[:, 1] * nn[:, 0]
+    assert normal.std() == pytest.approx(0.35, rel=0.03)
+    assert abs(normal.mean()) < 0.01
+    assert np.abs(tangential).max() < 1e-9
+
+
+def test_contour_perturbation_keeps_the_outline_simple_or_says_why():
+    # a thin outline whose sides a large noise makes cross
+    x = np.linspace(0, 10, 40)
+    thin = np.vstack([np.column_stack([x, np.zeros_like(x)]), np.column_stack([x[::-1], np.full_like(x, 0.05)])])
+    with pytest.raises(ValueError, match="simple"):
+        perturb_contour(thin, 1.0, np.random.default_rng(0), tries=5)
+    assert np.array_equal(perturb_contour(thin, 0.0, np.random.default_rng(0)), thin)
+
+
+def test_edge_perturbation_is_perpendicular_to_the_edge():
+    rng = np.random.default_rng(2)
+    d = np.array([np.cos(0.3), np.sin(0.3)])
+    p = np.array([5.0, 2.0]) + np.linspace(0, 30, 8)[:, None] * d
+    nrm = np.array([-d[1], d[0]])
+    moves = np.vstack([perturb_edge(p, 0.05, rng) - p for _ in range(2000)])
+    assert (moves @ nrm).std() == pytest.approx(0.05, rel=0.03)
+    assert np.abs(moves @ d).max() < 1e-9
+
+
+@pytest.mark.parametrize("n_points", [2, 6])
+def test_edge_scatter_recovers_the_click_noise(tmp_path, n_points):
+    """Six observers click n points on each of two straight edges of 60 images with a known SD:
+    the pooled SD of a click is found from their disagreement (and, with more than two points
+    per edge, from the points' residuals about their own line as well)."""
+    rng = np.random.default_rng(3)
+    sd_px, spacing = 0.35, 0.136
+    rows = []
+    for i in range(60):
+        img = f"M{i:03d}"
+        x0 = 200 + rng.uniform(-20, 20)
+        for obs in ("main", "o1", "o2", "o3", "o4", "o5", "auto"):
+            t = rng.uniform(100, 400, n_points)
+            noise = sd_px * (20 if obs == "auto" else 1)
+            lat = np.column_stack([x0 + rng.normal(0, noise, n_points), t])
+            med = np.column_stack([x0 + 290 + rng.normal(0, noise, n_points), t])
+            write_edge_annotation(tmp_path / img / f"{obs}.csv", lat, med)
+            rows.append({"image_id": img, "observer": obs, "spacing_mm": spacing,
+                         "diameter_mm": (med[:, 0].mean() - lat[:, 0].mean()) * spacing})
+    per_image = pd.DataFrame(rows)
+    table = edge_scatter(per_image, tmp_path, exclude_observers=["auto"])
+    assert len(table) == 60 and (table["n_readings"] == 6).all() and (table["points_per_edge"] == n_points).all()
+    assert pooled_edge_sd(table) == pytest.approx(sd_px * spacing, rel=0.12)
+    if n_points > 2:
+        assert within_edge_sd(table) == pytest.approx(sd_px * spacing, rel=0.12)
+    else:
+        assert np.isnan(within_edge_sd(table))
+    # the automatic reading's scatter would have inflated it
+    assert pooled_edge_sd(edge_scatter(per_image, tmp_path)) > 2 * sd_px * spacing
+    # images read by one observer only cannot show the noise
+    with pytest.raises(Exception, match="two or more observers"):
+        pooled_edge_sd(table.assign(diameter_dof=0))
+
+
+def test_a_missing_annotation_of_a_reading_names_the_file(tmp_path):
+    with pytest.raises(Exception, match="M9/main.csv"):
+        edge_scatter(pd.DataFrame([{"image_id": "M9", "observer": "main", "spacing_mm": 0.1, "diameter_mm": 38.0}]),
+                     tmp_path)
+
+
+# ------------------------------------------------------------------------------ warm start
+
+
+def test_warm_settings_windows_centre_on_the_default():
+    s = geometry_settings(magnification_range_pct=(5.0, 20.0), magnification_step_pct=0.5)
+    default = {"preop_fit": {"magnification_pct": 12.0}, "clavicle_fit": {"mutual_magnification": 1.013}}
+    w = warm_settings(s, default, Window(3, 2, True))
+    assert w.magnification_range_pct == pytest.approx((10.5, 13.5))
+    assert w.clavicle_ratio_range == pytest.approx((0.99, 1.03))
+    shifted = warm_settings(s, default, Window(3, 2, True), phase_pct=0.2)
+    assert shifted.magnification_range_pct == pytest.approx((10.7, 13.7))
+    # clipped to the configured range: the window keeps only the grid values inside it
+    edge = warm_settings(s, {**default, "preop_fit": {"magnification_pct": 5.5}}, Window(3, 2, False))
+    assert edge.magnification_range_pct == pytest.approx((5.0, 7.0))
+
+
+@pytest.fixture(scope="module")
+def demo_shoulder(tmp_path_factory):
+    from rtsa.demo.geometry import generate
+    from rtsa.geometry.pipeline import checked_sheet
+
+    out = tmp_path_factory.mktemp("unc")
+    generate({**project_config()["demo"]["geometry"], "only_shoulders": ["G02"]}, 20191204, out)
+    sheet = checked_sheet(out / "shoulders.tsv", plausibility=project_config()["plausibility"])
+    return sheet.iloc[0].to_dict()
+
+
+SMALL = dict(rotation_increment_deg=10.0, magnification_range_pct=(5.0, 20.0), magnification_step_pct=1.0)
+
+
+def test_warm_started_refit_of_the_unperturbed_input_returns_the_default(demo_shoulder):
+    from rtsa.geometry.pipeline import run_shoulder
+    from rtsa.uncertainty.refit import shoulder_uncertainty
+
+    settings = geometry_settings(**SMALL)
+    default, _ = run_shoulder(demo_shoulder, ".", settings, **geometry_run_kw())
+    out = shoulder_uncertainty(demo_shoulder, default, settings, noise=Noise(0.35, 0.05), window=Window(2, 2, True),
+                               draws=3, seed=5, components=COMPONENTS, level=0.95, **geometry_run_kw())
+    check = out["warm_start"]
+    assert check["same_views"] and check["magnification_preop_diff_pct"] == 0.0
+    assert check["clavicle_ratio_diff"] < 1e-9
+    assert check["max_output_diff_mm"] < 0.05, check
+    # the perturbed draws move the outputs (a non-zero spread) and stay near the default
+    assert out["draws_usable"] == 3
+    for c in COMPONENTS:
+        iv = out["intervals"][c]
+        assert iv["hi"] > iv["lo"]
+        assert abs(iv["median"] - out["default"][c]) < 3.0
+    # reproducible: the same seed gives the same draws
+    again = shoulder_uncertainty(demo_shoulder, default, settings, noise=Noise(0.35, 0.05), window=Window(2, 2, True),
+                                 draws=1, seed=5, components=COMPONENTS, level=0.95, **geometry_run_kw())
+    assert again["draws"][0]["cor_medial_mm"] == out["draws"][0]["cor_medial_mm"]
+
+
+def test_a_shoulder_whose_default_did_not_converge_is_skipped_with_its_reason():
+    from rtsa.uncertainty.refit import shoulder_uncertainty
+
+    default = {"converged": False, "not_converged": ["clavicle"], "results": {c: 0.0 for c in
+               ["cor_medial_mm", "cor_inferior_mm", "prolongation_axial_mm", "prolongation_lateral_mm",
+                "prolongation_total_mm", "change_medial_mm", "change_inferior_mm", "change_total_mm"]}}
+    out = shoulder_uncertainty({"shoulder_id": "X"}, default, geometry_settings(), noise=Noise(0.3, 0.05),
+                               window=Window(1, 1, False), draws=2, seed=1, components=COMPONENTS, level=0.95,
+                               **geometry_run_kw())
+    assert "clavicle" in out["skipped"]
+
+
+# ------------------------------------------------------------------------------ statistics across draws
+
+
+def _cohort_and_results(n=24, shift=4.0, draw_sd=0.5, draws=30, seed=4):
+    rng = np.random.default_rng(seed)
+    sex = np.array(["F", "M"] * (n // 2))
+    base = 15 + np.where(sex == "F", shift / 2, -shift / 2) + rng.normal(0, 2.0, n)
+    cohort = pd.DataFrame({"shoulder_id": [f"S{i}" for i in range(n)], "sex": sex, "side": ["L", "R", "R"] * (n // 3),
+                           "glenosphere": ["concentric"] * (n - 4) + ["eccentric"] * 4,
+                           **{c: base if c == "prolongation_axial_mm" else rng.normal(10, 3, n) for c in COMPONENTS}})
+    results = {}
+    for i, sid in enumerate(cohort["shoulder_id"]):
+        rows = [{"draw": d, "ok": True, "converged": d != 3,
+                 **{c: cohort.loc[i, c] + rng.normal(0, draw_sd) for c in COMPONENTS}} for d in range(1, draws + 1)]
+        results[sid] = {"draws": rows, "intervals": interval_table(rows, COMPONENTS, 0.95),
+                        "draws_usable": draws - 1}
+    return cohort, results
+
+
+def test_per_draw_t_tests_reproduce_welch_on_each_draw():
+    cohort, results = _cohort_and_results()
+    draws = summary.draw_cohorts(cohort, results, COMPONENTS)
+    assert len(draws) == 30 and draws[3]["prolongation_axial_mm"].isna().all()  # draw 3 never converged
+    cfg = project_config()["cohort"]
+    table = summary.draw_statistics(cohort, draws, cfg).set_index("name")
+    ps = []
+    for d, df in draws.items():
+        f = df.loc[df.sex == "F", "prolongation_axial_mm"].dropna()
+        m = df.loc[df.sex == "M", "prolongation_axial_mm"].dropna()
+        if len(f) >= 2:
+            ps.append(sps.ttest_ind(f, m, equal_var=False).pvalue)
+    row = table.loc["welch_t_sex"]
+    assert row["n_draws"] == 29
+    assert row["median_p"] == pytest.approx(np.median(ps), rel=1e-6)
+    assert row["fraction_significant"] == pytest.approx(np.mean(np.array(ps) < cfg["alpha"]))
+    a = cohort.loc[cohort.sex == "F", "prolongation_axial_mm"]
+    b = cohort.loc[cohort.sex == "M", "prolongation_axial_mm"]
+    assert row["p_default"] == pytest.approx(sps.ttest_ind(a, b, equal_var=False).pvalue, rel=1e-6)
+    # a strong effect stays significant in every draw; draws that barely move the values repeat the
+    # default's verdict; draws as noisy as the cohort itself blur it
+    strong = summary.draw_statistics(*_pair(shift=8.0), cfg).set_index("name").loc["welch_t_sex"]
+    assert strong["fraction_significant"] == 1.0 and strong["significant_default"]
+    for seed in (9, 10):
+        still = summary.draw_statistics(*_pair(shift=0.0, seed=seed, draw_sd=1e-3), cfg).set_index("name")
+        for r in still.itertuples():
+            assert r.fraction_significant == float(r.significant_default)
+    blurred = summary.draw_statistics(*_pair(shift=2.0, seed=12, draw_sd=3.0), cfg).set_index("name").loc["welch_t_sex"]
+    assert 0.0 < blurred["fraction_significant"] < 1.0 and blurred["p_lo"] < blurred["median_p"] < blurred["p_hi"]
+
+
+def _pair(**kw):
+    cohort, results = _cohort_and_results(**kw)
+    return cohort, summary.draw_cohorts(cohort, results, COMPONENTS)
+
+
+def test_cohort_table_adds_intervals_and_refuses_a_missing_shoulder():
+    cohort, results = _cohort_and_results(draws=10)
+    table = summary.cohort_table(cohort, results, COMPONENTS)
+    for c in COMPONENTS:
+        assert (table[f"{c}_lo"] < table[f"{c}_hi"]).all() and (table[f"{c}_sd"] > 0).all()
+    del results["S0"]
+    with pytest.raises(Exception, match="S0"):
+        summary.cohort_table(cohort, results, COMPONENTS)
+
+
+# ------------------------------------------------------------------------------ coverage, known truth
+
+
+def test_monte_carlo_intervals_cover_a_known_truth_at_their_nominal_rate():
+    """A synthetic implant with known COR: edges clicked with noise, the COR from the edges'
+    midlines (rtsa.geometry.implant) and its interval from re-perturbed clicks, as the stage does.
+    Over 300 cases the 95 % intervals hold the truth in 0.95 +- 0.04 of them (3.2 binomial SD)."""
+    rng = np.random.default_rng(11)
+    sd, n_cases, n_draws = 0.3, 300, 80
+    rows = []
+    for i in range(n_cases):
+        cor = rng.uniform(-5, 5, 2)
+        comp_d = np.array([np.sin(np.radians(rng.uniform(-5, 5))), -1.0])
+        anch_d = np.array([1.0, np.tan(np.radians(rng.uniform(-10, 10)))])
+        edges = []
+        for d, half in ((comp_d / np.linalg.norm(comp_d), 18.3), (anch_d / np.linalg.norm(anch_d), 6.0)):
+            nrm = np.array([-d[1], d[0]])
+            t = np.linspace(8, 30, 5)
+            for s in (1, -1):
+                edges.append(cor + t[:, None] * d + (s * half + rng.normal(0, sd, 5))[:, None] * nrm)
+
+        def estimate(e):
+            return intersect(midline(e[0], e[1]), midline(e[2], e[3]))
+
+        est = estimate(edges)
+        draws = [dict(zip(("x", "y"), estimate([perturb_edge(e, sd, rng) for e in edges])), draw=k, ok=True,
+                      converged=True) for k in range(n_draws)]
+        iv = interval_table(draws, ["x", "y"], 0.95)
+        rows.append({"shoulder_id": f"C{i}", "x": est[0], "y": est[1],
+                     **{f"{c}_{k}": iv[c][k] for c in ("x", "y") for k in ("lo", "hi", "sd")},
+                     "true_x": cor[0], "true_y": cor[1]})
+    df = pd.DataFrame(rows)
+    truth = pd.DataFrame({"shoulder_id": df["shoulder_id"], "x": df["true_x"], "y": df["true_y"]})
+    cov = summary.coverage_table(df, truth, ["x", "y"], 0.95)
+    for r in cov.itertuples():
+        assert abs(r.coverage - 0.95) <= 0.04, cov
+        assert r.ci_low <= r.coverage <= r.ci_high and r.n_shoulders == n_cases
+    # an interval too narrow (half the noise) is caught as under-covering
+    narrow = df.assign(**{f"{c}_{k}": df[c] + (df[f"{c}_{k}"] - df[c]) / 3 for c in ("x", "y") for k in ("lo", "hi")})
+    low = summary.coverage_table(narrow, truth, ["x", "y"], 0.95)
+    assert (low.loc[low.interval == "percentile", "coverage"] < 0.85).all()
+    assert not low.loc[low.interval == "percentile", "nominal_in_ci"].any()
+
+
+def test_binomial_ci_is_clopper_pearson():
+    lo, hi = summary.binomial_ci(30, 32, 0.95)
+    assert lo == pytest.approx(sps.beta.ppf(0.025, 30, 3)) and hi == pytest.approx(sps.beta.ppf(0.975, 31, 2))
+
+
+# ------------------------------------------------------------------------------ workflow wiring
+
+
+def _rule_inputs(config: dict, tmp_path) -> dict[str, list[str]]:
+    """The parsed workflow's rules (no DAG) -> their input files, for ``config``."""
+    from snakemake.api import SnakemakeApi
+    from snakemake.settings.types import OutputSettings, ResourceSettings
+
+    wd = copy_workflow(tmp_path, config)
+    with SnakemakeApi(OutputSettings(enable_file_logging=False)) as api:
+        wf = api.workflow(ResourceSettings(cores=1), snakefile=wd / "Snakefile", workdir=wd)
+        rules = {r.name: r for r in wf._workflow.rules}
+        out = {name: [str(f) for f in rules[name].input] for name in ("all", "report", "uncertainty")}
+        out["_rules"] = sorted(rules)
+        out["_per_shoulder"] = [str(f) for f in rules["uncertainty_shoulder"].output]
+        out["_log"] = [str(f) for f in rules["uncertainty_shoulder"].log]
+        out["_benchmark"] = str(rules["uncertainty_shoulder"].benchmark)
+    return out
+
+
+@pytest.mark.parametrize("in_document", [False, True])
+def test_uncertainty_is_on_demand_unless_in_document(in_document, tmp_path):
+    from rtsa.figures.registry import figures
+    from rtsa.uncertainty import targets
+
+    cfg = load_config()
+    cfg["uncertainty"]["in_document"] = in_document
+    got = _rule_inputs(cfg, tmp_path / "wf")
+    mine = set(targets.outputs(cfg)) | {"results/figures/fig109_uncertainty_intervals.png"}
+    assert mine <= set(got["uncertainty"])  # the target collects everything either way
+    assert {"uncertainty_shoulder", "uncertainty_cohort", "uncertainty_edge_noise", "uncertainty_validation",
+            "fig109_uncertainty_intervals"} <= set(got["_rules"])
+    (out,) = got["_per_shoulder"]  # one job per shoulder
+    assert out.startswith(targets.DIR + "/{shoulder") and out.endswith("}/uncertainty.json")
+    assert got["_log"] and got["_benchmark"].startswith("benchmarks/uncertainty/")
+    assert (mine <= set(got["all"])) is in_document and (mine & set(got["all"]) == set()) is not in_document
+    assert (mine <= set(got["report"])) is in_document
+    fig = next(f for f in figures(cfg) if f.number == 109)
+    assert fig.stage == "uncertainty" and fig.enabled is in_document
+
+
+@pytest.mark.parametrize("in_document", [False, True])
+def test_the_document_has_the_uncertainty_chapter_only_when_enabled(in_document, tmp_path):
+    import yaml
+
+    from conftest import ROOT
+    from rtsa.report.build import collect_provenance
+    from rtsa.report.document import build_html
+
+    cfg = load_config()
+    cfg["uncertainty"]["in_document"] = in_document
+    spec = yaml.safe_load((ROOT / "workflow/report/dissertation.yaml").read_text())
+    spec = {**spec, "chapters": [c for c in spec["chapters"] if c["id"] == "uncertainty"]}
+    assert spec["chapters"], "dissertation.yaml has no uncertainty chapter"
+    page = build_html(spec, cfg, root=tmp_path, report_dir=ROOT / "workflow/report", schema_dir=ROOT / "config/schema",
+                      provenance=collect_provenance({"a": 1}, root=tmp_path, raw_inputs=[]))
+    assert ("measurement uncertainty" in page.lower()) is in_document
+
+
+def test_the_config_section_is_complete():
+    cfg = load_config()["uncertainty"]
+    assert cfg["in_document"] is False  # on demand by default
+    assert project_config()["cohort"]["outcome"] in cfg["components"]
+    assert dataclasses.fields(Window) and cfg["contour_noise_mm"] > 0

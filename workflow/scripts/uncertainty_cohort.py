@@ -1,0 +1,17 @@
+from rtsa.io.tables import read_json, read_tsv, write_tsv
+from rtsa.runlog import logged
+from rtsa.uncertainty.summary import cohort_table, draw_cohorts, draw_statistics, interval_summary
+
+with logged(snakemake.log[0]) as log:
+    cohort = read_tsv(snakemake.input.cohort, dtype={"shoulder_id": str, "patient_id": str, "surgeon": str})
+    results = {}
+    for path in snakemake.input.results:
+        res = read_json(path)
+        results[str(res["shoulder_id"])] = res
+    components = snakemake.params.components
+    table = cohort_table(cohort, results, components)
+    stats = draw_statistics(cohort, draw_cohorts(cohort, results, components), snakemake.params.cohort)
+    log.info("%d shoulders; t-tests across the draws:\n%s", len(table), stats.to_string())
+    write_tsv(table, snakemake.output.cohort)
+    write_tsv(interval_summary(table, results, components), snakemake.output.summary)
+    write_tsv(stats, snakemake.output.statistics)

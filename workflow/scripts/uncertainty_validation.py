@@ -1,0 +1,10 @@
+from rtsa.io.tables import read_tsv, write_tsv
+from rtsa.runlog import logged
+from rtsa.uncertainty.summary import coverage_table
+
+with logged(snakemake.log[0]) as log:
+    cohort = read_tsv(snakemake.input.cohort, dtype={"shoulder_id": str})
+    truth = read_tsv(snakemake.input.truth, dtype={"shoulder_id": str})
+    table = coverage_table(cohort, truth, snakemake.params.components, snakemake.params.level)
+    log.info("coverage:\n%s", table.to_string())
+    write_tsv(table, snakemake.output[0])
