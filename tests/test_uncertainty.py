@@ -17,7 +17,8 @@ from rtsa.magnification.annotations import write_edge_annotation
 from rtsa.uncertainty import summary
 from rtsa.uncertainty.noise import (edge_scatter, outline_normals, perturb_contour, perturb_edge,
                                     pooled_edge_sd, within_edge_sd)
-from rtsa.uncertainty.refit import Noise, Window, interval_table, warm_settings
+from rtsa.geometry import shoulder as method
+from rtsa.uncertainty.refit import Noise, Window, interval_table, refit, warm_settings
 
 COMPONENTS = ["cor_medial_mm", "cor_inferior_mm", "prolongation_axial_mm", "prolongation_lateral_mm"]
 
@@ -110,13 +111,13 @@ def test_a_missing_annotation_of_a_reading_names_the_file(tmp_path):
 def test_warm_settings_windows_centre_on_the_default():
     s = geometry_settings(magnification_range_pct=(5.0, 20.0), magnification_step_pct=0.5)
     default = {"preop_fit": {"magnification_pct": 12.0}, "clavicle_fit": {"mutual_magnification": 1.013}}
-    w = warm_settings(s, default, Window(3, 2, True))
+    w = warm_settings(s, default, Window(2, 3, 2, True))
     assert w.magnification_range_pct == pytest.approx((10.5, 13.5))
     assert w.clavicle_ratio_range == pytest.approx((0.99, 1.03))
-    shifted = warm_settings(s, default, Window(3, 2, True), phase_pct=0.2)
+    shifted = warm_settings(s, default, Window(2, 3, 2, True), phase_pct=0.2)
     assert shifted.magnification_range_pct == pytest.approx((10.7, 13.7))
     # clipped to the configured range: the window keeps only the grid values inside it
-    edge = warm_settings(s, {**default, "preop_fit": {"magnification_pct": 5.5}}, Window(3, 2, False))
+    edge = warm_settings(s, {**default, "preop_fit": {"magnification_pct": 5.5}}, Window(2, 3, 2, False))
     assert edge.magnification_range_pct == pytest.approx((5.0, 7.0))
 
 
@@ -131,6 +132,14 @@ def demo_shoulder(tmp_path_factory):
     return sheet.iloc[0].to_dict()
 
 
+def _radiographs(row, settings):
+    from rtsa.geometry.pipeline import load_radiograph
+
+    kw = dict(geometry_run_kw()["radiograph_kw"], min_contour_points=settings.min_contour_points)
+    return (load_radiograph(row["preop_radiograph"], row["preop_segmentation"], postop=False, **kw),
+            load_radiograph(row["postop_radiograph"], row["postop_segmentation"], postop=True, **kw))
+
+
 SMALL = dict(rotation_increment_deg=10.0, magnification_range_pct=(5.0, 20.0), magnification_step_pct=1.0)
 
 
@@ -139,8 +148,14 @@ def test_warm_started_refit_of_the_unperturbed_input_returns_the_default(demo_sh
     from rtsa.uncertainty.refit import shoulder_uncertainty
 
     settings = geometry_settings(**SMALL)
-    default, _ = run_shoulder(demo_shoulder, ".", settings, **geometry_run_kw())
-    out = shoulder_uncertainty(demo_shoulder, default, settings, noise=Noise(0.35, 0.05), window=Window(2, 2, True),
+    default, mesh = run_shoulder(demo_shoulder, ".", settings, **geometry_run_kw())
+    # the refit is the method's own steps: with every view and the configured scans it is measure_shoulder
+    pre, post = _radiographs(demo_shoulder, settings)
+    model = method._model(mesh, settings)
+    same = refit(model, pre, post, side=demo_shoulder["side"], glenosphere=demo_shoulder["glenosphere"],
+                 settings=settings, views=list(range(len(model.angles))))
+    assert same["results"] == default["results"] and same["preop_fit"] == default["preop_fit"]
+    out = shoulder_uncertainty(demo_shoulder, default, settings, noise=Noise(0.35, 0.05), window=Window(0, 2, 2, True),
                                draws=3, seed=5, components=COMPONENTS, level=0.95, **geometry_run_kw())
     check = out["warm_start"]
     assert check["same_views"] and check["magnification_preop_diff_pct"] == 0.0
@@ -153,7 +168,7 @@ def test_warm_started_refit_of_the_unperturbed_input_returns_the_default(demo_sh
         assert iv["hi"] > iv["lo"]
         assert abs(iv["median"] - out["default"][c]) < 3.0
     # reproducible: the same seed gives the same draws
-    again = shoulder_uncertainty(demo_shoulder, default, settings, noise=Noise(0.35, 0.05), window=Window(2, 2, True),
+    again = shoulder_uncertainty(demo_shoulder, default, settings, noise=Noise(0.35, 0.05), window=Window(0, 2, 2, True),
                                  draws=1, seed=5, components=COMPONENTS, level=0.95, **geometry_run_kw())
     assert again["draws"][0]["cor_medial_mm"] == out["draws"][0]["cor_medial_mm"]
 
@@ -165,7 +180,7 @@ def test_a_shoulder_whose_default_did_not_converge_is_skipped_with_its_reason():
                ["cor_medial_mm", "cor_inferior_mm", "prolongation_axial_mm", "prolongation_lateral_mm",
                 "prolongation_total_mm", "change_medial_mm", "change_inferior_mm", "change_total_mm"]}}
     out = shoulder_uncertainty({"shoulder_id": "X"}, default, geometry_settings(), noise=Noise(0.3, 0.05),
-                               window=Window(1, 1, False), draws=2, seed=1, components=COMPONENTS, level=0.95,
+                               window=Window(1, 1, 1, False), draws=2, seed=1, components=COMPONENTS, level=0.95,
                                **geometry_run_kw())
     assert "clavicle" in out["skipped"]
 

@@ -35,6 +35,10 @@ properties:
     type: [number, "null"]
     minimum: 0
     description: "SD of a click on an implant edge perpendicular to the edge, image [mm]; null = the magnification study's observers' pooled scatter about their fitted edges (results/uncertainty/edge_noise.tsv)."
+  view_window_steps:
+    type: integer
+    minimum: 0
+    description: "Warm start: the refit searches the default preoperative view +- this many views of geometry.rotation_increment_deg (the postoperative views stay within geometry.postop_view_window_deg of the preoperative one) [views]."
   magnification_window_steps:
     type: integer
     minimum: 0
@@ -46,5 +50,5 @@ properties:
   jitter_grid:
     type: boolean
     description: "Shift each draw's magnification grid by a uniform phase of +- half a step, so the grid's quantisation enters the spread of the draws."
-required: [in_document, draws, seed, level, components, contour_noise_mm, edge_noise_mm, magnification_window_steps,
+required: [in_document, draws, seed, level, components, contour_noise_mm, edge_noise_mm, view_window_steps, magnification_window_steps,
            clavicle_window_steps, jitter_grid]

@@ -6,6 +6,8 @@ from rtsa.uncertainty import targets as uncertainty_targets
 
 UNC = uncertainty_targets
 UNC_CFG = config["uncertainty"]
+# what the per-shoulder jobs use (uncertainty.in_document only decides which targets collect them)
+UNC_RUN = {k: v for k, v in UNC_CFG.items() if k != "in_document"}
 
 
 rule uncertainty_edge_noise:
@@ -40,7 +42,7 @@ rule uncertainty_shoulder:
         UNC.SHOULDER_JSON,
     params:
         row=_shoulder_row,
-        cfg=UNC_CFG,
+        cfg=UNC_RUN,
         **GEO_RUN,
     threads: 1
     resources:

@@ -11,7 +11,7 @@ with logged(snakemake.log[0]) as log:
     if edge_sd is None:
         edge_sd = pooled_edge_sd(read_tsv(snakemake.input.edge_noise), snakemake.input.edge_noise)
     noise = Noise(contour_mm=float(cfg["contour_noise_mm"]), edge_mm=float(edge_sd))
-    window = Window(cfg["magnification_window_steps"], cfg["clavicle_window_steps"], cfg["jitter_grid"])
+    window = Window(cfg["view_window_steps"], cfg["magnification_window_steps"], cfg["clavicle_window_steps"], cfg["jitter_grid"])
     log.info("%s: %d draws, noise %s, window %s", row["shoulder_id"], cfg["draws"], noise, window)
     out = shoulder_uncertainty(row, read_json(snakemake.input.geometry), settings, noise=noise, window=window,
                                draws=cfg["draws"], seed=cfg["seed"], components=cfg["components"],

@@ -4,11 +4,20 @@ Each draw moves every clicked point by the annotation noise (:mod:`rtsa.uncertai
 the humerus and clavicle outline points along their local normal, the implant-edge points
 perpendicular to their edge, and refits the shoulder with the method of the geometry stage
 (:func:`rtsa.geometry.shoulder.measure_shoulder`), warm-started from the shoulder's own solution
-(its geometry.json): the magnification scan is a window of ``magnification_steps`` steps either
-side of the default preoperative magnification, the clavicle scan a window of
+(its geometry.json): the preoperative views are a window of ``view_steps`` views either side of
+the default preoperative view, the magnification scan a window of ``magnification_steps`` steps
+either side of the default preoperative magnification, the clavicle scan a window of
 ``clavicle_steps`` steps either side of the default ratio (then refined as configured); the
-views are searched as the geometry stage searches them (the coarse pass over every view, the
-postoperative views within the configured window of the preoperative one).
+postoperative views stay within the configured window of the preoperative one. Within the
+windows the search is the geometry stage's (:func:`rtsa.geometry.fitting.scan_humerus`, same
+settings), and the refit is the method's steps of :func:`rtsa.geometry.shoulder.measure_shoulder`
+(its helpers, so the two cannot drift apart; the humerus model is built once per shoulder).
+
+Why a view window: the humerus's projections at views some 60-90 deg apart can have nearly the
+same hull, so a global search may hop between two such views from one draw to the next (or on
+the unperturbed input, when its coarse pass runs at another magnification). The window keeps each
+draw near the shoulder's own solution: the intervals describe the annotation noise around it,
+not that ambiguity of the view (docs/uncertainty.md).
 
 With ``jitter`` the magnification window's grid is shifted per draw by a uniform phase of
 +-half a step, so the grid's quantisation enters the spread instead of pinning every draw to the
@@ -27,9 +36,10 @@ from pathlib import Path
 import numpy as np
 
 from rtsa.errors import InputDataError
-from rtsa.geometry.fitting import magnification_values
+from rtsa.geometry import shoulder as method
+from rtsa.geometry.fitting import magnification_values, scan_humerus
 from rtsa.geometry.pipeline import load_humerus, load_radiograph
-from rtsa.geometry.shoulder import OUTPUT_COLUMNS, GeometrySettings, RadiographInput, measure_shoulder
+from rtsa.geometry.shoulder import OUTPUT_COLUMNS, GeometrySettings, RadiographInput
 from rtsa.uncertainty.noise import perturb_contour, perturb_edge
 
 
@@ -41,6 +51,7 @@ class Noise:
 
 @dataclass(frozen=True)
 class Window:
+    view_steps: int  # +- views (geometry.rotation_increment_deg) around the default preoperative view
     magnification_steps: int  # +- steps of geometry.magnification_step_pct around the default M_pre
     clavicle_steps: int  # +- steps of geometry.clavicle_ratio_step around the default ratio
     jitter: bool  # shift the magnification grid per draw by U(-step/2, step/2)
@@ -67,6 +78,35 @@ def warm_settings(s: GeometrySettings, default: dict, window: Window, phase_pct:
         sel = grid[max(0, j - window.clavicle_steps): j + window.clavicle_steps + 1]
         kw["clavicle_ratio_range"] = (float(sel[0]), float(sel[-1]))
     return dataclasses.replace(s, **kw)
+
+
+def view_window(model, default: dict, steps: int) -> list[int]:
+    """Indices of the preoperative views within ``steps`` views of the default one."""
+    n = len(model.angles)
+    v0 = int(default["preop_fit"]["view_index"])
+    return sorted({(v0 + k) % n for k in range(-steps, steps + 1)})
+
+
+def refit(model, pre: RadiographInput, post: RadiographInput, *, side: str, glenosphere: str,
+          settings: GeometrySettings, views: list[int]) -> dict:
+    """The method on one (perturbed) segmentation with the preoperative views restricted to
+    ``views``: the steps of :func:`rtsa.geometry.shoulder.measure_shoulder` (preoperative fit,
+    clavicle, postoperative fit, implant COR, decomposition); returns its ``results``, fits and
+    convergence as measure_shoulder does."""
+    s = settings
+    mags = method._magnifications(s)
+    method._check_contours(pre, post, s)
+    pre_fit = scan_humerus(method._outline(pre.humerus, s), model.hulls, model.angles, mags, search=s.search,
+                           keep_views=s.keep_views, min_iou=s.min_iou_humerus, views=views)
+    cl = method._fit_clavicle(pre, post, s)
+    m_post = method._postop_magnifications(pre_fit, cl, mags, s)
+    post_fit, _ = method._fit_postop(post, model, pre_fit, m_post, s)
+    frame = method._CommonFrame(pre_fit.fit.pose.scale, cl.fit.pose)
+    hp = method._humerus_points(model, pre_fit.fit.pose, post_fit.fit.pose, frame)
+    cor_postop, _, _ = method._implant_cor(post, glenosphere, frame, hp.cor_preop, s)
+    out = method._decomposition(hp.cor_preop, cor_postop, hp.head_centre_postop, hp.axis_postop, side)
+    return {"results": out, "converged": bool(pre_fit.converged and post_fit.converged and cl.converged),
+            "preop_fit": pre_fit.as_dict(), "postop_fit": post_fit.as_dict(), "clavicle_fit": cl.as_dict()}
 
 
 def perturbed(r: RadiographInput, noise: Noise, magnification_pct: float, rng: np.random.Generator) -> RadiographInput:
@@ -126,10 +166,11 @@ def interval_table(draws: list[dict], components, level: float) -> dict:
 def run_draws(mesh, pre: RadiographInput, post: RadiographInput, default: dict, *, side: str, glenosphere: str,
               settings: GeometrySettings, noise: Noise, window: Window, draws: int, seed, log=None) -> tuple[dict, list[dict]]:
     """The warm-start check (the unperturbed refit) and ``draws`` perturbed refits of one shoulder."""
-    kw = dict(side=side, glenosphere=glenosphere)
+    model = method._model(mesh, settings)
+    views = view_window(model, default, window.view_steps)
+    kw = dict(side=side, glenosphere=glenosphere, views=views)
     t0 = time.process_time()
-    check = warm_start_check(measure_shoulder(mesh, pre, post, settings=warm_settings(settings, default, window), **kw),
-                             default)
+    check = warm_start_check(refit(model, pre, post, settings=warm_settings(settings, default, window), **kw), default)
     check["cpu_s"] = time.process_time() - t0
     rng = np.random.default_rng(seed)
     m_pre = float(default["preop_fit"]["magnification_pct"])
@@ -142,8 +183,7 @@ def run_draws(mesh, pre: RadiographInput, post: RadiographInput, default: dict, 
         row = {"draw": d, "phase_pct": phase}
         try:
             s = warm_settings(settings, default, window, phase)
-            res = measure_shoulder(mesh, perturbed(pre, noise, m_pre, rng), perturbed(post, noise, m_post, rng),
-                                   settings=s, **kw)
+            res = refit(model, perturbed(pre, noise, m_pre, rng), perturbed(post, noise, m_post, rng), settings=s, **kw)
             row.update(ok=True, reason="", **_fit_row(res))
         except (InputDataError, ValueError) as exc:
             row.update(ok=False, converged=False, reason=str(exc).splitlines()[0])
@@ -186,5 +226,5 @@ def shoulder_uncertainty(row: dict, default: dict, settings: GeometrySettings, *
             "intervals": interval_table(rows, components, level), "draws": rows}
 
 
-__all__ = ["Noise", "Window", "warm_settings", "perturbed", "warm_start_check", "run_draws",
+__all__ = ["Noise", "Window", "warm_settings", "view_window", "refit", "perturbed", "warm_start_check", "run_draws",
            "shoulder_uncertainty", "interval_table", "shoulder_seed"]
