@@ -63,3 +63,10 @@ rule all:
 rule figures:
     input:
         figure_outputs(),
+
+
+# on demand: each shoulder's measurement uncertainty (docs/uncertainty.md); in `all` only with
+# uncertainty.in_document
+rule uncertainty:
+    input:
+        UNC_TARGET,

@@ -103,13 +103,9 @@ rule uncertainty_validation:
         "../scripts/uncertainty_validation.py"
 
 
+# what the target rule `uncertainty` (in the Snakefile, beside `all`) collects: the tables and Fig. 109
 UNC_FIGURES = [f.stem for f in figure_registry.figures(config) if f.stage == "uncertainty"]
-
-
-rule uncertainty:
-    input:
-        UNC.outputs(config),
-        [f for stem in UNC_FIGURES for f in fig(stem)],
+UNC_TARGET = UNC.outputs(config) + [f for stem in UNC_FIGURES for f in fig(stem)]
 
 
 if UNC.in_document(config):
