@@ -13,8 +13,8 @@ STATISTICS = f"{DIR}/statistics.tsv"  # the cohort's t-tests across the draws
 COVERAGE = f"{DIR}/coverage.tsv"  # demo only: how often the intervals hold the true value
 # measured on the demo (benchmarks/uncertainty/<shoulder>.tsv, docs/uncertainty.md): CPU seconds
 # of one warm-started refit, and of reading the shoulder's CT and radiographs once
-DRAW_S = 2.5
-LOAD_S = 5.0
+DRAW_S = 0.9
+LOAD_S = 3.0
 
 
 def in_document(config) -> bool:
