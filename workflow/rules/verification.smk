@@ -2,8 +2,8 @@
 # sensitivity analysis (thesis 4.2.12, Tab. 3-7, Fig. 51-55); see docs/verification.md.
 # Both run the geometry stage's library (rtsa.geometry) exactly as the geometry rules do
 # (rtsa.geometry.targets.run_params) on a seeded draw of the included shoulders of the
-# checked geometry sheet: one job per shoulder (virtual surgery) and one per shoulder x analysis
-# (sensitivity), so that Snakemake runs them in parallel.
+# checked geometry sheet: one job per shoulder (virtual surgery) and one per drawn shoulder for all
+# the sensitivity analyses (sensitivity_cells), so that Snakemake runs them in parallel.
 from rtsa.verification.selection import sheet_files
 
 VER = verification_targets
@@ -102,6 +102,17 @@ rule verification_table:
         "../scripts/verification_table.py"
 
 
+# one job per drawn shoulder runs every configured analysis: the CT surface, the radiographs, the
+# default fit and the humerus scans and clavicle fit the cells share are made once
+# (rtsa.verification.sensitivity.shoulder_job); one cells file per analysis
+SENS_ANALYSES = VER.analyses(config)
+
+
+def _sens_shoulder_s(wc):
+    """Measured time of one shoulder's cells of every configured analysis."""
+    return sum(RES.sensitivity_cells_s(a, len(SENS_CFG["grids"][a])) for a in SENS_ANALYSES)
+
+
 rule sensitivity_cells:
     input:
         sheet=VER_GEO.SHEET,
@@ -109,19 +120,20 @@ rule sensitivity_cells:
         statistics=VER_STATISTICS,
         default=VER_GEO.SHOULDER_JSON,
     output:
-        VER.SENS_CELLS,
+        expand(VER.SENS_CELLS, analysis=SENS_ANALYSES, allow_missing=True),
     params:
-        values=lambda w: SENS_CFG["grids"][w.analysis],
+        analyses=SENS_ANALYSES,
+        grids={a: SENS_CFG["grids"][a] for a in SENS_ANALYSES},
         cache=SENS_CFG["cache_scans"],
         **VER_RUN,
     threads: 1
     resources:
         mem_mb=lambda wc, input: RES.geometry_mem_mb(_shoulder_ct(wc, input)),
-        runtime=lambda wc, input: RES.geometry_runtime_min(_shoulder_ct(wc, input), _cells_s(wc)),
+        runtime=lambda wc, input: RES.geometry_runtime_min(_shoulder_ct(wc, input), _sens_shoulder_s(wc)),
     log:
-        "logs/sensitivity/cells/{analysis}/{shoulder}.log",
+        "logs/sensitivity/cells/{shoulder}.log",
     benchmark:
-        "benchmarks/sensitivity/cells/{analysis}/{shoulder}.tsv"
+        "benchmarks/sensitivity/cells/{shoulder}.tsv"
     script:
         "../scripts/sensitivity_cells.py"
 

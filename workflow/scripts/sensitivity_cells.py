@@ -1,12 +1,13 @@
 from rtsa.io.tables import write_tsv
 from rtsa.runlog import logged
-from rtsa.verification.sensitivity import analysis_job
+from rtsa.verification.sensitivity import shoulder_job
 from rtsa.verification.selection import geometry_run
 
 with logged(snakemake.log[0]) as log:
     p = snakemake.params
     run = geometry_run(p.settings, (snakemake.input.statistics or [None])[0], p.threshold_hu, radiograph_kw=p.radiograph)
-    cells = analysis_job(snakemake.input.sheet, snakemake.input.selection, snakemake.input.default,
-                         snakemake.wildcards.shoulder, snakemake.wildcards.analysis, snakemake.params.values, run,
-                         cache=snakemake.params.cache)
-    write_tsv(cells, snakemake.output[0])
+    cells = shoulder_job(snakemake.input.sheet, snakemake.input.selection, snakemake.input.default,
+                         snakemake.wildcards.shoulder, dict(p.grids), run, cache=p.cache)
+    for analysis, path in zip(p.analyses, snakemake.output):
+        write_tsv(cells[analysis], path)
+        log.info("%s: %d rows -> %s", analysis, len(cells[analysis]), path)

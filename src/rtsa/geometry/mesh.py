@@ -30,6 +30,22 @@ def humerus_mask(ct: CTVolume, threshold_hu: float) -> np.ndarray:
 
 def ct_to_mesh(ct: CTVolume, threshold_hu: float = 400.0, n_nodes: int | None = 10_000) -> trimesh.Trimesh:
     """Humerus surface from a CT volume, decimated to ``n_nodes`` vertices (None: no decimation)."""
+    return reduced(ct_surface(ct, threshold_hu), n_nodes, ct.path)
+
+
+def reduced(surface: trimesh.Trimesh, n_nodes: int | None, path) -> trimesh.Trimesh:
+    """The full surface of :func:`ct_surface` decimated to ``n_nodes`` (None: as it is) and checked;
+    ``ct_to_mesh(ct, t, n) == reduced(ct_surface(ct, t), n, ct.path)``, so one surface serves
+    several node counts (the sensitivity analysis of the node count). ``surface`` is not changed."""
+    mesh = surface
+    if n_nodes is not None and len(mesh.vertices) > n_nodes:
+        mesh = decimate(mesh, n_nodes)
+    check_mesh(mesh, path)
+    return mesh
+
+
+def ct_surface(ct: CTVolume, threshold_hu: float = 400.0) -> trimesh.Trimesh:
+    """The humerus surface at full resolution (marching cubes, cleaned), not yet checked."""
     mask = humerus_mask(ct, threshold_hu)
     # HU of the humerus component only (others set to air), padded so the surface closes
     low = float(min(ct.hu.min(), threshold_hu - 1000.0))
@@ -43,11 +59,7 @@ def ct_to_mesh(ct: CTVolume, threshold_hu: float = 400.0, n_nodes: int | None = 
     verts -= 1.0  # undo the padding (index units)
     idx = np.column_stack([verts, np.ones(len(verts))])
     xyz = (idx @ ct.affine.T)[:, :3]
-    mesh = _clean(trimesh.Trimesh(xyz, faces, process=True))
-    if n_nodes is not None and len(mesh.vertices) > n_nodes:
-        mesh = decimate(mesh, n_nodes)
-    check_mesh(mesh, ct.path)
-    return mesh
+    return _clean(trimesh.Trimesh(xyz, faces, process=True))
 
 
 def _clean(mesh: trimesh.Trimesh) -> trimesh.Trimesh:

@@ -65,6 +65,16 @@ def check_contour(points: np.ndarray, path, what: str, min_points: int = 8) -> n
     return p
 
 
+_NO_HOLES = np.empty(0, dtype=object)
+_NAN_ALLOW = np.intc(0)  # shapely.linearrings(handle_nan="allow"), its default
+_area, _intersection = shapely.lib.area, shapely.lib.intersection
+
+
+def _polygon(coords: np.ndarray):
+    """``shapely.Polygon(coords)`` (the ring closed), made by shapely's C functions directly."""
+    return shapely.lib.polygons(shapely.lib.linearrings(coords, _NAN_ALLOW), _NO_HOLES)
+
+
 def _rot(alpha_deg: float) -> np.ndarray:
     a = np.deg2rad(alpha_deg)
     c, s = np.cos(a), np.sin(a)
@@ -140,14 +150,17 @@ class Moving:
         return np.array([target.centroid[0], target.centroid[1], d])
 
     def iou(self, x: np.ndarray, scale: float, target: Target) -> float:
+        # the optimisers' inner loop (tens of thousands of calls per shoulder): shapely's C
+        # functions without their Python wrappers (shapely.Polygon(q), shapely.intersection,
+        # shapely.area give the same polygon and the same numbers, tests/test_geometry_unit.py)
         q = scale * self.centred @ _rot(x[2]).T + x[:2]
-        poly = shapely.Polygon(q)
+        poly = _polygon(q)
         area = scale * scale * self.area
-        inter = shapely.area(shapely.intersection(poly, target.polygon))
+        inter = _area(_intersection(poly, target.polygon))
         if target.outside is None:
             union = area + target.area - inter
         else:  # target area inside the mask that the outline does not cover is not counted
-            union = area + target.outside_area - shapely.area(shapely.intersection(poly, target.outside))
+            union = area + target.outside_area - _area(_intersection(poly, target.outside))
         return float(inter / union) if union > 0 else 0.0
 
     def fit(self, target: Target, scale: float, starts: list[np.ndarray], *, step_mm: float = 2.0,

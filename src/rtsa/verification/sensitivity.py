@@ -30,11 +30,15 @@ Default marks (the thesis's green): rotation, sphere_area and nodes mark the gri
 the configured default; magnification and ratio mark the grid value nearest the optimised value
 of the default fit, and add an ``optimised`` row holding the default fit itself.
 
-Speed: the mesh and the radiographs are read once per job; the default fit of a shoulder is
-computed once (``default`` job) and reused for every cell whose settings equal it; within a job
-:func:`memoised_scans` caches the humerus scans by their exact inputs, so cells that do not change
-a scan's inputs (the ratio analysis: both humerus fits) reuse it - the results are identical by
-construction (tests/test_sensitivity_unit.py checks it).
+Speed: one job per drawn shoulder runs every analysis (:func:`shoulder_job`), so what the cells
+have in common is done once: the radiographs are read once, the CT series and its marching-cubes
+surface once (each node count of the nodes analysis decimates that surface, exactly as
+``load_humerus`` would), the default fit of the shoulder is the geometry stage's result and is
+reused for every cell whose settings equal it, and :func:`memoised_scans` caches the humerus
+scans and the clavicle fit by the exact bytes of their inputs - the clavicle fit is the same in
+every cell but the ratio analysis's, the preoperative scan the same in every ratio cell. The
+results are identical by construction (tests/test_sensitivity_unit.py checks it; rule
+sensitivity_cache_check compares with a run without the cache).
 """
 
 from __future__ import annotations
@@ -160,20 +164,43 @@ class ShoulderInputs:
     threshold_hu: float | None = None  # with ``ct``: config geometry.bone_threshold_hu
     mesh: object = None
     _meshes: dict | None = None
+    _surface: tuple | None = None
 
     def mesh_for(self, n_nodes):
         if self.mesh is not None:
             return self.mesh
-        from rtsa.geometry.pipeline import load_humerus
-
         if self._meshes is None:
             self._meshes = {}
         if n_nodes not in self._meshes:
             t0 = time.perf_counter()
-            self._meshes[n_nodes] = load_humerus(self.ct, threshold_hu=self.threshold_hu, n_nodes=n_nodes)
-            log.info("%s: mesh with %s nodes read in %.1f s", self.shoulder_id, len(self._meshes[n_nodes].vertices),
+            self._meshes[n_nodes] = self._reduce(n_nodes)
+            log.info("%s: mesh with %s nodes made in %.1f s", self.shoulder_id, len(self._meshes[n_nodes].vertices),
                      time.perf_counter() - t0)
         return self._meshes[n_nodes]
+
+    def _reduce(self, n_nodes):
+        """``load_humerus(ct, threshold_hu, n_nodes)``, from the full surface read once (the CT
+        series and its marching cubes are the same for every node count)."""
+        from rtsa.geometry.mesh import decimate, reduced
+
+        if self._surface is None:
+            self._surface = _full_surface(self.ct, self.threshold_hu)
+        path, surface = self._surface
+        if path is None:  # an STL file is taken as it is, then decimated (load_humerus)
+            return decimate(surface, n_nodes) if n_nodes is not None and len(surface.vertices) > n_nodes else surface
+        return reduced(surface, n_nodes, path)
+
+
+def _full_surface(ct, threshold_hu):
+    """(path for the mesh check or None for an STL file, the undecimated surface), as
+    :func:`rtsa.geometry.pipeline.load_humerus` reads it."""
+    from rtsa.geometry.mesh import ct_surface
+    from rtsa.io.ct import read_ct_series, read_stl
+
+    if Path(ct).suffix.lower() == ".stl":
+        return None, read_stl(ct)
+    volume = read_ct_series(ct)
+    return volume.path, ct_surface(volume, threshold_hu)
 
 
 def load_inputs(row: dict, root, *, min_contour_points: int, threshold_hu: float,
@@ -283,39 +310,55 @@ def scan_key(args, kwargs) -> str:
     return h.hexdigest()
 
 
+#: the fits of rtsa.geometry.shoulder that :func:`memoised_scans` caches: the humerus scan, and the
+#: clavicle fit (the same in every cell that leaves the clavicle settings alone: all analyses but ratio)
+MEMOISED = ("scan_humerus", "fit_clavicle")
+_ACTIVE: list = []  # the stats of the memoised_scans block in force (nested blocks share it)
+
+
 @contextlib.contextmanager
 def memoised_scans(stats: dict | None = None):
-    """Within the block, the geometry stage's humerus scan (``rtsa.geometry.shoulder.scan_humerus``)
-    is cached by the exact bytes of its inputs; a hit returns a copy of the earlier result."""
+    """Within the block, the geometry stage's humerus scan and clavicle fit (``MEMOISED`` in
+    ``rtsa.geometry.shoulder``) are cached by the exact bytes of their inputs; a hit returns a copy
+    of the earlier result. A block inside another one uses the outer block's cache."""
     import rtsa.geometry.shoulder as shoulder_mod
 
-    original = getattr(shoulder_mod, "scan_humerus", None)
-    if original is None:  # the geometry stage renamed it: no caching, same results
-        yield stats
+    if _ACTIVE:
+        yield _ACTIVE[-1]
         return
-    cache: dict = {}
     stats = stats if stats is not None else {}
     stats.setdefault("hits", 0)
     stats.setdefault("misses", 0)
+    originals = {name: getattr(shoulder_mod, name) for name in MEMOISED if hasattr(shoulder_mod, name)}
+    # (a function the geometry stage renamed is not cached: same results, slower)
 
-    def cached(*args, **kwargs):
-        try:
-            key = scan_key(args, kwargs)
-        except TypeError:
-            return original(*args, **kwargs)
-        if key in cache:
-            stats["hits"] += 1
-            return copy.deepcopy(cache[key])
-        stats["misses"] += 1
-        res = original(*args, **kwargs)
-        cache[key] = copy.deepcopy(res)
-        return res
+    def wrap(name, original):
+        cache: dict = {}
 
-    shoulder_mod.scan_humerus = cached
+        def cached(*args, **kwargs):
+            try:
+                key = scan_key(args, kwargs)
+            except TypeError:
+                return original(*args, **kwargs)
+            if key in cache:
+                stats["hits"] += 1
+                return copy.deepcopy(cache[key])
+            stats["misses"] += 1
+            res = original(*args, **kwargs)
+            cache[key] = copy.deepcopy(res)
+            return res
+
+        return cached
+
+    for name, original in originals.items():
+        setattr(shoulder_mod, name, wrap(name, original))
+    _ACTIVE.append(stats)
     try:
         yield stats
     finally:
-        shoulder_mod.scan_humerus = original
+        _ACTIVE.pop()
+        for name, original in originals.items():
+            setattr(shoulder_mod, name, original)
 
 
 # ------------------------------------------------------------------------------------------
@@ -363,8 +406,8 @@ def run_analysis(inputs: ShoulderInputs, analysis: str, values, base, *, default
                                 label=label, shoulder_id=inputs.shoulder_id, patient_id=inputs.patient_id,
                                 is_default=False, reused=True, seconds=0.0))
     if cache:
-        log.info("%s %s: humerus scans cached %d, computed %d", inputs.shoulder_id, analysis, stats.get("hits", 0),
-                 stats.get("misses", 0))
+        log.info("%s %s: fits cached %d, computed %d (so far in this job)", inputs.shoulder_id, analysis,
+                 stats.get("hits", 0), stats.get("misses", 0))
     return pd.DataFrame(recs, columns=LONG_COLUMNS)
 
 
@@ -445,6 +488,30 @@ def analysis_job(sheet_path, selection_path, default_path, shoulder_id: str, ana
     """One analysis on one drawn shoulder -> its long-table rows. ``default_path`` is the geometry
     stage's result of the shoulder (results/geometry/<shoulder>/geometry.json), reused as the
     default fit when it was made with the same settings (else the default is recomputed)."""
+    inputs, base, default, label = _job_setup(sheet_path, selection_path, default_path, shoulder_id, run)
+    return run_analysis(inputs, analysis, values, base, default_result=default, label=label, cache=cache)
+
+
+def shoulder_job(sheet_path, selection_path, default_path, shoulder_id: str, grids: dict, run, *,
+                 cache: bool) -> dict[str, pd.DataFrame]:
+    """Every analysis of ``grids`` (analysis -> values) on one drawn shoulder -> analysis -> its
+    long-table rows, as :func:`analysis_job` per analysis gives them. The work the analyses have in
+    common is done once: the radiographs, the CT series and its surface (decimated per node count),
+    the default fit, and (``cache``) every humerus scan and clavicle fit with the same inputs."""
+    unknown = [a for a in grids if a not in ANALYSES]
+    if unknown:
+        raise ValueError(f"unknown sensitivity analysis {unknown}; one of {', '.join(ANALYSES)}")
+    inputs, base, default, label = _job_setup(sheet_path, selection_path, default_path, shoulder_id, run)
+    stats: dict = {}
+    out = {}
+    with memoised_scans(stats) if cache else contextlib.nullcontext():
+        for analysis in (a for a in ANALYSES if a in grids):
+            out[analysis] = run_analysis(inputs, analysis, grids[analysis], base, default_result=default, label=label,
+                                         cache=cache)
+    return out
+
+
+def _job_setup(sheet_path, selection_path, default_path, shoulder_id: str, run):
     from rtsa.io.tables import read_json
     from rtsa.verification.selection import selection_label
 
@@ -453,8 +520,7 @@ def analysis_job(sheet_path, selection_path, default_path, shoulder_id: str, ana
     if not same_settings(base, default):
         log.warning("%s: %s was made with other settings; the default fit is recomputed", shoulder_id, default_path)
         default = run_default(inputs, base)
-    return run_analysis(inputs, analysis, values, base, default_result=default,
-                        label=selection_label(selection_path, shoulder_id), cache=cache)
+    return inputs, base, default, selection_label(selection_path, shoulder_id)
 
 
 def table_job(cell_paths, selection_path, analysis: str, values) -> tuple[pd.DataFrame, pd.DataFrame]:
@@ -493,7 +559,7 @@ def cache_check(sheet_path, selection_path, default_path, cells_path, shoulder_i
             "seconds_cached": float(cached["seconds"].sum())}
 
 
-__all__ = ["cache_check", "analysis_job", "table_job", "ANALYSES", "VALUE_LABEL", "LONG_COLUMNS", "RESULT_COLUMNS",
+__all__ = ["cache_check", "analysis_job", "shoulder_job", "table_job", "ANALYSES", "VALUE_LABEL", "LONG_COLUMNS", "RESULT_COLUMNS",
            "overrides", "settings_for", "default_value", "marked_value", "optimised_value", "ShoulderInputs",
            "load_inputs", "run_cell", "run_default", "run_analysis", "memoised_scans", "aggregate",
            "display_table", "value_text", "cell_record", "same_settings"]
