@@ -1,6 +1,7 @@
 """The figure registry (rtsa.figures.registry) is the one place a figure is declared: every
-entry has a caption, a drawing function whose arguments match its inputs, a rule of the same
-name in the workflow, and the document places it in its stage's chapter."""
+entry has a caption, a drawing function whose arguments match its inputs, its stage's one
+figure job in the workflow (rule figures_<stage>) draws it, and the document places it in its
+stage's chapter."""
 
 from __future__ import annotations
 
@@ -96,3 +97,27 @@ def test_duplicate_numbers_are_refused(repo_config, monkeypatch):
     monkeypatch.setattr(registry, "_cohort", lambda cfg: [extra])
     with pytest.raises(ValueError, match="71"):
         registry.figures(repo_config)
+
+
+def test_one_job_per_stage_draws_each_enabled_figure_once(repo_config):
+    figs = registry.figures(repo_config)
+    jobs = registry.stage_jobs(figs)
+    assert set(jobs) == {f.stage for f in figs}
+    drawn = [f.stem for stage_figs in jobs.values() for f in stage_figs]
+    assert sorted(drawn) == sorted(f.stem for f in figs if f.enabled)  # each once, none left out
+    assert all(f.stage == stage for stage, stage_figs in jobs.items() for f in stage_figs)
+    for stage_figs in jobs.values():
+        names = [registry.job_input_name(f, k) for f in stage_figs for k in f.inputs]
+        assert len(names) == len(set(names))  # the figures' inputs do not collide in the job
+        for f in stage_figs:
+            spec = registry.job_spec(f)
+            assert spec["stem"] == f.stem and set(spec["inputs"]) == set(f.inputs)
+            assert set(spec["lists"]) == {k for k, v in f.inputs.items() if isinstance(v, list)}
+    # a switched-off stage keeps one job for all its figures (never asked for by `all`); a partly
+    # switched-off stage draws only what its analyses make
+    repo_config["data"]["msk"]["model_dir"] = ""
+    repo_config["sensitivity"]["analyses"] = ["ratio", "nodes"]
+    jobs = registry.stage_jobs(registry.figures(repo_config))
+    assert [f.stem for f in jobs["verification"]] == ["fig53_sensitivity_ratio", "fig55_sensitivity_nodes"]
+    assert len(jobs["msk"]) == len([f for f in registry.figures(repo_config) if f.stage == "msk"])
+    assert not any(f.enabled for f in jobs["msk"])

@@ -46,7 +46,7 @@ def test_table_rules_local_small_jobs_grouped(rules):
     groups = {g for g in group.values() if g}
     assert not {name for name in local if group[name]}  # a grouped rule is never local
     assert group["geometry_shoulder"] == group["geometry_figure"] == "shoulder"
-    assert group["fig71_magnification_histogram"] == "figures" and group["surgery_load"] == "msk"
+    assert group["figures_magnification"] == "figures" and group["surgery_load"] == "msk"
     assert group["report"] is None and "report" not in local  # a cluster job of its own
     profile = yaml.safe_load((ROOT / "profiles/slurm/config.yaml").read_text())
     components = dict(c.split("=") for c in profile["group-components"])

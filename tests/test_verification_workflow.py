@@ -44,7 +44,9 @@ def test_stage3_runs_on_a_synthetic_sheet(tmp_path, workflow_copy, repo_config):
         assert len(t) == len(grid) + n_extra, analysis
         assert list(t.shoulder_id.unique()) == [drawn]
         assert (wd / f"results/sensitivity/{analysis}_table.tsv").exists()
-        assert (wd / f"benchmarks/sensitivity/cells/{analysis}/{drawn}.tsv").exists()
+        assert (wd / f"results/sensitivity/cells/{analysis}/{drawn}.tsv").exists()
+    # one job for all the analyses of a drawn shoulder (rule sensitivity_cells)
+    assert (wd / f"benchmarks/sensitivity/cells/{drawn}.tsv").exists()
     # the default cell is the geometry stage's own fit of the shoulder (12 views = 30 deg)
     rot = read_tsv(wd / "results/sensitivity/rotation.tsv", dtype={"shoulder_id": str, "flag": str})
     for sid in (drawn,):

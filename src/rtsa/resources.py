@@ -51,6 +51,8 @@ SENSITIVITY_CELLS_S_PER_VALUE = {
     "sphere_area": 67.0 / 12,
     "nodes": 33.1 / 6,
 }
+#: figures_<stage>: seconds per figure drawn (a one-figure job took 2.2 s in the demo run, mostly start-up)
+FIGURE_S = 2.2
 #: sensitivity_cache_check (on demand, not in the demo run): the first shoulder's ratio and nodes
 #: analyses without the scan cache, estimated as three times their cached cells
 SENSITIVITY_CACHE_CHECK_S = 3 * (15.9 + 33.1)

@@ -1,37 +1,36 @@
-# One rule per numbered figure of the dissertation, from the figure registry
-# (rtsa.figures.registry: number, stem, stage, drawing function, input tables, parameters,
-# caption). Rule name = file stem; figures are drawn from cached tables only, so a style change
-# (config `figures`) re-runs the figure jobs and the document, nothing else.
+# The numbered figures of the dissertation, from the figure registry (rtsa.figures.registry:
+# number, stem, stage, drawing function, input tables, parameters, caption): one rule per stage,
+# figures_<stage>, draws every figure of the stage in one job, so that Python and matplotlib
+# start once per stage; each figure keeps its own files (one per format) and its caption.
+# Figures are drawn from cached tables only, so a style change (config `figures`) re-runs the
+# figure jobs and the document, nothing else.
 
 FIGURE_LIST = figure_registry.figures(config)
 
 
-for _f in FIGURE_LIST:
+for _stage, _figs in figure_registry.stage_jobs(FIGURE_LIST).items():
 
     rule:
         name:
-            _f.stem
+            f"figures_{_stage}"
         input:
-            **_f.inputs,
+            **{figure_registry.job_input_name(f, k): v for f in _figs for k, v in f.inputs.items()},
         output:
-            report(fig(_f.stem), caption=f"../../{_f.caption}", category=_f.category),
+            **{f.stem: report(fig(f.stem), caption=f"../../{f.caption}", category=f.category) for f in _figs},
         params:
-            draw=_f.draw,
-            kwargs=dict(_f.params),
-            dtypes={k: dict(v) for k, v in _f.dtypes.items()},
-            lists=[k for k, v in _f.inputs.items() if isinstance(v, list)],
+            figures=[figure_registry.job_spec(f) for f in _figs],
             style=config["figures"],
-        # many small jobs: on a cluster, one job runs several of them (--group-components figures=N)
+        # on a cluster, one job can run several stages' figure jobs (--group-components figures=N)
         group:
             "figures"
         threads: 1
         resources:
-            mem_mb=1024,
-            runtime=2,
+            mem_mb=1536,
+            runtime=RES.runtime_min(RES.FIGURE_S * len(_figs)),
         log:
-            f"logs/figures/{_f.stem}.log",
+            f"logs/figures/{_stage}.log",
         benchmark:
-            f"benchmarks/figures/{_f.stem}.tsv"
+            f"benchmarks/figures/{_stage}.tsv"
         script:
             "../scripts/figure.py"
 

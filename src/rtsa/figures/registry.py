@@ -5,9 +5,11 @@ number and file stem, the stage (= the document's chapter) it belongs to, the fu
 draws it, the tables it reads, the keyword arguments it takes from the config, its caption file
 and its report category. Everything else reads this list:
 
-* ``workflow/rules/figures.smk`` makes one rule per figure (rule name = file stem) and registers
-  the figures of the enabled stages in the targets ``all`` and ``figures``;
-* ``workflow/scripts/figure.py`` draws any figure with :func:`render`;
+* ``workflow/rules/figures.smk`` makes one rule per stage, ``figures_<stage>`` (:func:`stage_jobs`),
+  that draws every figure of the stage in one job (Python and matplotlib start once per stage;
+  one output file per figure and format, each with its caption in ``snakemake --report``), and
+  registers the figures of the enabled stages in the targets ``all`` and ``figures``;
+* ``workflow/scripts/figure.py`` draws a stage's figures with :func:`render`;
 * the document (:mod:`rtsa.report.document`) places each chapter's figures from
   :func:`by_stage`;
 * the tests check the captions, stems and rules against it.
@@ -187,6 +189,30 @@ def by_stage(figure_list) -> dict[str, list[str]]:
     for f in figure_list:
         out.setdefault(f.stage, []).append(f.stem)
     return out
+
+
+def stage_jobs(figure_list) -> dict[str, list[Figure]]:
+    """Stage -> the figures its one job (rule ``figures_<stage>``) draws: the enabled figures of
+    the stage, or all of them when none is enabled (a switched-off stage keeps its rule, which is
+    never asked for by ``all``)."""
+    out: dict[str, list[Figure]] = {}
+    for stage, stems in by_stage(figure_list).items():
+        figs = [f for f in figure_list if f.stem in stems]
+        out[stage] = [f for f in figs if f.enabled] or figs
+    return out
+
+
+def job_input_name(figure: Figure, name: str) -> str:
+    """The name of a figure's input table among the inputs of its stage's job."""
+    return f"{figure.stem}__{name}"
+
+
+def job_spec(figure: Figure) -> dict:
+    """What the stage job's script needs to draw one figure (plain values, for ``params``)."""
+    return {"stem": figure.stem, "draw": figure.draw, "kwargs": dict(figure.params),
+            "dtypes": {k: dict(v) for k, v in figure.dtypes.items()},
+            "inputs": {name: job_input_name(figure, name) for name in figure.inputs},
+            "lists": [k for k, v in figure.inputs.items() if isinstance(v, list)]}
 
 
 def render(draw: str, inputs: Mapping[str, str | list[str]], params: Mapping, dtypes: Mapping, stem: str,
