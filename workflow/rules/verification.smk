@@ -106,11 +106,8 @@ rule verification_table:
 # default fit and the humerus scans and clavicle fit the cells share are made once
 # (rtsa.verification.sensitivity.shoulder_job); one cells file per analysis
 SENS_ANALYSES = VER.analyses(config)
-
-
-def _sens_shoulder_s(wc):
-    """Measured time of one shoulder's cells of every configured analysis."""
-    return sum(RES.sensitivity_cells_s(a, len(SENS_CFG["grids"][a])) for a in SENS_ANALYSES)
+# measured time of one shoulder's cells of every configured analysis
+SENS_SHOULDER_S = sum(RES.sensitivity_cells_s(a, len(SENS_CFG["grids"][a])) for a in SENS_ANALYSES)
 
 
 rule sensitivity_cells:
@@ -129,7 +126,7 @@ rule sensitivity_cells:
     threads: 1
     resources:
         mem_mb=lambda wc, input: RES.geometry_mem_mb(_shoulder_ct(wc, input)),
-        runtime=lambda wc, input: RES.geometry_runtime_min(_shoulder_ct(wc, input), _sens_shoulder_s(wc)),
+        runtime=lambda wc, input: RES.geometry_runtime_min(_shoulder_ct(wc, input), SENS_SHOULDER_S),
     log:
         "logs/sensitivity/cells/{shoulder}.log",
     benchmark:
