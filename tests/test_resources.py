@@ -28,7 +28,9 @@ def rules(tmp_path_factory):
 def test_every_rule_declares_threads_memory_and_runtime(rules):
     by_name, _ = rules
     jobs = {name: r for name, r in by_name.items() if not r.norun}  # `all` and `figures` run nothing
-    assert len(jobs) > 60
+    assert len(jobs) > 40
+    # the figures: one rule per stage (figures.smk)
+    assert {f"figures_{s}" for s in ("magnification", "verification", "cohort", "msk", "surgery")} <= set(jobs)
     missing = {name: sorted({"mem_mb", "runtime"} - set(r.resources)) for name, r in jobs.items()}
     assert {k: v for k, v in missing.items() if v} == {}
     assert all(isinstance(r.resources["_cores"].value, int) for r in jobs.values())
