@@ -58,6 +58,10 @@ def test_stage3_runs_on_a_synthetic_sheet(tmp_path, workflow_copy, repo_config):
     assert set(nodes.loc[nodes.value == 2000, "n_nodes"]) <= set(range(1900, 2101))
     for f in FIGS:
         assert (wd / f"results/figures/{f}.png").stat().st_size > 1000
-    # with the geometry stage's rules present, `all` includes stage 3
-    dry = run_snakemake(wd, "-n", "all").stdout
-    assert "fig55_sensitivity_nodes" in dry and "fig54_sensitivity_sphere_area" in dry
+    # the stage's one figure job (figures_verification) drew the figures not asked for too
+    for f in ("fig52_sensitivity_magnification", "fig54_sensitivity_sphere_area", "fig55_sensitivity_nodes"):
+        assert (wd / f"results/figures/{f}.png").stat().st_size > 1000
+    # with the geometry stage's rules present, `all` includes stage 3: its tables re-made, the
+    # figures follow
+    dry = run_snakemake(wd, "-n", "all", "-R", "sensitivity_table").stdout
+    assert "figures_verification" in dry and "fig55_sensitivity_nodes" in dry
