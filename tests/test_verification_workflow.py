@@ -61,7 +61,6 @@ def test_stage3_runs_on_a_synthetic_sheet(tmp_path, workflow_copy, repo_config):
     # the stage's one figure job (figures_verification) drew the figures not asked for too
     for f in ("fig52_sensitivity_magnification", "fig54_sensitivity_sphere_area", "fig55_sensitivity_nodes"):
         assert (wd / f"results/figures/{f}.png").stat().st_size > 1000
-    # with the geometry stage's rules present, `all` includes stage 3: its tables re-made, the
-    # figures follow
-    dry = run_snakemake(wd, "-n", "all", "-R", "sensitivity_table").stdout
-    assert "figures_verification" in dry and "fig55_sensitivity_nodes" in dry
+    # with the geometry stage's rules present, `all` plans (stage 3 is built, the other stages remain)
+    dry = run_snakemake(wd, "-n", "all").stdout
+    assert "sensitivity_cells" not in dry and "figures_verification" not in dry
