@@ -28,7 +28,9 @@ def rules(tmp_path_factory):
 def test_every_rule_declares_threads_memory_and_runtime(rules):
     by_name, _ = rules
     jobs = {name: r for name, r in by_name.items() if not r.norun}  # `all` and `figures` run nothing
-    assert len(jobs) > 60
+    assert len(jobs) > 40
+    # the figures: one rule per stage (figures.smk)
+    assert {f"figures_{s}" for s in ("magnification", "verification", "cohort", "msk", "surgery")} <= set(jobs)
     missing = {name: sorted({"mem_mb", "runtime"} - set(r.resources)) for name, r in jobs.items()}
     assert {k: v for k, v in missing.items() if v} == {}
     assert all(isinstance(r.resources["_cores"].value, int) for r in jobs.values())
@@ -46,7 +48,7 @@ def test_table_rules_local_small_jobs_grouped(rules):
     groups = {g for g in group.values() if g}
     assert not {name for name in local if group[name]}  # a grouped rule is never local
     assert group["geometry_shoulder"] == group["geometry_figure"] == "shoulder"
-    assert group["fig71_magnification_histogram"] == "figures" and group["surgery_load"] == "msk"
+    assert group["figures_magnification"] == "figures" and group["surgery_load"] == "msk"
     assert group["report"] is None and "report" not in local  # a cluster job of its own
     profile = yaml.safe_load((ROOT / "profiles/slurm/config.yaml").read_text())
     components = dict(c.split("=") for c in profile["group-components"])

@@ -45,7 +45,9 @@ def test_stage3_runs_on_a_synthetic_sheet(tmp_path, workflow_copy, repo_config):
         assert len(t) == len(grid) + n_extra, analysis
         assert list(t.shoulder_id.unique()) == [drawn]
         assert (wd / f"results/sensitivity/{analysis}_table.tsv").exists()
-        assert (wd / f"benchmarks/sensitivity/cells/{analysis}/{drawn}.tsv").exists()
+        assert (wd / f"results/sensitivity/cells/{analysis}/{drawn}.tsv").exists()
+    # one job for all the analyses of a drawn shoulder (rule sensitivity_cells)
+    assert (wd / f"benchmarks/sensitivity/cells/{drawn}.tsv").exists()
     # the default cell is the geometry stage's own fit of the shoulder (12 views = 30 deg)
     rot = read_tsv(wd / "results/sensitivity/rotation.tsv", dtype={"shoulder_id": str, "flag": str})
     for sid in (drawn,):
@@ -57,6 +59,9 @@ def test_stage3_runs_on_a_synthetic_sheet(tmp_path, workflow_copy, repo_config):
     assert set(nodes.loc[nodes.value == 2000, "n_nodes"]) <= set(range(1900, 2101))
     for f in FIGS:
         assert (wd / f"results/figures/{f}.png").stat().st_size > 1000
-    # with the geometry stage's rules present, `all` includes stage 3
+    # the stage's one figure job (figures_verification) drew the figures not asked for too
+    for f in ("fig52_sensitivity_magnification", "fig54_sensitivity_sphere_area", "fig55_sensitivity_nodes"):
+        assert (wd / f"results/figures/{f}.png").stat().st_size > 1000
+    # with the geometry stage's rules present, `all` plans (stage 3 is built, the other stages remain)
     dry = run_snakemake(wd, "-n", "all").stdout
-    assert "fig55_sensitivity_nodes" in dry and "fig54_sensitivity_sphere_area" in dry
+    assert "sensitivity_cells" not in dry and "figures_verification" not in dry
