@@ -105,7 +105,11 @@ def test_one_job_per_stage_draws_each_enabled_figure_once(repo_config):
     jobs = registry.stage_jobs(figs)
     assert set(jobs) == {f.stage for f in figs}
     drawn = [f.stem for stage_figs in jobs.values() for f in stage_figs]
-    assert sorted(drawn) == sorted(f.stem for f in figs if f.enabled)  # each once, none left out
+    on_stages = {f.stage for f in figs if f.enabled}
+    # each enabled figure once, none left out; a stage switched off altogether (e.g. the on-demand
+    # uncertainty) keeps its job with all its figures, which only its own target asks for
+    assert sorted(drawn) == sorted(f.stem for f in figs if f.enabled or f.stage not in on_stages)
+    assert "figures_uncertainty" not in {f"figures_{f.stage}" for f in figs if f.enabled}
     assert all(f.stage == stage for stage, stage_figs in jobs.items() for f in stage_figs)
     for stage_figs in jobs.values():
         names = [registry.job_input_name(f, k) for f in stage_figs for k in f.inputs]

@@ -330,7 +330,7 @@ def test_uncertainty_is_on_demand_unless_in_document(in_document, tmp_path):
     mine = set(targets.outputs(cfg)) | {"results/figures/fig110_uncertainty_intervals.png"}
     assert mine <= set(got["uncertainty"])  # the target collects everything either way
     assert {"uncertainty_shoulder", "uncertainty_cohort", "uncertainty_edge_noise", "uncertainty_validation",
-            "fig110_uncertainty_intervals"} <= set(got["_rules"])
+            "figures_uncertainty"} <= set(got["_rules"])
     (out,) = got["_per_shoulder"]  # one job per shoulder
     assert out.startswith(targets.DIR + "/{shoulder") and out.endswith("}/uncertainty.json")
     assert got["_log"] and got["_benchmark"].startswith("benchmarks/uncertainty/")
