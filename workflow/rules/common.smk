@@ -115,7 +115,3 @@ def _shoulder_ct(wc, input):
     """The CT series of a stage-3 job's shoulder (from the checked sheet)."""
     return RES.ct_of(input.sheet, wc.shoulder)
 
-
-def _cells_s(wc):
-    """Measured time of one shoulder's cells of an analysis, for the configured grid."""
-    return RES.sensitivity_cells_s(wc.analysis, len(config["sensitivity"]["grids"][wc.analysis]))
