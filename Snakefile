@@ -65,6 +65,13 @@ rule figures:
         figure_outputs(),
 
 
+# on demand (demo only): the COR and prolongation errors against the films' centring difference
+# (docs/verification.md "Centring"); in `all` only with sensitivity.centring_in_document
+rule centring:
+    input:
+        CENTRING_TARGET,
+
+
 # on demand: each shoulder's measurement uncertainty (docs/uncertainty.md); in `all` only with
 # uncertainty.in_document
 rule uncertainty:

@@ -108,6 +108,7 @@ demo:                            # synthetic demo cohort (used while `data` is e
     # point-source films (projection: point_source; docs/geometry.md "Demo radiographs")
     sid_mm: [1000.0, 1150.0]     # source-image distance, per film (DistanceSourceToDetector) [mm]
     centring_sd_mm: 10.0         # SD of the joint's offset from the nominal central ray, per axis and film [mm]
+    centring_fixed_mm: null      # [[pre_x, pre_y], [post_x, post_y]]: these centring errors (image axes, joint plane) instead of the drawn ones [mm]; null = drawn (the centring sensitivity sets it)
     # radiographs: magnification, pose and implant
     magnification_mean_pct: 11.91    # drawn radiographic magnification [%] (thesis 5.1)
     magnification_sd_pct: 3.24   # [%]
@@ -359,6 +360,9 @@ sensitivity:                     # stage 3: one setting varied at a time, Tab. 3
     sphere_area: [5, 10, 15, 20, 25, 30, 35, 40, 50, 60, 80, 100]     # band from the top of the head [mm]
     nodes: [60000, 45000, 30000, 15000, 10000, 8000]             # mesh node count
     resection: [0.5, 1.0, 1.5, 2.0, 3.0, 4.0]                    # articular tolerance of the resected postop model [mm] (not in analyses: on demand)
+    centring: [0, 10, 20, 40, 60]                                # demo only: the postop film's joint this far from the preop film's centring, point-source films [mm] (target `centring`)
+  centring_direction: [1.0, 0.0]   # image (x, y) direction of that centring difference (normalised) [-]
+  centring_in_document: false      # true: `all` builds the centring analysis (demo only, ~5 s CPU per shoulder and film version) and the document has its chapter; false: only `snakemake centring`
 
 figures:                         # style shared by every figure
   preset: double_column          # name of the preset in presets (width and font size)

@@ -5,7 +5,7 @@ type: object
 additionalProperties: false
 required: [anatomy, projection, size_scale, tuberosity_gap_mm, glenoid_gap_mm, neck_cut_depth_mm,
            ct_noise_hu, ct_cortical_hu, ct_cortical_mm, clavicle_depth_mm, click_spacing_shape,
-           collimation_fraction, collimation_medial_mm, sid_mm, centring_sd_mm, n_patients, n_flagged, flag_indications, indication_counts, n_female_included,
+           collimation_fraction, collimation_medial_mm, sid_mm, centring_sd_mm, centring_fixed_mm, n_patients, n_flagged, flag_indications, indication_counts, n_female_included,
            n_left_included, n_eccentric_included, surgeon_counts_included, n_operators,
            operator_noise_mm, age_mean_years, age_sd_years, age_min_years, age_max_years, bmi_mean,
            bmi_sd, bmi_min, bmi_max, cor_medial_mean_mm, cor_medial_sd_mm, cor_inferior_mean_mm,
@@ -33,6 +33,12 @@ properties:
   collimation_medial_mm: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 2, maxItems: 2, description: "opensim: range of the collimation edge's distance medial of the joint, true size [mm]."}
   sid_mm: {type: array, items: {type: number, exclusiveMinimum: 200}, minItems: 2, maxItems: 2, description: "point_source: range of the source-image distance per film (DistanceSourceToDetector) [mm]."}
   centring_sd_mm: {type: number, minimum: 0, description: "point_source: SD of the joint's offset from the nominal central ray, per axis and film [mm]."}
+  centring_fixed_mm:
+    type: ["null", array]
+    items: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
+    minItems: 2
+    maxItems: 2
+    description: "point_source: [[pre_x, pre_y], [post_x, post_y]] centring errors of the two films (image axes, joint plane) used instead of the drawn ones [mm]; null = drawn. The draw is still made, so every other draw of the shoulder stays the same (the centring sensitivity sets it)."
   n_patients: {type: integer, minimum: 8, description: "Patients (one of them operated on both sides, so n_patients + 1 shoulders)."}
   n_flagged: {type: integer, minimum: 0, description: "Patients flagged in the sheet for poor radiograph quality (excluded)."}
   flag_indications: {type: array, items: {type: string}, description: "Indications the flagged patients are drawn from."}

@@ -28,7 +28,7 @@ properties:
   grids:
     type: object
     additionalProperties: false
-    required: [rotation, magnification, ratio, sphere_area, nodes, resection]
+    required: [rotation, magnification, ratio, sphere_area, nodes, resection, centring]
     properties:
       rotation:
         $ref: "#/definitions/grid"
@@ -48,4 +48,18 @@ properties:
       resection:
         $ref: "#/definitions/grid"
         description: "Beyond the thesis - articular tolerance of the resected postoperative model, geometry.articular_tolerance_mm [mm]."
-required: [n_shoulders, seed, analyses, cache_scans, grids]
+      centring:
+        type: array
+        minItems: 1
+        items: {type: number, minimum: 0}
+        description: "Beyond the thesis, demo only (reads the ground truth) - distance of the postoperative film's joint from the preoperative film's centring, point-source demo films [mm] (target `centring`, docs/verification.md)."
+  centring_direction:
+    type: array
+    items: {type: number}
+    minItems: 2
+    maxItems: 2
+    description: "Image (x, y) direction of the centring difference of sensitivity.grids.centring (normalised; must not be zero) [-]."
+  centring_in_document:
+    type: boolean
+    description: "true: `all` builds the centring analysis (demo only) and the document has its chapter; false: only the target `centring`."
+required: [n_shoulders, seed, analyses, cache_scans, grids, centring_direction, centring_in_document]

@@ -133,6 +133,27 @@ chapters:
         file: results/sensitivity/nodes_table.tsv
         optional: true
 
+  - id: centring
+    title: Sensitivity to the films' centring difference
+    thesis: "beyond the thesis (the limitation stated in 4.2.12)"
+    when: sensitivity.centring_in_document
+    requires:
+      - results/sensitivity/centring_table.tsv
+    missing: "the centring analysis runs on the demo only (it reads the demo's ground truth): target `centring`"
+    method: |
+      The thesis names as a limitation that the glenohumeral joint is not always directly under the
+      X-ray source. On the shoulders drawn for the sensitivity analyses, the demo's films are made
+      again with a point source, the preoperative film centred and the postoperative film's joint
+      moved by {{ cfg("sensitivity.grids.centring") }} mm from it, and the unchanged method is run;
+      the errors are against each version's ground truth, the orthographic films (the thesis's
+      projection model) are the reference. No parallax correction is applied (docs/verification.md).
+    parameters:
+      - sensitivity.grids.centring
+      - sensitivity.centring_direction
+    tables:
+      - title: "Mean error and mean absolute error of the COR shift and prolongation against the centring difference [mm]"
+        file: results/sensitivity/centring_table.tsv
+
   - id: cohort
     title: Cohort statistics of the geometry change
     thesis: "4.7, 5.2"

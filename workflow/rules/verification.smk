@@ -189,4 +189,64 @@ rule sensitivity_cache_check:
         "../scripts/sensitivity_cache_check.py"
 
 
-register(outputs=VER.outputs(config))
+# beyond the thesis, demo only (a validation: it reads the demo's ground truth): the COR and
+# prolongation errors against the films' centring difference (rtsa.verification.centring,
+# docs/verification.md "Centring"). On demand (target `centring`, in the Snakefile): each
+# shoulder's job regenerates its films 1 + len(grid) times and runs the method on each.
+CENTRING_GRID = SENS_CFG["grids"]["centring"]
+
+
+rule centring_shoulder:
+    input:
+        selection=VER.SENS_SELECTION,
+        truth=demo_targets.GEOMETRY_TRUTH,  # the demo cohort (its shoulders are regenerated)
+        statistics=VER_STATISTICS,
+        bones=lambda wc: demo_targets.geometry_bones(config),
+    output:
+        VER.CENTRING_SHOULDER,
+    params:
+        demo=config["demo"]["geometry"],
+        seed=config["demo"]["seed"],
+        grid=CENTRING_GRID,
+        direction=SENS_CFG["centring_direction"],
+        model_dir=config["data"]["msk"]["model_dir"],
+        model_file=config["data"]["msk"]["model_file"],
+        **VER_RUN,
+    threads: 1
+    resources:
+        mem_mb=2048,
+        runtime=RES.runtime_min(RES.CENTRING_VERSION_S * (1 + len(CENTRING_GRID))),
+    log:
+        "logs/sensitivity/centring/{shoulder}.log",
+    benchmark:
+        "benchmarks/sensitivity/centring/{shoulder}.tsv"
+    script:
+        "../scripts/centring_shoulder.py"
+
+
+rule centring_table:
+    input:
+        shoulders=lambda w: expand(VER.CENTRING_SHOULDER, shoulder=_drawn(checkpoints.sensitivity_selection)),
+    output:
+        long=report(VER.CENTRING_LONG, caption="../report/sensitivity_centring.rst",
+                    category="4.2 Verification and sensitivity"),
+        table=VER.CENTRING_TABLE,
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=768,
+        runtime=2,
+    log:
+        "logs/sensitivity/centring_table.log",
+    benchmark:
+        "benchmarks/sensitivity/centring_table.tsv"
+    script:
+        "../scripts/centring_table.py"
+
+
+# what the target rule `centring` collects: the tables and Fig. 111
+CENTRING_FIGURES = [f.stem for f in figure_registry.figures(config) if f.stage == "centring"]
+CENTRING_TARGET = (VER.centring_outputs(config) + [f for stem in CENTRING_FIGURES for f in fig(stem)]
+                   if VER.centring_outputs(config) else [])
+
+register(outputs=VER.outputs(config) + (VER.centring_outputs(config) if VER.centring_in_document(config) else []))

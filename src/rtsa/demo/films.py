@@ -14,7 +14,9 @@ gamma, about the joint) (x, superior) coordinates.
   SOD = SID / (1 + M/100) (M, the joint's magnification, drawn as for orthographic films), and
   the joint lies at ``o`` from the central ray in its plane: the nominal aim (25 mm medial and
   45 mm inferior of the head centre, as the orthographic placement) plus a per-film centring
-  error ~ N(0, ``centring_sd_mm``) per axis. A point at depth d (mm anterior of the joint, i.e.
+  error ~ N(0, ``centring_sd_mm``) per axis (``centring_fixed_mm`` [[pre_x, pre_y], [post_x,
+  post_y]] fixes both films' errors instead, image axes, mm in the joint's plane; the draw is still
+  made, so that every other draw of the shoulder stays the same). A point at depth d (mm anterior of the joint, i.e.
   towards the source of an AP film) projects to image mm = centre + SID / (SOD - d) (o + q).
   SID and SOD are written as DistanceSourceToDetector (0018,1110) and DistanceSourceToPatient
   (0018,1111).
@@ -103,10 +105,15 @@ def draw_films(cfg: Mapping, xrng: np.random.Generator, side: str, poses) -> tup
         raise ValueError(f"demo.geometry.projection must be orthographic or point_source, got {kind!r}")
     common = dict(side=side, spacing=float(cfg["pixel_spacing_mm"]), projection=kind, rows=int(cfg["rows"]),
                   columns=int(cfg["columns"]))
+    fixed = cfg.get("centring_fixed_mm")
+    if fixed is not None and np.shape(fixed) != (2, 2):
+        raise ValueError(f"demo.geometry.centring_fixed_mm must be [[pre_x, pre_y], [post_x, post_y]] or null, got {fixed!r}")
     films = []
-    for mag, gamma, t in ((poses.mpre, 0.0, poses.t_pre), (poses.mpost, poses.gamma_post, poses.t_post)):
+    for i, (mag, gamma, t) in enumerate(((poses.mpre, 0.0, poses.t_pre), (poses.mpost, poses.gamma_post, poses.t_post))):
         sid = float(xrng.uniform(*cfg["sid_mm"]))
-        err = xrng.normal(0.0, float(cfg["centring_sd_mm"]), 2)
+        err = xrng.normal(0.0, float(cfg["centring_sd_mm"]), 2)  # drawn even when fixed: the stream stays the same
+        if fixed is not None:
+            err = np.asarray(fixed[i], float)
         film = Film(mag=mag, gamma_deg=gamma, t_mm=np.asarray(t), **common)
         if kind == "point_source":
             aim = Film(mag=0.0, gamma_deg=gamma, t_mm=np.zeros(2), **{**common, "projection": "orthographic"})

@@ -185,10 +185,17 @@ def _uncertainty(config) -> list[Figure]:
                    dtypes={"cohort": COHORT_DTYPES}, category="Uncertainty", enabled=uncertainty.in_document(config))]
 
 
+def _centring(config) -> list[Figure]:
+    # beyond the thesis, demo only: the errors against the films' centring difference (target `centring`)
+    return [Figure(111, "sensitivity_centring", stage="centring", draw="rtsa.figures.centring:fig111_centring",
+                   inputs={"long": verification.CENTRING_LONG}, dtypes={"long": {"shoulder_id": str}},
+                   category="4.2 Verification and sensitivity", enabled=verification.centring_in_document(config))]
+
+
 def figures(config) -> list[Figure]:
     """Every numbered figure with this configuration's inputs and parameters, by number."""
     out = (_magnification(config) + _sensitivity(config) + _cohort(config) + _msk(config) + _surgery(config)
-           + _uncertainty(config))
+           + _uncertainty(config) + _centring(config))
     numbers = [f.number for f in out]
     if len(set(numbers)) != len(numbers):
         raise ValueError(f"figure numbers declared twice: {sorted({n for n in numbers if numbers.count(n) > 1})}")

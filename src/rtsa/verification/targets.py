@@ -15,12 +15,28 @@ SENS_CELLS = SENSITIVITY + "/cells/{analysis}/{shoulder}.tsv"
 SENS_LONG = SENSITIVITY + "/{analysis}.tsv"
 SENS_TABLE = SENSITIVITY + "/{analysis}_table.tsv"
 CACHE_CHECK = f"{SENSITIVITY}/cache_check.tsv"
+# beyond the thesis, demo only (reads the ground truth): the films' centring difference (rtsa.verification.centring)
+CENTRING_SHOULDER = SENSITIVITY + "/centring/{shoulder}.tsv"
+CENTRING_LONG = f"{SENSITIVITY}/centring.tsv"
+CENTRING_TABLE = f"{SENSITIVITY}/centring_table.tsv"
 
 
 def analyses(config) -> list[str]:
     """The analyses of Tab. 3-7 this configuration runs, in the thesis's order."""
     chosen = set(config["sensitivity"]["analyses"])
     return [a for a in ANALYSES if a in chosen]
+
+
+def centring_outputs(config) -> list[str]:
+    """The tables of the on-demand target ``centring`` (none unless the geometry stage reads the demo)."""
+    from rtsa.demo import targets as demo
+
+    return [CENTRING_LONG, CENTRING_TABLE] if demo.uses_demo(config, "geometry") else []
+
+
+def centring_in_document(config) -> bool:
+    """The centring analysis is in `all` and the document only with sensitivity.centring_in_document (on the demo)."""
+    return bool(config["sensitivity"]["centring_in_document"]) and bool(centring_outputs(config))
 
 
 def outputs(config) -> list[str]:

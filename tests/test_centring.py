@@ -1,0 +1,92 @@
+"""The centring sensitivity (rtsa.verification.centring, docs/verification.md "Centring"): the demo
+generator's fixed centring override, the summary table, and one demo shoulder run end to end."""
+
+from __future__ import annotations
+
+import math
+from types import SimpleNamespace
+
+import numpy as np
+import pandas as pd
+import pytest
+from conftest import MSK_DIR, MSK_MODEL, PUBLISHED_MAGNIFICATION_RANGE_PCT, needs_msk_model, project_config
+
+from rtsa.demo import films
+from rtsa.verification import centring
+from rtsa.verification.selection import geometry_run
+
+
+def _cfg(**override):
+    return {**project_config()["demo"]["geometry"], **override}
+
+
+def _poses():
+    return SimpleNamespace(mpre=12.0, mpost=14.0, gamma_post=2.0, t_pre=np.array([120.0, -150.0]),
+                           t_post=np.array([118.0, -152.0]))
+
+
+def test_fixed_centring_replaces_the_draw_and_keeps_the_stream():
+    drawn = films.draw_films(_cfg(projection="point_source"), np.random.default_rng(5), "R", _poses())
+    fixed = films.draw_films(_cfg(projection="point_source", centring_fixed_mm=[[0.0, 0.0], [30.0, -5.0]]),
+                             np.random.default_rng(5), "R", _poses())
+    zero = films.draw_films(_cfg(projection="point_source", centring_fixed_mm=[[0.0, 0.0], [0.0, 0.0]]),
+                            np.random.default_rng(5), "R", _poses())
+    for a, b in zip(drawn, fixed):
+        assert a.sid == b.sid and a.sod == b.sod  # the other draws stay the same
+    # the offsets differ from the nominal aim by exactly the fixed errors
+    assert np.allclose(fixed[0].offset, zero[0].offset)
+    assert np.allclose(fixed[1].offset - zero[1].offset, [30.0, -5.0])
+    assert not np.allclose(drawn[1].offset, zero[1].offset)  # a drawn error is not zero
+    with pytest.raises(ValueError, match="centring_fixed_mm"):
+        films.draw_films(_cfg(projection="point_source", centring_fixed_mm=[1.0, 2.0]), np.random.default_rng(5),
+                         "R", _poses())
+
+
+def test_film_cfg_directions():
+    base = _cfg()
+    assert centring.film_cfg(base, "G01", None, [1, 0])["projection"] == "orthographic"
+    c = centring.film_cfg(base, "G01", 20.0, [3.0, 4.0])
+    assert c["projection"] == "point_source" and c["only_shoulders"] == ["G01"]
+    assert np.allclose(c["centring_fixed_mm"], [[0, 0], [12.0, 16.0]])
+    with pytest.raises(ValueError, match="centring_direction"):
+        centring.film_cfg(base, "G01", 20.0, [0.0, 0.0])
+
+
+def test_summary_has_one_row_per_version_and_skips_unconverged():
+    rows = []
+    for sid, scale in (("G01", 1.0), ("G02", -2.0)):
+        rows.append({"shoulder_id": sid, "projection": "orthographic", "centring_mm": 0.0, "converged": True})
+        for v in (0.0, 20.0, 60.0):
+            rows.append({"shoulder_id": sid, "projection": "point_source", "centring_mm": v,
+                         "converged": not (sid == "G02" and v == 60.0)})
+    long = pd.DataFrame(rows)
+    for c in centring.COMPONENTS:
+        long[f"{c}_error"] = [0.1 * (1 + i) * (1 if s == "G01" else -2) for i, s in enumerate(long.shoulder_id)]
+    t = centring.summary_table(long)
+    assert list(t.projection) == ["orthographic", "point_source", "point_source", "point_source"]
+    assert list(t.centring_mm) == [0.0, 0.0, 20.0, 60.0]
+    assert list(t.n_converged) == [2, 2, 2, 1]
+    e = long.loc[(long.centring_mm == 60.0) & long.converged, "cor_medial_mm_error"]
+    assert t.iloc[-1]["cor_medial_mm_mean_abs_error"] == pytest.approx(e.abs().mean())
+    ref = long.loc[long.projection == "orthographic", "cor_medial_mm_error"]
+    assert t.iloc[0]["cor_medial_mm_mean_error"] == pytest.approx(ref.mean())
+
+
+@needs_msk_model
+def test_one_demo_shoulder_at_two_centrings(tmp_path):
+    cfg = project_config()
+    m = cfg["magnification"]
+    geo = dict(cfg["geometry"], magnification_range_pct=list(PUBLISHED_MAGNIFICATION_RANGE_PCT))
+    run = geometry_run(geo, None, radiograph_kw={k: m[k] for k in ("spacing_tag", "spacing_fallback", "device_correction")})
+    df = centring.shoulder_rows(cfg["demo"]["geometry"], cfg["demo"]["seed"], "G02", [0.0, 60.0], [1.0, 0.0], run,
+                                model_dir=str(MSK_DIR), model_file=MSK_MODEL.name, workdir=tmp_path)
+    assert list(df.projection) == ["orthographic", "point_source", "point_source"]
+    assert list(df.centring_mm) == [0.0, 0.0, 60.0]
+    for c in centring.COMPONENTS:
+        # the same shoulder (true change) in every version, a finite error in each
+        assert df[f"{c}_true"].nunique() == 1
+        assert all(math.isfinite(x) for x in df[f"{c}_error"])
+    # moving the postoperative film's centring changes what the method measures
+    err = df[[f"{c}_error" for c in centring.COMPONENTS]].to_numpy()
+    assert np.abs(err[2] - err[1]).max() > 0.05
+    assert not list(tmp_path.iterdir())  # the regenerated films are removed

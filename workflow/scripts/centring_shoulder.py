@@ -1,0 +1,15 @@
+from rtsa.io.tables import write_tsv
+from rtsa.runlog import logged
+from rtsa.verification.centring import shoulder_rows
+from rtsa.verification.selection import drawn_ids, geometry_run
+
+with logged(snakemake.log[0]) as log:
+    p = snakemake.params
+    shoulder = snakemake.wildcards.shoulder
+    if shoulder not in drawn_ids(snakemake.input.selection):
+        raise ValueError(f"{snakemake.input.selection}: shoulder {shoulder!r} is not in the draw")
+    run = geometry_run(p.settings, (snakemake.input.statistics or [None])[0], p.threshold_hu, radiograph_kw=p.radiograph)
+    rows = shoulder_rows(dict(p.demo), int(p.seed), shoulder, list(p.grid), list(p.direction), run,
+                         model_dir=p.model_dir, model_file=p.model_file)
+    log.info("%s: centring errors\n%s", shoulder, rows.to_string())
+    write_tsv(rows, snakemake.output[0])

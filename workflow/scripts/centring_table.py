@@ -1,0 +1,12 @@
+import pandas as pd
+
+from rtsa.io.tables import read_tsv, write_tsv
+from rtsa.runlog import logged
+from rtsa.verification.centring import summary_table
+
+with logged(snakemake.log[0]) as log:
+    long = pd.concat([read_tsv(p, dtype={"shoulder_id": str}) for p in snakemake.input.shoulders], ignore_index=True)
+    table = summary_table(long)
+    log.info("centring sensitivity:\n%s", table.to_string())
+    write_tsv(long, snakemake.output.long)
+    write_tsv(table, snakemake.output.table)
