@@ -27,7 +27,7 @@ SCHEMA_SECTIONS = ("plausibility", "geometry", "cohort", "verification", "sensit
 SCHEMA_PARENTS = {"": (), "demo_": ("demo",), "data_": ("data",)}
 # Target rules that only collect the outputs of other rules: no job runs for them, so they have
 # no log and no benchmark. Any other rule without shell/script/run must be listed here.
-COLLECTORS = {"all", "figures", "uncertainty"}
+COLLECTORS = {"all", "figures", "uncertainty", "centring"}
 # The one lint the project accepts: a pinned pip environment replaces per-rule conda
 # environments (README "Conventions").
 CONDA_LINT = "Specify a conda environment or container for each rule."

@@ -43,8 +43,8 @@ GEOMETRY_S_PER_CT_MB = 1.0
 GEOMETRY_SHOULDER_S = 15.5
 GEOMETRY_SEARCH_CHECK_S = 27.9
 VERIFICATION_SHOULDER_S = 10.8
-#: centring_shoulder: seconds per film version (one shoulder regenerated and measured; 15.5 s CPU for 3 versions)
-CENTRING_VERSION_S = 6.0
+#: centring_shoulder: seconds per film version (one shoulder regenerated and measured; slowest demo job 25.5 s for 6)
+CENTRING_VERSION_S = 4.3
 #: sensitivity_cells: seconds per grid value of each analysis (slowest shoulder / grid length)
 SENSITIVITY_CELLS_S_PER_VALUE = {
     "rotation": 74.1 / 9,
