@@ -330,6 +330,7 @@ geometry:                        # stage 2: per-shoulder geometry (thesis 4.2.3-
   resection_rule: articular      # resected model: articular (the head = nodes within articular_tolerance_mm of the sphere; thesis) | margin (plane at the articular margin, normal to the neck axis)
   resection_offset_mm: 0.0       # margin rule: cut plane this far beyond the articular margin towards the shaft [mm] (negative: towards the head)
   postop_view_window_deg: 30.0   # postop views within this of the preop view (thesis 4.2.2 selection)
+  view_selection: joint          # joint (the preop/postop view pair within the window with the larger IoU sum, docs/geometry.md) | preop (thesis: the best preop view, the postop within the window of it)
   contour_outline: hull          # compare hull with hull | segmented
   search: pruned                 # pruned | exhaustive (same optimum, see docs/geometry.md)
   eccentric_offset_mm: 4.0       # inferior offset of the eccentric glenosphere [mm] (thesis 4.2.9)

@@ -9,7 +9,7 @@ required: [bone_threshold_hu, mesh_nodes, head_band_mm, sphere_method, sphere_ke
            magnification_range_pct, magnification_step_pct, fixed_magnification_pct,
            clavicle_ratio_range, clavicle_ratio_step, clavicle_refine_step, fixed_clavicle_ratio,
            postop_magnification, postop_model, articular_tolerance_mm, model_resection_depth,
-           postop_view_window_deg, contour_outline, search, keep_views, eccentric_offset_mm,
+           postop_view_window_deg, view_selection, contour_outline, search, keep_views, eccentric_offset_mm,
            min_axis_angle_deg, min_iou_humerus, min_iou_clavicle, min_contour_points]
 properties:
   bone_threshold_hu: {type: number, description: "Bone threshold of the CT segmentation [HU]."}
@@ -61,6 +61,10 @@ properties:
   articular_tolerance_mm: {type: number, minimum: 0, description: "Model nodes this close to the fitted sphere are articular surface [mm]."}
   model_resection_depth: {type: ["number", "null"], description: "Resected model also cut perpendicular to the estimated neck axis this many head radii below the centre [-]; null = articular surface only."}
   postop_view_window_deg: {type: ["number", "null"], description: "Postoperative views searched within this angle of the preoperative view [deg]; null = full circle."}
+  view_selection:
+    type: string
+    enum: [joint, preop]
+    description: "How the two humerus views are chosen: joint (of the thesis's pair and the pair around the postoperative contour's own best view, the larger preop + postop IoU sum) or preop (thesis: the best preoperative view, the postoperative within postop_view_window_deg of it)."
   contour_outline:
     type: string
     enum: [hull, segmented]

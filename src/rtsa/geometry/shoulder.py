@@ -67,6 +67,7 @@ class GeometrySettings:
     articular_tolerance_mm: float  # vertices this close to the fitted sphere are articular surface
     model_resection_depth: float | None  # articular rule: optional cut normal to the neck axis, x head radius below the centre
     postop_view_window_deg: float | None  # postop views within this of the preop view (None: all)
+    view_selection: str  # "joint" (the pair of views within the window with the larger IoU sum) | "preop" (thesis)
     clavicle_refine_step: float | None  # refine the clavicle ratio around the best step (None: off)
     contour_outline: str  # humerus contour as "hull" (its convex hull) | "segmented" (as clicked)
     head_band_mm: float
@@ -304,10 +305,20 @@ def _check_contours(preop: RadiographInput, postop: RadiographInput | None, s: G
             check_contour(r.clavicle, r.path, f"{name} clavicle", s.min_contour_points)
 
 
-def _fit_preop(preop: RadiographInput, model: _Model, mags: np.ndarray, s: GeometrySettings) -> ScanResult:
-    """Preoperative humerus fit (4.2.7): best view, magnification and pose over every view."""
+def _fit_preop(preop: RadiographInput, model: _Model, mags: np.ndarray, s: GeometrySettings,
+               views=None) -> ScanResult:
+    """Preoperative humerus fit (4.2.7): best view, magnification and pose over every view
+    (or over ``views``, indices)."""
     return scan_humerus(_outline(preop.humerus, s), model.hulls, model.angles, mags, search=s.search,
-                        keep_views=s.keep_views, min_iou=s.min_iou_humerus)
+                        keep_views=s.keep_views, min_iou=s.min_iou_humerus, views=views)
+
+
+def _window(model: _Model, centre_deg: float, s: GeometrySettings) -> np.ndarray | None:
+    """Indices of the views within ``postop_view_window_deg`` of ``centre_deg`` (None: all views)."""
+    if s.postop_view_window_deg is None or s.postop_view_window_deg >= 180:
+        return None
+    diff = (model.angles - centre_deg + 180.0) % 360.0 - 180.0
+    return np.flatnonzero(np.abs(diff) <= s.postop_view_window_deg + 1e-9)
 
 
 def _fit_clavicle(preop: RadiographInput, postop: RadiographInput, s: GeometrySettings) -> ClavicleResult:
@@ -339,30 +350,77 @@ def _postop_magnifications(pre_fit: ScanResult, cl: ClavicleResult, mags: np.nda
     raise ValueError(f"postop_magnification must be 'scan' or 'clavicle', got {s.postop_magnification!r}")
 
 
-def _fit_postop(postop: RadiographInput, model: _Model, pre_fit: ScanResult, m_post,
-                s: GeometrySettings) -> tuple[ScanResult, list[np.ndarray], Resection | None]:
-    """Postoperative humerus fit (4.2.7): against the resected (or full) model's views, within
-    ``postop_view_window_deg`` of the preoperative view, with the projected head masked if set.
-
-    Returns the fit, the model views it was fitted against and the resection (None: full model)."""
-    axis = model.axis
-    mask = (shapely.Point(0.0, 0.0).buffer(s.postop_head_mask * axis.sphere.radius, quad_segs=16)
-            if s.postop_head_mask > 0 else None)
-    window = None
-    if s.postop_view_window_deg is not None and s.postop_view_window_deg < 180:
-        diff = (model.angles - pre_fit.angle_deg + 180.0) % 360.0 - 180.0
-        window = np.flatnonzero(np.abs(diff) <= s.postop_view_window_deg + 1e-9)
-    res = None
+def _postop_hulls(model: _Model, s: GeometrySettings) -> tuple[list[np.ndarray], Resection | None]:
+    """The views the postoperative contour is fitted against: the resected (or full) model's."""
     if s.postop_model == "resected":
-        res = resection(model.verts, axis, s, normals=model.normals, edges=model.mesh.edges_unique)
-        post_hulls = [v.hull for v in view_hulls(model.verts[res.keep], axis, s.rotation_increment_deg)]
-    elif s.postop_model == "full":
-        post_hulls = model.hulls
-    else:
-        raise ValueError(f"postop_model must be 'full' or 'resected', got {s.postop_model!r}")
+        res = resection(model.verts, model.axis, s, normals=model.normals, edges=model.mesh.edges_unique)
+        return [v.hull for v in view_hulls(model.verts[res.keep], model.axis, s.rotation_increment_deg)], res
+    if s.postop_model == "full":
+        return model.hulls, None
+    raise ValueError(f"postop_model must be 'full' or 'resected', got {s.postop_model!r}")
+
+
+def _fit_postop(postop: RadiographInput, model: _Model, pre_fit: ScanResult, m_post,
+                s: GeometrySettings, post_hulls=None, window="preop") -> tuple[ScanResult, list[np.ndarray], Resection | None]:
+    """Postoperative humerus fit (4.2.7): against the resected (or full) model's views, within
+    ``postop_view_window_deg`` of the preoperative view (``window`` "preop"; or the given view
+    indices; None: every view), with the projected head masked if set.
+
+    Returns the fit, the model views it was fitted against and the resection (None: full model,
+    or hulls given)."""
+    mask = (shapely.Point(0.0, 0.0).buffer(s.postop_head_mask * model.axis.sphere.radius, quad_segs=16)
+            if s.postop_head_mask > 0 else None)
+    if isinstance(window, str) and window == "preop":
+        window = _window(model, pre_fit.angle_deg, s)
+    res = None
+    if post_hulls is None:
+        post_hulls, res = _postop_hulls(model, s)
     post_fit = scan_humerus(_outline(postop.humerus, s), post_hulls, model.angles, m_post, search=s.search,
                             keep_views=s.keep_views, min_iou=s.min_iou_humerus, mask=mask, views=window)
     return post_fit, post_hulls, res
+
+
+def _fit_humerus_pair(preop: RadiographInput, postop: RadiographInput, model: _Model, mags: np.ndarray,
+                      cl: ClavicleResult, s: GeometrySettings):
+    """Both humerus fits with the views chosen by ``view_selection``.
+
+    ``preop`` (thesis 4.2.7): the preoperative view is the best over every view, the
+    postoperative one the best within ``postop_view_window_deg`` of it.
+
+    ``joint``: the two radiographs show the same humerus, its arm rotated by at most the window,
+    so the pair of views is chosen together. The convex hull of a proximal humerus fits the
+    preoperative contour almost equally well over many views (hull IoU 0.97-0.99 over most of
+    the circle), so the preoperative optimum alone can be far from the arm's rotation, and the
+    postoperative fit, held near it, then takes a wrong view too. The postoperative contour is
+    also fitted over every view; when its best view lies outside the window of the
+    preoperative one, the preoperative fit is repeated within the window of that view and the
+    postoperative fit within the window of the result. Of the two pairs, the one with the
+    larger sum of the two IoUs is kept (ties: the thesis's pair).
+
+    Returns (preoperative fit, postoperative fit, postoperative model views, resection, the
+    alternative pair considered or None)."""
+    pre_fit = _fit_preop(preop, model, mags, s)
+    m_post = _postop_magnifications(pre_fit, cl, mags, s)
+    post_hulls, res = _postop_hulls(model, s)
+    post_fit, _, _ = _fit_postop(postop, model, pre_fit, m_post, s, post_hulls=post_hulls)
+    if s.view_selection == "preop" or s.virtual_surgery:
+        return pre_fit, post_fit, m_post, post_hulls, res, None
+    if s.view_selection != "joint":
+        raise ValueError(f"view_selection must be 'joint' or 'preop', got {s.view_selection!r}")
+    free, _, _ = _fit_postop(postop, model, pre_fit, m_post, s, post_hulls=post_hulls, window=None)
+    near = _window(model, free.angle_deg, s)
+    if near is None or pre_fit.view_index in set(near.tolist()):
+        return pre_fit, post_fit, m_post, post_hulls, res, None
+    pre_alt = _fit_preop(preop, model, mags, s, views=near)
+    m_alt = _postop_magnifications(pre_alt, cl, mags, s)
+    post_alt, _, _ = _fit_postop(postop, model, pre_alt, m_alt, s, post_hulls=post_hulls)
+    thesis = {"preop_view_deg": pre_fit.angle_deg, "postop_view_deg": post_fit.angle_deg,
+              "iou_sum": pre_fit.fit.iou + post_fit.fit.iou}
+    alt = {"preop_view_deg": pre_alt.angle_deg, "postop_view_deg": post_alt.angle_deg,
+           "iou_sum": pre_alt.fit.iou + post_alt.fit.iou}
+    if alt["iou_sum"] > thesis["iou_sum"]:
+        return pre_alt, post_alt, m_alt, post_hulls, res, {"kept": "joint", "thesis": thesis, "joint": alt}
+    return pre_fit, post_fit, m_post, post_hulls, res, {"kept": "thesis", "thesis": thesis, "joint": alt}
 
 
 @dataclass(frozen=True)
@@ -487,15 +545,19 @@ def measure_shoulder(mesh, preop: RadiographInput, postop: RadiographInput | Non
     model = _model(mesh, s)
     mags = _magnifications(s)
     _check_contours(preop, postop, s)
-    pre_fit = _fit_preop(preop, model, mags, s)
-    pose_pre = pre_fit.fit.pose
+    joint = None
     if s.virtual_surgery:
-        postop = virtual_postop(preop, pose_pre, model.axis.sphere.radius, side, s)
+        pre_fit = _fit_preop(preop, model, mags, s)
+        postop = virtual_postop(preop, pre_fit.fit.pose, model.axis.sphere.radius, side, s)
+        cl = _fit_clavicle(preop, postop, s)
+        m_post = _postop_magnifications(pre_fit, cl, mags, s)
+        post_fit, post_hulls, res = _fit_postop(postop, model, pre_fit, m_post, s)
     elif postop is None:
         raise ValueError("postop segmentation is required unless virtual_surgery is set")
-    cl = _fit_clavicle(preop, postop, s)
-    m_post = _postop_magnifications(pre_fit, cl, mags, s)
-    post_fit, post_hulls, res = _fit_postop(postop, model, pre_fit, m_post, s)
+    else:
+        cl = _fit_clavicle(preop, postop, s)
+        pre_fit, post_fit, m_post, post_hulls, res, joint = _fit_humerus_pair(preop, postop, model, mags, cl, s)
+    pose_pre = pre_fit.fit.pose
     pose_post = post_fit.fit.pose
     frame = _CommonFrame(pose_pre.scale, cl.fit.pose)
     hp = _humerus_points(model, pose_pre, pose_post, frame)
@@ -528,6 +590,7 @@ def measure_shoulder(mesh, preop: RadiographInput, postop: RadiographInput | Non
         "resection": None if res is None else res.as_dict(),
         "preop_fit": pre_fit.as_dict(),
         "postop_fit": post_fit.as_dict(),
+        "view_selection": {"rule": s.view_selection, "pairs": joint},
         "clavicle_fit": cl.as_dict(),
         "points_mm": {"cor_preop": hp.cor_preop.tolist(), "cor_postop": cor_postop.tolist(),
                       "head_centre_postop": hp.head_centre_postop.tolist(),
