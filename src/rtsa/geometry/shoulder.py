@@ -308,9 +308,11 @@ def _check_contours(preop: RadiographInput, postop: RadiographInput | None, s: G
 def _fit_preop(preop: RadiographInput, model: _Model, mags: np.ndarray, s: GeometrySettings,
                views=None) -> ScanResult:
     """Preoperative humerus fit (4.2.7): best view, magnification and pose over every view
-    (or over ``views``, indices)."""
+    (or over ``views``, indices: the pruned search then keeps ``keep_views`` in proportion to the
+    share of the circle searched, at least one)."""
+    keep = s.keep_views if views is None else max(1, round(s.keep_views * len(views) / len(model.angles)))
     return scan_humerus(_outline(preop.humerus, s), model.hulls, model.angles, mags, search=s.search,
-                        keep_views=s.keep_views, min_iou=s.min_iou_humerus, views=views)
+                        keep_views=keep, min_iou=s.min_iou_humerus, views=views)
 
 
 def _window(model: _Model, centre_deg: float, s: GeometrySettings) -> np.ndarray | None:
