@@ -1,7 +1,11 @@
 #!/usr/bin/env bash
 # Stop the one-node test cluster of tools/slurm/start.sh: cancel its jobs, then end slurmd,
-# slurmctld and (when start.sh started it) munged, each by its pid file. The configuration and
-# the job record ($RTSA_SLURM_DIR/jobcomp.log) stay for a later start.
+# slurmctld and (when start.sh started it) munged, each by its pid file. The job record
+# ($RTSA_SLURM_DIR/jobcomp.log) stays for a later start; the configuration
+# /etc/slurm/slurm.conf is removed (start.sh writes it afresh): with a configuration and no
+# controller, every `scontrol` waits about 9 s for it - and the SLURM executor plugin runs
+# `scontrol show config` whenever Snakemake starts, so a stopped test cluster made every later
+# `snakemake` call on the machine 9 s slower.
 set -uo pipefail
 
 STATE="${RTSA_SLURM_DIR:-/var/tmp/rtsa-slurm}"
@@ -37,4 +41,5 @@ if [ -f "$STATE/munged.ours" ]; then
     stop_pid munged /run/munge/munged.pid
     rm -f "$STATE/munged.ours"
 fi
+rm -f "$CONF" && say "removed $CONF"
 exit 0

@@ -15,10 +15,12 @@ import numpy as np
 import pandas as pd
 
 from rtsa.errors import InputDataError
+from rtsa.geometry.columns import (COHORT_COLUMNS, COVARIATES, FIT_COLUMNS, INDICATIONS,  # noqa: F401
+                                   OUTPUT_COLUMNS, SHEET_COLUMNS)
 from rtsa.geometry.mesh import ct_to_mesh, decimate
 from rtsa.geometry.segmentation import UNITS as SEGMENTATION_UNITS
 from rtsa.geometry.segmentation import read_segmentation
-from rtsa.geometry.shoulder import OUTPUT_COLUMNS, GeometrySettings, RadiographInput, measure_shoulder
+from rtsa.geometry.shoulder import GeometrySettings, RadiographInput, measure_shoulder
 from rtsa.geometry.stl import read_humerus_stl
 from rtsa.io.ct import read_ct_series
 from rtsa.io.dicom import read_radiograph
@@ -26,15 +28,6 @@ from rtsa.geometry.targets import FILE_COLUMNS
 from rtsa.io.sheets import numeric_columns, read_table
 from rtsa.plausibility import covariate_problem
 
-SHEET_COLUMNS = ["shoulder_id", "patient_id", "side", "sex", "age_years", "height_cm", "weight_kg", "indication",
-                 "surgeon", "glenosphere", "ct", "preop_radiograph", "postop_radiograph", "preop_segmentation",
-                 "postop_segmentation"]
-COVARIATES = ["shoulder_id", "patient_id", "side", "sex", "age_years", "height_cm", "weight_kg", "bmi_kg_m2",
-              "indication", "surgeon", "glenosphere"]
-INDICATIONS = {"CTA", "OA", "PTD", "RA", "OCD", "PA"}
-FIT_COLUMNS = ["magnification_preop_pct", "magnification_postop_pct", "clavicle_ratio", "iou_preop", "iou_postop",
-               "iou_clavicle"]
-COHORT_COLUMNS = COVARIATES + OUTPUT_COLUMNS + FIT_COLUMNS  # the columns of results/geometry/cohort.tsv
 
 
 def read_shoulder_sheet(path) -> pd.DataFrame:

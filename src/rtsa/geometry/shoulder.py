@@ -37,10 +37,9 @@ from rtsa.geometry.mesh import decimate
 from rtsa.geometry.overlap import Pose, check_contour
 from rtsa.geometry.projection import View, view_angles, view_hulls
 from rtsa.geometry.sphere import HumerusAxis, SphereMethod, humerus_axis
+from rtsa.geometry.columns import OUTPUT_COLUMNS
 from rtsa.lines import Line
 
-OUTPUT_COLUMNS = ["cor_medial_mm", "cor_inferior_mm", "prolongation_axial_mm", "prolongation_lateral_mm",
-                  "prolongation_total_mm", "change_medial_mm", "change_inferior_mm", "change_total_mm"]
 
 
 @dataclass(frozen=True, kw_only=True)
