@@ -25,7 +25,7 @@ def test_cohort_rules_run_on_a_cohort_table(workflow_copy, repo_config):
     assert (wd / "benchmarks/cohort/statistics.tsv").exists()
     # with the cohort table present, `all` includes the stage's outputs
     dry = run_snakemake(wd, "-n", "all")
-    assert "fig79_prolongation_by_surgeon" in dry.stdout and "fig80_prolongation_correlations" in dry.stdout
+    assert "figures_cohort" in dry.stdout  # the stage's one figure job (Fig. 73-81)
 
 
 @pytest.mark.workflow
@@ -35,4 +35,4 @@ def test_all_plans_the_cohort_stage_because_the_geometry_stage_makes_its_table(w
     wd = workflow_copy()
     dry = run_snakemake(wd, "-n", "all").stdout
     assert "geometry_cohort" in dry
-    assert "cohort_statistics" in dry and "fig81_correlation_matrix" in dry
+    assert "cohort_statistics" in dry and "figures_cohort" in dry

@@ -106,7 +106,7 @@ def test_figure_style_change_plans_only_figure_and_report_jobs(built):
     assert "report" in jobs
     not_figures = {j for j in jobs if j != "report" and not j.startswith("fig") and "figure" not in j}
     assert not_figures == set()
-    assert any(j.startswith("fig7") for j in jobs) and any(j.startswith("fig8") for j in jobs)
+    assert {"figures_magnification", "figures_cohort"} <= set(jobs)  # one figure job per stage
 
 
 def test_document_without_a_model_says_what_is_missing(built):

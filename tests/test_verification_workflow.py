@@ -11,7 +11,7 @@ from rtsa.io.tables import read_tsv
 from rtsa.io.tables import read_json
 
 GRIDS = {"rotation": [6, 12], "magnification": [89], "ratio": [100], "sphere_area": [20, 25], "nodes": [5000, 2000],
-         "resection": [1.5]}
+         "resection": [1.5], "centring": [0.0]}
 FIGS = ["fig51_sensitivity_rotation", "fig53_sensitivity_ratio"]
 
 
