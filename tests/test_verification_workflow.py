@@ -11,7 +11,8 @@ from rtsa.io.tables import read_tsv
 from rtsa.io.tables import read_json
 
 GRIDS = {"rotation": [6, 12], "magnification": [89], "ratio": [100], "sphere_area": [20, 25], "nodes": [5000, 2000],
-         "resection": [1.5], "centring": [0.0]}
+         "resection": [1.5]}
+CENTRING = [0.0]  # the schema requires the grid; its on-demand target reads the demo's truth (not run here)
 FIGS = ["fig51_sensitivity_rotation", "fig53_sensitivity_ratio"]
 
 
@@ -23,7 +24,7 @@ def test_stage3_runs_on_a_synthetic_sheet(tmp_path, workflow_copy, repo_config):
     cfg["geometry"].update({"rotation_increment_deg": 30.0, "magnification_range_pct": [11.0, 13.0],
                             "keep_views": 2, "mesh_nodes": 5000})
     cfg["verification"] = {"n_shoulders": 2, "seed": 1}
-    cfg["sensitivity"].update({"n_shoulders": 1, "seed": 2, "grids": GRIDS})
+    cfg["sensitivity"].update({"n_shoulders": 1, "seed": 2, "grids": {**GRIDS, "centring": CENTRING}})
     cfg["figures"]["dpi"] = 72
     wd = workflow_copy(cfg)
     targets = (["results/verification/virtual_surgery.tsv"]
