@@ -135,6 +135,28 @@ rule sensitivity_cells:
         "../scripts/sensitivity_cells.py"
 
 
+# an analysis that is not among sensitivity.analyses (e.g. the on-demand `resection`), asked for by
+# its table: one job per shoulder for that analysis alone
+SENS_ON_DEMAND = [a for a in VER.ANALYSES if a not in SENS_ANALYSES and a in SENS_CFG["grids"]]
+
+if SENS_ON_DEMAND:
+
+    use rule sensitivity_cells as sensitivity_cells_on_demand with:
+        output:
+            VER.SENS_CELLS,
+        wildcard_constraints:
+            analysis="|".join(SENS_ON_DEMAND),
+        params:
+            analyses=lambda wc: [wc.analysis],
+            grids=lambda wc: {wc.analysis: SENS_CFG["grids"][wc.analysis]},
+            cache=SENS_CFG["cache_scans"],
+            **VER_RUN,
+        log:
+            "logs/sensitivity/cells/{analysis}/{shoulder}.log",
+        benchmark:
+            "benchmarks/sensitivity/cells/{analysis}/{shoulder}.tsv"
+
+
 rule sensitivity_table:
     input:
         cells=lambda w: expand(VER.SENS_CELLS, analysis=w.analysis, shoulder=_drawn(checkpoints.sensitivity_selection)),
