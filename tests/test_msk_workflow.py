@@ -36,8 +36,11 @@ def test_stage_runs_and_reports_every_frame(repo_config, tmp_path):
     assert (summary["converged"] + summary["not_converged"] == summary["frames"]).all()
     t = pd.read_csv(wd / MSK / "load/anatomical/thelen/abd01_active.tsv", sep="\t")
     assert {"R_N", "Rx_N", "Ry_N", "Rz_N", "converged", "residual_Nm", "a:DeltoideusScapula_M"} <= set(t.columns)
-    for rel in ("logs/msk/geometry/anatomical/abd01.log", "benchmarks/msk/load/anatomical/mclean/shrug01.tsv"):
+    for rel in ("logs/msk/geometry/anatomical/abd01.log", "benchmarks/msk/load/anatomical/shrug01.tsv"):
         assert (wd / rel).stat().st_size > 0, rel
+    # one load job per trial solved both models
+    log = (wd / "logs/msk/load/anatomical/abd01.log").read_text()
+    assert "abd01 thelen active" in log and "abd01 mclean passive" in log
     motions = pd.read_csv(wd / MSK / "tab08_motions.tsv", sep="\t")
     assert list(motions["x_axis"]) == ["arm_elevation", "arm_elevation", "cor_displacement"]
 

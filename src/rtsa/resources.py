@@ -54,6 +54,13 @@ SENSITIVITY_CELLS_S_PER_VALUE = {
     "nodes": 33.1 / 6,
     "resection": 29.0 / 6,  # on demand (not in `all`): measured on the demo, 2 cores shared
 }
+#: the msk and surgery stages' jobs that each run several exports or solves: the slowest job of the
+#: one-per-item layout they replace (docs/cluster.md), per item: a (state, trial) geometry export,
+#: a (state, trial, muscle model) joint load, a row of the safe-zone grid (start-up included, so
+#: an overestimate)
+MSK_GEOMETRY_S = 3.8
+MSK_LOAD_S = 7.6
+GRID_ROW_S = 10.7
 #: figures_<stage>: seconds per figure drawn (a one-figure job took 2.2 s in the demo run, mostly start-up)
 FIGURE_S = 2.2
 #: sensitivity_cache_check (on demand, not in the demo run): the first shoulder's ratio and nodes

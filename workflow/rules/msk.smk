@@ -6,6 +6,7 @@ MSK_CFG = config["msk"]
 MSK_MODEL = msk_targets.model_file(config)
 MSK_TRIALS = list(MSK_CFG["trials"])
 MSK_SOLVER = msk_targets.solver_params(config)  # how every joint-load job solves
+MSK_LOAD_MODELS = msk_targets.load_models(config)  # the models each msk_load job solves
 
 _msk_problems = msk_targets.config_problems(config) if msk_enabled() else []
 if _msk_problems:
@@ -16,16 +17,17 @@ rule msk_geometry:
     """Per trial and model state: lengths, J^T f moment arms, arm force directions, gravity."""
     input:
         model=msk_model,
-        trial=lambda w: MSK.trial_file(config, w.trial),
+        trials=lambda w: [MSK.trial_file(config, w.trial)],
     output:
         MSK.GEOMETRY,
     wildcard_constraints:
         state="|".join(MSK_CFG["states"]),
         trial="|".join(MSK_TRIALS),
     params:
-        edits=lambda w: MSK_CFG["states"][w.state],
-        x_axis=lambda w: MSK.x_axis(config, w.trial),
-        step=lambda w: MSK_CFG["step"][MSK.x_axis(config, w.trial)],
+        jobs=lambda w: [(w.state, w.trial)],  # the script exports a list of (state, trial)
+        edits=lambda w: {w.state: MSK_CFG["states"][w.state]},
+        x_axis=lambda w: MSK.geometry_params(config, [w.trial])["x_axis"],
+        step=lambda w: MSK.geometry_params(config, [w.trial])["step"],
         max_frames=MSK_CFG["max_frames"],
         arm_bodies=MSK_CFG["arm_bodies"],
         coordinate_margin_deg=config["plausibility"]["coordinate_margin_deg"],
@@ -112,19 +114,21 @@ rule msk_curves:
 
 
 rule msk_load:
-    """Active and passive GH joint load of one trial, state and muscle model."""
+    """Active and passive GH joint load of one trial and state, every muscle model in one job (the
+    solver is ~0.3 s per model and trial, the job's start-up ~1 s; docs/performance.md)."""
     input:
-        geometry=MSK.GEOMETRY,
+        geometry=[MSK.GEOMETRY],
         muscles=MSK.TAB09,
         segments=MSK.TAB10,
     output:
-        active=MSK.LOAD.replace("{mode}", "active"),
-        passive=MSK.LOAD.replace("{mode}", "passive"),
+        MSK.job_load_tables(MSK.LOAD, [("{state}", "{trial}")], MSK_LOAD_MODELS),
     wildcard_constraints:
         state="|".join(MSK_CFG["states"]),
         trial="|".join(MSK_TRIALS),
-        model=MSK.MODELS,
     params:
+        jobs=lambda w: [(w.state, w.trial)],
+        models=MSK_LOAD_MODELS,
+        tables=lambda w: MSK.LOAD,  # a pattern the script fills in (a function: not expanded here)
         **MSK_SOLVER,
     group: "msk"
     threads: 1
@@ -132,9 +136,9 @@ rule msk_load:
         mem_mb=1024,
         runtime=2,
     log:
-        "logs/msk/load/{state}/{model}/{trial}.log",
+        "logs/msk/load/{state}/{trial}.log",
     benchmark:
-        "benchmarks/msk/load/{state}/{model}/{trial}.tsv"
+        "benchmarks/msk/load/{state}/{trial}.tsv"
     script:
         "../scripts/msk_load.py"
 

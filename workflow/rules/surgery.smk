@@ -1,20 +1,20 @@
 # Stage 6: virtual RTSA and the safe zone of humerus prolongation (thesis 4.6, 5.5-5.6).
 # See docs/surgery.md. Model states are edit lists of rtsa.surgery.edits, written with their
 # parameters (and the source of the RTSA numbers) to results/surgery/states.tsv; geometry and
-# joint load are the msk stage's rules (msk_geometry, msk_load) on those states.
+# joint load run the msk stage's scripts (msk_geometry.py, msk_load.py) on those states, all
+# full-trial states in one job each (docs/performance.md).
 from rtsa.surgery.states import fmt as _fmt, grid_spec as _grid_spec
 
 SURG = surgery_targets
 SURG_MSK_CFG = config["msk"]
 SURG_MODEL = msk_targets.model_file(config)
-SURG_TRIALS = list(SURG_MSK_CFG["trials"])
 SURG_CFG = config["surgery"]
 SURG_SZ = SURG_CFG["safe_zone"]
 SURG_GRID_T = list(SURG_SZ["trials"].values())
 SURG_PROL, SURG_LAT = _grid_spec(SURG_CFG)
 SURG_PROL_NAMES = [_fmt(p) for p in SURG_PROL]
 SURG_LAT_NAMES = [_fmt(v) for v in SURG_LAT]
-SURG_FULL = SURG.full_states(config)
+SURG_FULL_JOBS = SURG.full_jobs(config)  # (state, trial) of the full-trial exports
 SURG_GRID_FILES = [msk_targets.trial_file(config, t) for t in SURG_GRID_T]
 SURG_GRID_AXES = {t: msk_targets.x_axis(config, t) for t in SURG_GRID_T}
 SURG_ANGLES = {"angles": SURG_SZ["angles_deg"], "tolerance": SURG_SZ["angle_tolerance_deg"]}
@@ -22,10 +22,6 @@ SURG_ANGLES = {"angles": SURG_SZ["angles_deg"], "tolerance": SURG_SZ["angle_tole
 _surg_problems = SURG.config_problems(config) if msk_enabled() else []
 if _surg_problems:
     raise WorkflowError("surgery stage: " + "\n".join(_surg_problems))
-
-
-wildcard_constraints:
-    prol="|".join(p.replace(".", r"\.") for p in SURG_PROL_NAMES),
 
 
 rule surgery_states:
@@ -49,81 +45,89 @@ rule surgery_states:
         "../scripts/surgery_states.py"
 
 
-use rule msk_geometry as surgery_geometry with:
-    """Muscle geometry of a full trial on an RTSA-related model state (no_rc, rtsa, Fig. 107)."""
+rule surgery_geometry:
+    """Muscle geometry of the full trials of every RTSA-related model state (no_rc, rtsa, Fig. 107),
+    one job (each export ~0.5 s, a job's start-up ~1 s)."""
     input:
         model=SURG_MODEL,
-        trial=lambda w: msk_targets.trial_file(config, w.trial),
+        trials=[msk_targets.trial_file(config, t) for _, t in SURG_FULL_JOBS],
         states=SURG.STATES,
     output:
-        SURG.GEOMETRY,
-    wildcard_constraints:
-        state="|".join(SURG_FULL),
-        trial="|".join(SURG_TRIALS),
+        [SURG.GEOMETRY.format(state=s, trial=t) for s, t in SURG_FULL_JOBS],
     params:
-        edits=None,  # the state's edits come from the states table
-    log:
-        "logs/surgery/geometry/{state}/{trial}.log",
-    benchmark:
-        "benchmarks/surgery/geometry/{state}/{trial}.tsv"
-
-
-use rule msk_load as surgery_load with:
-    """Active and passive GH load of one RTSA-related state, trial and muscle model."""
-    input:
-        geometry=SURG.GEOMETRY,
-        muscles=msk_targets.TAB09,
-        segments=msk_targets.TAB10,
-    output:
-        active=SURG.LOAD.replace("{mode}", "active"),
-        passive=SURG.LOAD.replace("{mode}", "passive"),
-    wildcard_constraints:
-        state="|".join(SURG_FULL),
-        trial="|".join(SURG_TRIALS),
-        model=msk_targets.MODELS,
-    log:
-        "logs/surgery/load/{state}/{model}/{trial}.log",
-    benchmark:
-        "benchmarks/surgery/load/{state}/{model}/{trial}.tsv"
-
-
-# --------------------------------------------------------------------------- safe-zone grid
-rule surgery_grid_geometry:
-    """Geometry of one row of the grid (one prolongation, every lateralisation) at the angles only."""
-    input:
-        model=SURG_MODEL,
-        trials=SURG_GRID_FILES,
-        states=SURG.STATES,
-    output:
-        expand(SURG.GRID_ROW, prol="{prol}", lat=SURG_LAT_NAMES, trial=SURG_GRID_T),
-    params:
-        jobs=lambda w: SURG.grid_row_jobs(config, w.prol),
-        x_axis=SURG_GRID_AXES,
+        jobs=SURG_FULL_JOBS,
+        **msk_targets.geometry_params(config, [t for _, t in SURG_FULL_JOBS]),
+        max_frames=SURG_MSK_CFG["max_frames"],
         arm_bodies=SURG_MSK_CFG["arm_bodies"],
-        **SURG_ANGLES,
-    group: "grid"
+        coordinate_margin_deg=config["plausibility"]["coordinate_margin_deg"],
+    group: "msk"
     threads: 1
     resources:
         mem_mb=1024,
-        runtime=2,
+        runtime=RES.runtime_min(RES.MSK_GEOMETRY_S * len(SURG_FULL_JOBS)),
     log:
-        "logs/surgery/grid/p{prol}.log",
+        "logs/surgery/geometry.log",
     benchmark:
-        "benchmarks/surgery/grid/p{prol}.tsv"
+        "benchmarks/surgery/geometry.tsv"
     script:
-        "../scripts/surgery_grid_geometry.py"
+        "../scripts/msk_geometry.py"
 
 
-use rule surgery_grid_geometry as surgery_grid_reference with:
-    """The anatomical model (all muscles) at the grid's frames: the safe-zone boundary."""
+rule surgery_load:
+    """Active and passive GH load of every RTSA-related state and trial (surgery.model), one job."""
+    input:
+        geometry=[SURG.GEOMETRY.format(state=s, trial=t) for s, t in SURG_FULL_JOBS],
+        muscles=msk_targets.TAB09,
+        segments=msk_targets.TAB10,
     output:
-        expand(SURG.GRID_REFERENCE, trial=SURG_GRID_T),
+        msk_targets.job_load_tables(SURG.LOAD, SURG_FULL_JOBS, [SURG_CFG["model"]]),
     params:
-        jobs=[("grid_reference", t) for t in SURG_GRID_T],
+        jobs=SURG_FULL_JOBS,
+        models=[SURG_CFG["model"]],
+        tables=lambda w: SURG.LOAD,  # a pattern the script fills in
+        **msk_targets.solver_params(config),
+    group: "msk"
+    threads: 1
+    resources:
+        mem_mb=1024,
+        runtime=RES.runtime_min(RES.MSK_LOAD_S * len(SURG_FULL_JOBS)),
     log:
-        "logs/surgery/grid/reference.log",
+        "logs/surgery/load.log",
     benchmark:
-        "benchmarks/surgery/grid/reference.tsv"
+        "benchmarks/surgery/load.tsv"
+    script:
+        "../scripts/msk_load.py"
+
+
+# --------------------------------------------------------------------------- safe-zone grid
+# the grid's rows and its reference spread over a few jobs (rtsa.surgery.targets.grid_geometry_parts)
+for _k, _part in enumerate(SURG.grid_geometry_parts(config), start=1):
+
+    rule:
+        name:
+            f"surgery_grid_geometry_{_k}"
+        input:
+            model=SURG_MODEL,
+            trials=SURG_GRID_FILES,
+            states=SURG.STATES,
+        output:
+            [path for _, _, path in _part],
+        params:
+            jobs=[(state, trial) for state, trial, _ in _part],
+            x_axis=SURG_GRID_AXES,
+            arm_bodies=SURG_MSK_CFG["arm_bodies"],
+            **SURG_ANGLES,
+        group: "grid"
+        threads: 1
+        resources:
+            mem_mb=1024,
+            runtime=RES.runtime_min(RES.GRID_ROW_S * len(_part) / (len(SURG_LAT) * len(SURG_GRID_T))),
+        log:
+            f"logs/surgery/grid/geometry_{_k}.log",
+        benchmark:
+            f"benchmarks/surgery/grid/geometry_{_k}.tsv"
+        script:
+            "../scripts/surgery_grid_geometry.py"
 
 
 rule surgery_grid_load:

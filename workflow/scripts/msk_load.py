@@ -3,15 +3,23 @@ from rtsa.msk.io import load_geometry
 from rtsa.msk.stage import solve_load
 from rtsa.runlog import logged
 
+# One job solves every muscle model of params.models on each geometry of input.geometry (one
+# (state, trial) of params.jobs each) and writes the tables params.tables names (the rule's outputs).
 p = snakemake.params
+outputs = set(snakemake.output)
 with logged(snakemake.log[0]) as log:
-    geo = load_geometry(snakemake.input.geometry)
-    results = solve_load(geo, read_tsv(snakemake.input.muscles), read_tsv(snakemake.input.segments),
-                         snakemake.wildcards.model, p.constants, p.solver, p.equilibrium_coordinates,
-                         p.arm_bodies)
-    for mode, res in results.items():
-        write_tsv(res.table, snakemake.output[mode])
-        t = res.table
-        log.info("%s: %d frames, %d not converged, max residual %.3g N m, %.2f ms/frame (CPU %.2f)",
-                 mode, res.frames, int((~t["converged"]).sum()), t["residual_Nm"].max(),
-                 1000 * res.seconds / max(res.frames, 1), t["solve_cpu_ms"].mean())
+    tab9, tab10 = read_tsv(snakemake.input.muscles), read_tsv(snakemake.input.segments)
+    for (state, trial), path in zip(p.jobs, snakemake.input.geometry, strict=True):
+        geo = load_geometry(path)
+        for model in p.models:
+            results = solve_load(geo, tab9, tab10, model, p.constants, p.solver, p.equilibrium_coordinates,
+                                 p.arm_bodies)
+            for mode, res in results.items():
+                out = p.tables.format(state=state, model=model, trial=trial, mode=mode)
+                if out not in outputs:
+                    raise ValueError(f"{out} is not an output of this job ({sorted(outputs)})")
+                write_tsv(res.table, out)
+                t = res.table
+                log.info("%s %s %s %s: %d frames, %d not converged, max residual %.3g N m, %.2f ms/frame (CPU %.2f)",
+                         state, trial, model, mode, res.frames, int((~t["converged"]).sum()), t["residual_Nm"].max(),
+                         1000 * res.seconds / max(res.frames, 1), t["solve_cpu_ms"].mean())

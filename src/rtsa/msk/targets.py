@@ -20,6 +20,7 @@ FEASIBILITY = f"{MSK}/feasibility.tsv"
 PUBLISHED = f"{MSK}/published_comparison.tsv"
 OPENSIM_FRAMES = MSK + "/opensim/{trial}.tsv"
 MODELS = "haeufle|thelen|mclean|geyer"  # the four Hill-type models (wildcard constraint)
+MODES = ("active", "passive")
 
 
 def model_file(config) -> str:
@@ -46,6 +47,29 @@ def load_tables(config, states=None, models=None, trials=None, modes=("active", 
     return [LOAD.format(state=s, model=mo, trial=t, mode=md)
             for s, mo, t, md in product(states or m["load_states"], models or m["models"],
                                         trials or list(m["trials"]), modes)]
+
+
+def load_models(config) -> list[str]:
+    """The muscle models a joint-load job of this stage solves: msk.models, and the surgery
+    stage's model (its before/after comparisons read the anatomical tables of that model) when
+    it is not among them."""
+    models = list(config["msk"]["models"])
+    extra = config.get("surgery", {}).get("model")
+    return models + [extra] if extra and extra not in models else models
+
+
+def job_load_tables(pattern: str, jobs, models) -> list[str]:
+    """The load tables one joint-load job writes: for each (state, trial) of ``jobs``, each model
+    and mode, ``pattern`` (LOAD or the surgery stage's) filled in; a state or trial may be a
+    wildcard such as ``"{trial}"``. The order is the one the job solves them in."""
+    return [pattern.format(state=s, model=m, trial=t, mode=md) for s, t in jobs for m in models for md in MODES]
+
+
+def geometry_params(config, trials) -> dict:
+    """x axis and grid step per trial (what a geometry job needs besides its jobs)."""
+    m = config["msk"]
+    return {"x_axis": {t: x_axis(config, t) for t in trials},
+            "step": {t: m["step"][x_axis(config, t)] for t in trials}}
 
 
 def figure_load_inputs(config, motion: str, kind: str) -> list[str]:

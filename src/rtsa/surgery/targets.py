@@ -6,7 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from rtsa.msk import targets as msk_targets
-from rtsa.surgery.states import grid_spec, grid_state
+from rtsa.surgery.states import fmt, grid_spec, grid_state
 
 
 SURGERY = "results/surgery"
@@ -21,6 +21,10 @@ GRID_TRIAL_LOAD = SURGERY + "/grid/load_{gtrial}.tsv"
 GRID_LOAD = f"{SURGERY}/grid_load.tsv"
 SAFE_ZONE = f"{SURGERY}/safe_zone.tsv"
 COMPARISON_SUMMARY = f"{SURGERY}/comparison_summary.tsv"
+#: jobs the safe-zone grid's geometry is spread over (rows dealt out in order, the reference with the
+#: last): a job layout, not a setting of the analysis. Each grid row takes ~4 s of CPU, a job's
+#: start-up ~1.3 s; two jobs keep two cores busy (docs/performance.md)
+GRID_GEOMETRY_JOBS = 2
 PUBLISHED = f"{SURGERY}/published_comparison.tsv"
 
 
@@ -73,6 +77,12 @@ def full_states(config: dict) -> dict[str, list[str]]:
             "fig107_a": [comp["abduction"]], "fig107_b": [comp["abduction"]]}
 
 
+def full_jobs(config: dict) -> list[tuple[str, str]]:
+    """(state, trial) of every full-trial export, in the order the one geometry job and the one
+    load job of these states run them."""
+    return [(s, t) for s, trials in full_states(config).items() for t in trials]
+
+
 def state_config(config: dict) -> dict:
     """The part of the surgery config that defines the states (what states.tsv depends on)."""
     s = config["surgery"]
@@ -81,11 +91,25 @@ def state_config(config: dict) -> dict:
             "safe_zone": {k: s["safe_zone"][k] for k in ("prolongation_mm", "lateral_mm")}}
 
 
-def grid_row_jobs(config: dict, prol: str) -> list[tuple[str, str]]:
-    """(state, trial) of one grid row (one prolongation), in the rule's output order."""
-    _, lat = grid_spec(config["surgery"])
+def grid_geometry_parts(config: dict, n: int = GRID_GEOMETRY_JOBS) -> list[list[tuple[str, str, str]]]:
+    """The grid's geometry exports as at most ``n`` jobs: each a list of (state, trial, output
+    file). The rows (one prolongation, every lateralisation and trial) are dealt out in order, in
+    contiguous blocks whose sizes differ by at most one, larger blocks first; the anatomical
+    reference (the safe-zone boundary) goes with the last block."""
+    prol, lat = grid_spec(config["surgery"])
     trials = list(config["surgery"]["safe_zone"]["trials"].values())
-    return [(grid_state(float(prol), lt), t) for lt in lat for t in trials]
+    rows = [fmt(p) for p in prol]
+    k = max(1, min(n, len(rows)))
+    size, extra = divmod(len(rows), k)
+    parts, start = [], 0
+    for i in range(k):
+        stop = start + size + (1 if i < extra else 0)
+        part = [(grid_state(float(p), lt), t, GRID_ROW.format(prol=p, lat=fmt(lt), trial=t))
+                for p in rows[start:stop] for lt in lat for t in trials]
+        parts.append(part)
+        start = stop
+    parts[-1] += [("grid_reference", t, GRID_REFERENCE.format(trial=t)) for t in trials]
+    return parts
 
 
 def config_problems(config: dict) -> list[str]:
