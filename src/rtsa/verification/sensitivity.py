@@ -373,6 +373,27 @@ def memoised_scans(stats: dict | None = None):
             setattr(shoulder_mod, name, original)
 
 
+@contextlib.contextmanager
+def shared_cell_fits(on: bool = True):
+    """With ``on``, one :func:`rtsa.geometry.fitting.shared_fits` block around the cells of a job:
+    a contour fit (``Moving.fit``) of the same outline onto the same model view at the same scale
+    from the same starts with the same options is run once for all cells instead of once per
+    cell. The fit is deterministic and keyed by the exact bytes of its inputs, so every cell is
+    what it is without the block. The rotation analysis gains most: the views of 18, 24, 30, 36,
+    45, 72, 120 and 180 increments are views of the 360-increment grid (the angles are whole
+    degrees, computed exactly, and each view's hull is projected on its own), and a view's coarse
+    fits and magnification scan do not depend on the other views of the grid. The cells of the
+    other analyses change the scale (magnification, ratio) or the model (sphere_area, nodes) and
+    share little."""
+    if not on:
+        yield None
+        return
+    from rtsa.geometry.fitting import shared_fits
+
+    with shared_fits() as cache:
+        yield cache
+
+
 # ------------------------------------------------------------------------------------------
 # one analysis on one shoulder, and the tables
 # ------------------------------------------------------------------------------------------
@@ -386,24 +407,52 @@ def run_default(inputs: ShoulderInputs, base) -> dict:
     return res
 
 
+#: the analyses a warm start applies to: they change the model (sphere, axis, views), not the
+#: magnification, so their preoperative scan can search the default fit's neighbourhood in M
+WARM_ANALYSES = ("sphere_area", "nodes")
+
+
+def warm_settings(settings, default_result: dict, steps: int):
+    """``settings`` with the preoperative magnification scan restricted to ``steps`` grid steps
+    either side of the default fit's magnification (the grid values of the configured scan; the
+    views, the clavicle and the postoperative fit are searched as configured). ``settings``
+    itself when the magnification is fixed or the range is a single value."""
+    from rtsa.geometry.fitting import magnification_values
+
+    if settings.fixed_magnification_pct is not None or steps is None:
+        return settings
+    grid = magnification_values(*settings.magnification_range_pct, settings.magnification_step_pct)
+    if len(grid) < 2:
+        return settings
+    j = int(np.argmin(np.abs(grid - float(default_result["preop_fit"]["magnification_pct"]))))
+    sel = grid[max(0, j - int(steps)): j + int(steps) + 1]
+    return replace(settings, magnification_range_pct=(float(sel[0]), float(sel[-1])))
+
+
 def run_analysis(inputs: ShoulderInputs, analysis: str, values, base, *, default_result: dict | None = None,
-                 label: str = "", cache: bool) -> pd.DataFrame:
-    """Every grid value of one analysis on one shoulder -> long table rows (see module doc)."""
+                 label: str = "", cache: bool, warm_start_steps: int | None = None) -> pd.DataFrame:
+    """Every grid value of one analysis on one shoulder -> long table rows (see module doc).
+
+    ``warm_start_steps`` (None: off, the exact path): the cells of ``WARM_ANALYSES`` scan the
+    preoperative magnification only within that many steps of the default fit's
+    (:func:`warm_settings`); a different search, so a cell can differ from the exact one
+    (docs/verification.md)."""
     values = [float(v) for v in values]
+    warm = warm_start_steps is not None and analysis in WARM_ANALYSES and default_result is not None
     for v in values:
         overrides(analysis, v)  # validates the whole grid before any fit
     marked = marked_value(analysis, values, base, default_result)
     recs = []
     stats: dict = {}
     ctx = memoised_scans(stats) if cache else contextlib.nullcontext()
-    with ctx:
+    with shared_cell_fits(cache), ctx:
         for v in values:
             s = settings_for(analysis, v, base)
             t0 = time.perf_counter()
             if same_settings(s, default_result):
                 res, err, reused = default_result, "", True
             else:
-                res, err = run_cell(inputs, s)
+                res, err = run_cell(inputs, warm_settings(s, default_result, warm_start_steps) if warm else s)
                 reused = False
             dt = time.perf_counter() - t0
             rec = cell_record(analysis, v, "grid", res, err, label=label, shoulder_id=inputs.shoulder_id,
@@ -506,21 +555,23 @@ def analysis_job(sheet_path, selection_path, default_path, shoulder_id: str, ana
 
 
 def shoulder_job(sheet_path, selection_path, default_path, shoulder_id: str, grids: dict, run, *,
-                 cache: bool) -> dict[str, pd.DataFrame]:
+                 cache: bool, warm_start_steps: int | None = None) -> dict[str, pd.DataFrame]:
     """Every analysis of ``grids`` (analysis -> values) on one drawn shoulder -> analysis -> its
     long-table rows, as :func:`analysis_job` per analysis gives them. The work the analyses have in
     common is done once: the radiographs, the CT series and its surface (decimated per node count),
-    the default fit, and (``cache``) every humerus scan and clavicle fit with the same inputs."""
+    the default fit, and (``cache``) every humerus scan, clavicle fit and contour fit with the same
+    inputs (:func:`memoised_scans`, :func:`shared_cell_fits`). ``warm_start_steps``: see
+    :func:`run_analysis` (None: exact)."""
     unknown = [a for a in grids if a not in ANALYSES]
     if unknown:
         raise ValueError(f"unknown sensitivity analysis {unknown}; one of {', '.join(ANALYSES)}")
     inputs, base, default, label = _job_setup(sheet_path, selection_path, default_path, shoulder_id, run)
     stats: dict = {}
     out = {}
-    with memoised_scans(stats) if cache else contextlib.nullcontext():
+    with shared_cell_fits(cache), memoised_scans(stats) if cache else contextlib.nullcontext():
         for analysis in (a for a in ANALYSES if a in grids):
             out[analysis] = run_analysis(inputs, analysis, grids[analysis], base, default_result=default, label=label,
-                                         cache=cache)
+                                         cache=cache, warm_start_steps=warm_start_steps)
     return out
 
 
@@ -575,4 +626,5 @@ def cache_check(sheet_path, selection_path, default_path, cells_path, shoulder_i
 __all__ = ["cache_check", "analysis_job", "shoulder_job", "table_job", "ANALYSES", "VALUE_LABEL", "LONG_COLUMNS", "RESULT_COLUMNS",
            "overrides", "settings_for", "default_value", "marked_value", "optimised_value", "ShoulderInputs",
            "load_inputs", "run_cell", "run_default", "run_analysis", "memoised_scans", "aggregate",
-           "display_table", "value_text", "cell_record", "same_settings"]
+           "display_table", "value_text", "cell_record", "same_settings", "shared_cell_fits", "warm_settings",
+           "WARM_ANALYSES"]
