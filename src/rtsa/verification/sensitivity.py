@@ -375,7 +375,7 @@ def memoised_scans(stats: dict | None = None):
 
 @contextlib.contextmanager
 def shared_cell_fits(on: bool = True):
-    """With ``on``, one :func:`rtsa.geometry.fitting.shared_fits` block around the cells of a job:
+    """With ``on``, one :func:`rtsa.geometry.fitting.shared_fits` block around the cells of an analysis:
     a contour fit (``Moving.fit``) of the same outline onto the same model view at the same scale
     from the same starts with the same options is run once for all cells instead of once per
     cell. The fit is deterministic and keyed by the exact bytes of its inputs, so every cell is
@@ -445,7 +445,7 @@ def run_analysis(inputs: ShoulderInputs, analysis: str, values, base, *, default
     recs = []
     stats: dict = {}
     ctx = memoised_scans(stats) if cache else contextlib.nullcontext()
-    with shared_cell_fits(cache), ctx:
+    with shared_cell_fits(cache), ctx:  # the fit cache lives for one analysis (its cells share fits)
         for v in values:
             s = settings_for(analysis, v, base)
             t0 = time.perf_counter()
@@ -560,7 +560,8 @@ def shoulder_job(sheet_path, selection_path, default_path, shoulder_id: str, gri
     long-table rows, as :func:`analysis_job` per analysis gives them. The work the analyses have in
     common is done once: the radiographs, the CT series and its surface (decimated per node count),
     the default fit, and (``cache``) every humerus scan, clavicle fit and contour fit with the same
-    inputs (:func:`memoised_scans`, :func:`shared_cell_fits`). ``warm_start_steps``: see
+    inputs (:func:`memoised_scans` for the job, :func:`shared_cell_fits` per analysis: the analyses
+    share no contour fits that a shared scan does not already cover). ``warm_start_steps``: see
     :func:`run_analysis` (None: exact)."""
     unknown = [a for a in grids if a not in ANALYSES]
     if unknown:
@@ -568,7 +569,7 @@ def shoulder_job(sheet_path, selection_path, default_path, shoulder_id: str, gri
     inputs, base, default, label = _job_setup(sheet_path, selection_path, default_path, shoulder_id, run)
     stats: dict = {}
     out = {}
-    with shared_cell_fits(cache), memoised_scans(stats) if cache else contextlib.nullcontext():
+    with memoised_scans(stats) if cache else contextlib.nullcontext():
         for analysis in (a for a in ANALYSES if a in grids):
             out[analysis] = run_analysis(inputs, analysis, grids[analysis], base, default_result=default, label=label,
                                          cache=cache, warm_start_steps=warm_start_steps)
