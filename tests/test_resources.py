@@ -90,4 +90,4 @@ def test_geometry_resources_grow_with_the_ct_series(tmp_path):
     sheet.write_text(f"shoulder_id\tct\nA\t{small}\nB\t{large}\n")
     assert RES.ct_of(sheet, "A") == str(small) and RES.ct_of(sheet, "C") == ""
     assert RES.largest_ct(sheet) == str(large)
-    assert RES.sensitivity_cells_s("rotation", 2) == pytest.approx(2 * 74.1 / 9)
+    assert RES.sensitivity_cells_s("rotation", 2) == pytest.approx(2 * 74.1 * 0.64 / 9)

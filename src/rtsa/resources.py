@@ -45,9 +45,11 @@ GEOMETRY_SEARCH_CHECK_S = 27.9
 VERIFICATION_SHOULDER_S = 10.8
 #: centring_shoulder: seconds per film version (one shoulder regenerated and measured; slowest demo job 25.5 s for 6)
 CENTRING_VERSION_S = 4.3
-#: sensitivity_cells: seconds per grid value of each analysis (slowest shoulder / grid length)
+#: sensitivity_cells: seconds per grid value of each analysis (slowest shoulder / grid length);
+#: rotation x 0.64 since its cells share their views' contour fits (in-process CPU of the three
+#: drawn shoulders 64.8 -> 41.6 s, docs/performance.md)
 SENSITIVITY_CELLS_S_PER_VALUE = {
-    "rotation": 74.1 / 9,
+    "rotation": 74.1 * 0.64 / 9,
     "magnification": 30.9 / 8,
     "ratio": 15.9 / 12,
     "sphere_area": 67.0 / 12,
@@ -57,8 +59,9 @@ SENSITIVITY_CELLS_S_PER_VALUE = {
 #: figures_<stage>: seconds per figure drawn (a one-figure job took 2.2 s in the demo run, mostly start-up)
 FIGURE_S = 2.2
 #: sensitivity_cache_check (on demand, not in the demo run): the first shoulder's ratio and nodes
-#: analyses without the scan cache, estimated as three times their cached cells
-SENSITIVITY_CACHE_CHECK_S = 3 * (15.9 + 33.1)
+#: analyses without the scan cache, estimated as three times their cached cells, and its rotation
+#: analysis without the shared fits (as it was before they were shared)
+SENSITIVITY_CACHE_CHECK_S = 3 * (15.9 + 33.1) + 74.1
 
 
 def mem_mb(max_rss_mb: float) -> int:

@@ -196,8 +196,9 @@ rule sensitivity_table:
 
 
 # On demand (not in `all`): the first drawn shoulder's analyses re-run without the scan cache and
-# compared with the cached cells at the file's precision.
-CACHE_CHECK_ANALYSES = ["ratio", "nodes"]
+# the shared contour fits, and compared with the cached cells at the file's precision (rotation:
+# the analysis whose cells share the most fits).
+CACHE_CHECK_ANALYSES = ["rotation", "ratio", "nodes"]
 
 
 rule sensitivity_cache_check:
