@@ -41,9 +41,12 @@ surface once (each node count of the nodes analysis decimates that surface, exac
 ``load_humerus`` would), the default fit of the shoulder is the geometry stage's result and is
 reused for every cell whose settings equal it, and :func:`memoised_scans` caches the humerus
 scans and the clavicle fit by the exact bytes of their inputs - the clavicle fit is the same in
-every cell but the ratio analysis's, the preoperative scan the same in every ratio cell. The
-results are identical by construction (tests/test_sensitivity_unit.py checks it; rule
-sensitivity_cache_check compares with a run without the cache).
+every cell but the ratio analysis's, the preoperative scan the same in every ratio cell - and
+:func:`shared_cell_fits` shares the single contour fits among the cells of an analysis (the
+rotation grids' views are views of the finest grid). The results are identical by construction
+(tests/test_sensitivity_unit.py, tests/test_sensitivity_warm.py check it; rule
+sensitivity_cache_check compares with a run without the caches). The optional warm start
+(:func:`warm_settings`, config ``sensitivity.warm_start``) is not exact and off by default.
 """
 
 from __future__ import annotations
