@@ -360,8 +360,6 @@ sensitivity:                     # stage 3: one setting varied at a time, Tab. 3
   seed: 4212                     # seed of the draw
   analyses: [rotation, magnification, ratio, sphere_area, nodes] # analyses that `all` builds
   cache_scans: true              # reuse byte-identical humerus scans, clavicle fits and contour fits within a job (same results, faster)
-  warm_start: false              # true: the sphere_area and nodes cells scan the preop magnification only near the default fit's (warm_start_magnification_steps); not exact, docs/verification.md; false = the geometry stage's full scan
-  warm_start_magnification_steps: 3 # with warm_start: grid steps (geometry.magnification_step_pct) either side of the default fit's preop magnification [-]
   grids:                         # values of each analysis
     rotation: [18, 24, 30, 36, 45, 72, 120, 180, 360]            # increments to the full circle
     magnification: [80, 85, 87, 90, 93, 95, 100, 105]            # contour scale 100/(1+M/100) [%]

@@ -25,13 +25,6 @@ properties:
   cache_scans:
     type: boolean
     description: "Reuse a humerus scan, clavicle fit or contour fit within a job when its inputs are byte-identical (same results, less time)."
-  warm_start:
-    type: boolean
-    description: "true: the sphere_area and nodes cells scan the preoperative magnification only within warm_start_magnification_steps of the default fit's (a different search: not exact, docs/verification.md); false: the geometry stage's full scan."
-  warm_start_magnification_steps:
-    type: integer
-    minimum: 0
-    description: "With warm_start: grid steps of geometry.magnification_step_pct either side of the default fit's preoperative magnification [-]."
   grids:
     type: object
     additionalProperties: false
@@ -69,4 +62,4 @@ properties:
   centring_in_document:
     type: boolean
     description: "true: `all` builds the centring analysis (demo only) and the document has its chapter; false: only the target `centring`."
-required: [n_shoulders, seed, analyses, cache_scans, warm_start, warm_start_magnification_steps, grids, centring_direction, centring_in_document]
+required: [n_shoulders, seed, analyses, cache_scans, grids, centring_direction, centring_in_document]

@@ -113,8 +113,6 @@ rule verification_table:
 SENS_ANALYSES = VER.analyses(config)
 SENS_JOBS_PER_SHOULDER = 2  # a job layout, not a setting of the analyses (docs/performance.md)
 SENS_PARTS = sensitivity_parts(SENS_ANALYSES, SENS_JOBS_PER_SHOULDER)
-# sensitivity.warm_start: the sphere_area and nodes cells scan M near the default fit (None: exact)
-SENS_WARM_STEPS = SENS_CFG["warm_start_magnification_steps"] if SENS_CFG["warm_start"] else None
 
 for _k, _part in enumerate(SENS_PARTS, start=1):
 
@@ -132,7 +130,6 @@ for _k, _part in enumerate(SENS_PARTS, start=1):
             analyses=_part,
             grids={a: SENS_CFG["grids"][a] for a in _part},
             cache=SENS_CFG["cache_scans"],
-            warm_start_steps=SENS_WARM_STEPS,
             **VER_RUN,
         threads: 1
         resources:
@@ -161,7 +158,6 @@ if SENS_ON_DEMAND:
             analyses=lambda wc: [wc.analysis],
             grids=lambda wc: {wc.analysis: SENS_CFG["grids"][wc.analysis]},
             cache=SENS_CFG["cache_scans"],
-            warm_start_steps=SENS_WARM_STEPS,
             **VER_RUN,
         resources:
             mem_mb=lambda wc, input: RES.geometry_mem_mb(_shoulder_ct(wc, input)),

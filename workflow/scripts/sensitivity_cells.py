@@ -7,8 +7,7 @@ with logged(snakemake.log[0]) as log:
     p = snakemake.params
     run = geometry_run(p.settings, (snakemake.input.statistics or [None])[0], p.threshold_hu, radiograph_kw=p.radiograph)
     cells = shoulder_job(snakemake.input.sheet, snakemake.input.selection, snakemake.input.default,
-                         snakemake.wildcards.shoulder, dict(p.grids), run, cache=p.cache,
-                         warm_start_steps=p.warm_start_steps)
+                         snakemake.wildcards.shoulder, dict(p.grids), run, cache=p.cache)
     for analysis, path in zip(p.analyses, snakemake.output):
         write_tsv(cells[analysis], path)
         log.info("%s: %d rows -> %s", analysis, len(cells[analysis]), path)

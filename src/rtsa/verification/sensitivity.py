@@ -44,9 +44,9 @@ scans and the clavicle fit by the exact bytes of their inputs - the clavicle fit
 every cell but the ratio analysis's, the preoperative scan the same in every ratio cell - and
 :func:`shared_cell_fits` shares the single contour fits among the cells of an analysis (the
 rotation grids' views are views of the finest grid). The results are identical by construction
-(tests/test_sensitivity_unit.py, tests/test_sensitivity_warm.py check it; rule
-sensitivity_cache_check compares with a run without the caches). The optional warm start
-(:func:`warm_settings`, config ``sensitivity.warm_start``) is not exact and off by default.
+(tests/test_sensitivity_unit.py, tests/test_sensitivity_shared_fits.py check it; rule
+sensitivity_cache_check compares with a run without the caches). Searches warm-started from the
+default fit were tried and not kept: they change printed digits of Tab. 6-7 (docs/verification.md).
 """
 
 from __future__ import annotations
@@ -410,38 +410,10 @@ def run_default(inputs: ShoulderInputs, base) -> dict:
     return res
 
 
-#: the analyses a warm start applies to: they change the model (sphere, axis, views), not the
-#: magnification, so their preoperative scan can search the default fit's neighbourhood in M
-WARM_ANALYSES = ("sphere_area", "nodes")
-
-
-def warm_settings(settings, default_result: dict, steps: int):
-    """``settings`` with the preoperative magnification scan restricted to ``steps`` grid steps
-    either side of the default fit's magnification (the grid values of the configured scan; the
-    views, the clavicle and the postoperative fit are searched as configured). ``settings``
-    itself when the magnification is fixed or the range is a single value."""
-    from rtsa.geometry.fitting import magnification_values
-
-    if settings.fixed_magnification_pct is not None or steps is None:
-        return settings
-    grid = magnification_values(*settings.magnification_range_pct, settings.magnification_step_pct)
-    if len(grid) < 2:
-        return settings
-    j = int(np.argmin(np.abs(grid - float(default_result["preop_fit"]["magnification_pct"]))))
-    sel = grid[max(0, j - int(steps)): j + int(steps) + 1]
-    return replace(settings, magnification_range_pct=(float(sel[0]), float(sel[-1])))
-
-
 def run_analysis(inputs: ShoulderInputs, analysis: str, values, base, *, default_result: dict | None = None,
-                 label: str = "", cache: bool, warm_start_steps: int | None = None) -> pd.DataFrame:
-    """Every grid value of one analysis on one shoulder -> long table rows (see module doc).
-
-    ``warm_start_steps`` (None: off, the exact path): the cells of ``WARM_ANALYSES`` scan the
-    preoperative magnification only within that many steps of the default fit's
-    (:func:`warm_settings`); a different search, so a cell can differ from the exact one
-    (docs/verification.md)."""
+                 label: str = "", cache: bool) -> pd.DataFrame:
+    """Every grid value of one analysis on one shoulder -> long table rows (see module doc)."""
     values = [float(v) for v in values]
-    warm = warm_start_steps is not None and analysis in WARM_ANALYSES and default_result is not None
     for v in values:
         overrides(analysis, v)  # validates the whole grid before any fit
     marked = marked_value(analysis, values, base, default_result)
@@ -455,7 +427,7 @@ def run_analysis(inputs: ShoulderInputs, analysis: str, values, base, *, default
             if same_settings(s, default_result):
                 res, err, reused = default_result, "", True
             else:
-                res, err = run_cell(inputs, warm_settings(s, default_result, warm_start_steps) if warm else s)
+                res, err = run_cell(inputs, s)
                 reused = False
             dt = time.perf_counter() - t0
             rec = cell_record(analysis, v, "grid", res, err, label=label, shoulder_id=inputs.shoulder_id,
@@ -558,14 +530,13 @@ def analysis_job(sheet_path, selection_path, default_path, shoulder_id: str, ana
 
 
 def shoulder_job(sheet_path, selection_path, default_path, shoulder_id: str, grids: dict, run, *,
-                 cache: bool, warm_start_steps: int | None = None) -> dict[str, pd.DataFrame]:
+                 cache: bool) -> dict[str, pd.DataFrame]:
     """Every analysis of ``grids`` (analysis -> values) on one drawn shoulder -> analysis -> its
     long-table rows, as :func:`analysis_job` per analysis gives them. The work the analyses have in
     common is done once: the radiographs, the CT series and its surface (decimated per node count),
     the default fit, and (``cache``) every humerus scan, clavicle fit and contour fit with the same
     inputs (:func:`memoised_scans` for the job, :func:`shared_cell_fits` per analysis: the analyses
-    share no contour fits that a shared scan does not already cover). ``warm_start_steps``: see
-    :func:`run_analysis` (None: exact)."""
+    share no contour fits that a shared scan does not already cover)."""
     unknown = [a for a in grids if a not in ANALYSES]
     if unknown:
         raise ValueError(f"unknown sensitivity analysis {unknown}; one of {', '.join(ANALYSES)}")
@@ -575,7 +546,7 @@ def shoulder_job(sheet_path, selection_path, default_path, shoulder_id: str, gri
     with memoised_scans(stats) if cache else contextlib.nullcontext():
         for analysis in (a for a in ANALYSES if a in grids):
             out[analysis] = run_analysis(inputs, analysis, grids[analysis], base, default_result=default, label=label,
-                                         cache=cache, warm_start_steps=warm_start_steps)
+                                         cache=cache)
     return out
 
 
@@ -630,5 +601,4 @@ def cache_check(sheet_path, selection_path, default_path, cells_path, shoulder_i
 __all__ = ["cache_check", "analysis_job", "shoulder_job", "table_job", "ANALYSES", "VALUE_LABEL", "LONG_COLUMNS", "RESULT_COLUMNS",
            "overrides", "settings_for", "default_value", "marked_value", "optimised_value", "ShoulderInputs",
            "load_inputs", "run_cell", "run_default", "run_analysis", "memoised_scans", "aggregate",
-           "display_table", "value_text", "cell_record", "same_settings", "shared_cell_fits", "warm_settings",
-           "WARM_ANALYSES"]
+           "display_table", "value_text", "cell_record", "same_settings", "shared_cell_fits"]
