@@ -257,26 +257,42 @@ def _pair(**kw):
 
 def test_cohort_table_adds_intervals_and_refuses_a_missing_shoulder():
     cohort, results = _cohort_and_results(draws=10)
-    table = summary.cohort_table(cohort, results, COMPONENTS, 0.95)
+    table = summary.cohort_table(cohort, results, COMPONENTS, 0.95, coverage_factor_kind="welch_satterthwaite")
     assert list(table.columns) == list(cohort.columns) + summary.interval_columns(COMPONENTS)
     for c in COMPONENTS:
         assert (table[f"{c}_lo"] < table[f"{c}_hi"]).all() and (table[f"{c}_sd"] > 0).all()
         # without a method term the reported interval is the draws' percentile interval
         assert (table[f"{c}_lo"] == table[f"{c}_annotation_lo"]).all() and (table[f"{c}_method_sd"] == 0).all()
+        assert table[f"{c}_nu_eff"].isna().all() and table[f"{c}_k"].isna().all()
+    with pytest.raises(ValueError, match="coverage_factor"):
+        summary.cohort_table(cohort, results, COMPONENTS, 0.95, coverage_factor_kind="student")
     del results["S0"]
     with pytest.raises(Exception, match="S0"):
-        summary.cohort_table(cohort, results, COMPONENTS, 0.95)
+        summary.cohort_table(cohort, results, COMPONENTS, 0.95, coverage_factor_kind="normal")
 
 
 def test_interval_columns_with_the_method_term_widen_by_the_total_sd():
-    cohort, results = _cohort_and_results(draws=10)
+    cohort, results = _cohort_and_results(draws=10)  # 9 usable draws: 8 degrees of freedom
     method = {COMPONENTS[0]: 0.8}
-    table = summary.cohort_table(cohort, results, COMPONENTS, 0.95, method)
+    table = summary.cohort_table(cohort, results, COMPONENTS, 0.95, method, {COMPONENTS[0]: 5},
+                                 coverage_factor_kind="normal")
     z = sps.norm.ppf(0.975)
     c = COMPONENTS[0]
     half = z * np.sqrt(table[f"{c}_sd"] ** 2 + 0.8 ** 2)
     assert np.allclose(table[f"{c}_lo"], cohort[c] - half) and np.allclose(table[f"{c}_hi"], cohort[c] + half)
-    assert (table[f"{c}_method_sd"] == 0.8).all()
+    assert (table[f"{c}_method_sd"] == 0.8).all() and np.allclose(table[f"{c}_k"], z)
+    # the GUM's coverage factor: Student t at the Welch-Satterthwaite degrees of freedom of the total SD
+    ws = summary.cohort_table(cohort, results, COMPONENTS, 0.95, method, {COMPONENTS[0]: 5},
+                              coverage_factor_kind="welch_satterthwaite")
+    sd = ws[f"{c}_sd"].to_numpy(float)
+    assert (ws["draws_usable"] == 9).all()
+    nu = (sd ** 2 + 0.64) ** 2 / (sd ** 4 / 8 + 0.8 ** 4 / 5)
+    assert np.allclose(ws[f"{c}_nu_eff"], nu) and ((nu >= 5) & (nu <= 13)).all()
+    assert np.allclose(ws[f"{c}_k"], sps.t.ppf(0.975, nu))
+    assert np.allclose(ws[f"{c}_hi"] - ws[f"{c}_lo"], 2 * sps.t.ppf(0.975, nu) * np.sqrt(sd ** 2 + 0.64))
+    assert ((ws[f"{c}_hi"] - ws[f"{c}_lo"]) > (table[f"{c}_hi"] - table[f"{c}_lo"])).all()
+    with pytest.raises(Exception, match="degrees of freedom"):  # no dof for a term: no t factor
+        summary.cohort_table(cohort, results, COMPONENTS, 0.95, method, coverage_factor_kind="welch_satterthwaite")
     assert ((table[f"{c}_hi"] - table[f"{c}_lo"]) > (table[f"{c}_annotation_hi"] - table[f"{c}_annotation_lo"])).all()
     for other in COMPONENTS[1:]:  # a component without a term keeps its percentile interval
         assert (table[f"{other}_lo"] == table[f"{other}_annotation_lo"]).all()
@@ -300,8 +316,9 @@ def test_method_error_is_the_rms_of_the_converged_virtual_surgeries():
     for k, c in enumerate(comps):
         v = np.array(vals[src[c]][:3])
         assert table.loc[c, "rms_mm"] == pytest.approx(np.sqrt(np.mean(v ** 2))) and table.loc[c, "n"] == 3
+        assert table.loc[c, "dof"] == 3  # an RMS about the known zero: one degree of freedom per surgery
     none = summary.method_error_table(None, comps, "none")
-    assert (none["rms_mm"] == 0).all()
+    assert (none["rms_mm"] == 0).all() and none["dof"].isna().all()
     with pytest.raises(Exception, match="two or more"):
         summary.method_error_table(_virtual_surgery(vals, [True, False, False, False]), comps, "virtual_surgery")
     with pytest.raises(Exception, match="change_total_mm"):
@@ -341,15 +358,15 @@ def test_monte_carlo_intervals_cover_a_known_truth_at_their_nominal_rate():
         rows.append({"shoulder_id": f"C{i}", "x": est[0], "y": est[1],
                      **{f"{c}_{k}": iv[c][k] for c in ("x", "y") for k in ("lo", "hi", "sd")},
                      "true_x": cor[0], "true_y": cor[1]})
-    df = pd.DataFrame(rows)
+    df = pd.DataFrame(rows).assign(draws_usable=n_draws)
     truth = pd.DataFrame({"shoulder_id": df["shoulder_id"], "x": df["true_x"], "y": df["true_y"]})
-    cov = summary.coverage_table(df, truth, ["x", "y"], 0.95)
+    cov = summary.coverage_table(df, truth, ["x", "y"], 0.95, coverage_factor_kind="welch_satterthwaite")
     for r in cov.itertuples():
         assert abs(r.coverage - 0.95) <= 0.04, cov
         assert r.ci_low <= r.coverage <= r.ci_high and r.n_shoulders == n_cases
     # an interval too narrow (half the noise) is caught as under-covering
     narrow = df.assign(**{f"{c}_{k}": df[c] + (df[f"{c}_{k}"] - df[c]) / 3 for c in ("x", "y") for k in ("lo", "hi")})
-    low = summary.coverage_table(narrow, truth, ["x", "y"], 0.95)
+    low = summary.coverage_table(narrow, truth, ["x", "y"], 0.95, coverage_factor_kind="welch_satterthwaite")
     assert (low.loc[low.interval == "percentile", "coverage"] < 0.85).all()
     assert not low.loc[low.interval == "percentile", "nominal_in_ci"].any()
 
@@ -370,6 +387,8 @@ def test_method_error_from_the_sensitivity_spread_about_each_default():
     ms_rot = np.mean(np.square([-0.5, 1.0, 0.0]))  # deviations from each patient's default, converged only
     ms_nodes = np.mean(np.square([0.0, 0.3]))
     assert got["rms_mm"] == pytest.approx(np.sqrt(ms_rot + ms_nodes)) and got["n"] == 5
+    # one degree of freedom per patient and analysis (rotation: G1 and G2, nodes: G1), by Welch-Satterthwaite
+    assert got["dof"] == pytest.approx((ms_rot + ms_nodes) ** 2 / (ms_rot ** 2 / 2 + ms_nodes ** 2 / 1))
     with pytest.raises(Exception, match="no column"):
         summary.sensitivity_method_error({"rotation": rot}, ["cor_inferior_mm"])
     with pytest.raises(Exception, match="converged default"):
@@ -383,6 +402,70 @@ def test_coverage_tolerance_is_the_binomial_ci_of_the_cohort():
     assert not summary.coverage_check(27, 32, 0.95) and not summary.coverage_check(13, 32, 0.95)
     ks = [k for k in range(33) if summary.coverage_check(k, 32, 0.95)]
     assert ks == list(range(28, 33))
+
+
+# ------------------------------------------------------------------------------ coverage factor (GUM G.4)
+
+
+def test_coverage_factor_is_the_t_quantile_at_the_degrees_of_freedom():
+    # t_0.975 of the printed tables (JCGM 100:2008, Table G.2): nu 1, 5, 10, 30, inf
+    for nu, t in ((1, 12.706), (5, 2.571), (10, 2.228), (30, 2.042), (np.inf, 1.960)):
+        assert summary.coverage_factor(nu, 0.95, "welch_satterthwaite") == pytest.approx(t, abs=5e-4)
+    assert summary.coverage_factor(5, 0.99, "welch_satterthwaite") == pytest.approx(4.032, abs=5e-4)
+    got = summary.coverage_factor(np.array([4.0, 8.0, 0.0]), 0.95, "welch_satterthwaite")
+    assert got[:2] == pytest.approx([2.776, 2.306], abs=5e-4) and np.isnan(got[2])  # no dof: no factor
+    assert summary.coverage_factor(np.array([3.0, 100.0]), 0.95, "normal") == pytest.approx([1.959964, 1.959964], abs=1e-6)
+    with pytest.raises(ValueError, match="coverage_factor"):
+        summary.coverage_factor(5, 0.95, "t")
+
+
+def test_welch_satterthwaite_effective_degrees_of_freedom():
+    ws = summary.welch_satterthwaite
+    assert ws([1.0, 1.0], [4, 4]) == pytest.approx(8.0)  # two equal terms: the dof add up
+    assert ws([0.7], [5]) == pytest.approx(5.0)
+    assert ws([0.4, 0.8], [19, 5]) == pytest.approx(0.8 ** 2 / (0.4 ** 4 / 19 + 0.8 ** 4 / 5), rel=1e-12)
+    assert ws([0.4, 0.8], [19, 5]) == pytest.approx(7.686, abs=1e-3)  # worked by hand
+    assert ws([0.0, 0.8], [4, 5]) == pytest.approx(5.0)  # a zero term drops out
+    assert ws([0.3, 0.8], [np.inf, 5]) > 5.0  # an exactly known term only adds dof
+    assert np.isnan(ws([0.0, 0.0], [4, 5]))
+    rng = np.random.default_rng(0)
+    u, nu = rng.uniform(0.01, 2, (3, 200)), rng.integers(1, 40, (3, 200)).astype(float)
+    got = ws(list(u), list(nu))
+    assert got.shape == (200,) and (got >= nu.min(axis=0) - 1e-9).all() and (got <= nu.sum(axis=0) + 1e-9).all()
+    with pytest.raises(ValueError, match="degrees of freedom"):
+        ws([1.0, 1.0], [4])
+
+
+def test_the_t_interval_holds_the_nominal_rate_where_z_under_covers():
+    """200 synthetic studies of 32 shoulders, as the demo is built: each shoulder's value carries an
+    annotation error (SD 0.4 mm, which 5 draws resample: SD_draws with 4 dof) and a method error
+    (SD 0.8 mm), whose SD each study estimates as the RMS of 5 virtual surgeries (5 dof). The
+    interval value +- k sqrt(SD_draws^2 + SD_method^2) with the GUM's k = t(nu_eff) holds the true
+    value at the nominal 0.95 (Welch-Satterthwaite is an approximation: 0.95 +- 0.015); with the
+    normal quantile it under-covers (below 0.93; about 0.915)."""
+    rng = np.random.default_rng(16)
+    studies, n, draws, s_d, s_m, n_vs = 200, 32, 5, 0.4, 0.8, 5
+    cov = {"welch_satterthwaite": [0, 0, []], "normal": [0, 0, []]}
+    for _ in range(studies):
+        truth = rng.uniform(0, 20, n)
+        est = truth + rng.normal(0, s_d, n) + rng.normal(0, s_m, n)
+        sd = (est[:, None] + rng.normal(0, s_d, (n, draws))).std(axis=1, ddof=1)
+        rms = float(np.sqrt(np.mean(rng.normal(0, s_m, n_vs) ** 2)))
+        ids = [f"C{i}" for i in range(n)]
+        results = {i: {"intervals": {"x": {"lo": np.nan, "hi": np.nan, "sd": sd[k]}}, "draws_usable": draws}
+                   for k, i in enumerate(ids)}
+        cohort = pd.DataFrame({"shoulder_id": ids, "x": est})
+        true = pd.DataFrame({"shoulder_id": ids, "x": truth})
+        for kind, acc in cov.items():
+            table = summary.cohort_table(cohort, results, ["x"], 0.95, {"x": rms}, {"x": n_vs}, coverage_factor_kind=kind)
+            row = summary.coverage_table(table, true, ["x"], 0.95, coverage_factor_kind=kind).set_index("interval")
+            acc[0] += int(row.loc["normal_with_method", "covered"])
+            acc[1] += int(row.loc["normal_with_method", "n_shoulders"])
+            acc[2].append(row.loc["normal_with_method", "k"])
+    rate = {kind: acc[0] / acc[1] for kind, acc in cov.items()}
+    assert abs(rate["welch_satterthwaite"] - 0.95) < 0.015, rate
+    assert rate["normal"] < 0.93, rate
+    assert np.median(cov["welch_satterthwaite"][2]) > 2.2 and np.allclose(cov["normal"][2], 1.95996, atol=1e-4)
 
 
 def test_the_method_term_restores_coverage_that_the_annotation_noise_alone_misses():
@@ -404,10 +487,12 @@ def test_the_method_term_restores_coverage_that_the_annotation_noise_alone_misse
     vs = pd.DataFrame({"row": "patient", "converged": True, "medial_shift_mm": rng.normal(bias, spread, 12)})
     rms = float(summary.method_error_table(vs, ["cor_medial_mm"], "virtual_surgery")["rms_mm"].iloc[0])
     assert rms == pytest.approx(np.sqrt(np.mean(vs["medial_shift_mm"] ** 2)))
-    table = summary.cohort_table(cohort, results, ["x"], 0.95, {"x": rms})
-    cov = summary.coverage_table(table, pd.DataFrame({"shoulder_id": cohort["shoulder_id"], "x": truth}), ["x"], 0.95)
+    table = summary.cohort_table(cohort, results, ["x"], 0.95, {"x": rms}, {"x": 12},
+                                 coverage_factor_kind="welch_satterthwaite")
+    cov = summary.coverage_table(table, pd.DataFrame({"shoulder_id": cohort["shoulder_id"], "x": truth}), ["x"], 0.95,
+                                 coverage_factor_kind="welch_satterthwaite")
     cov = cov.set_index("interval")
-    assert set(cov.index) == {"percentile", "normal", "normal_with_method"}
+    assert set(cov.index) == {"percentile", "normal", "normal_with_method", "normal_with_method_z"}
     assert cov.loc["percentile", "coverage"] < 0.85 and not cov.loc["percentile", "nominal_in_ci"]
     with_m = cov.loc["normal_with_method"]
     assert summary.coverage_check(int(with_m["covered"]), int(with_m["n_shoulders"]), 0.95, 0.99), cov
@@ -485,3 +570,4 @@ def test_the_config_section_is_complete():
     assert cfg["in_document"] is False  # on demand by default
     assert project_config()["cohort"]["outcome"] in cfg["components"]
     assert dataclasses.fields(Window) and cfg["contour_noise_mm"] > 0
+    assert cfg["coverage_factor"] in summary.COVERAGE_FACTORS

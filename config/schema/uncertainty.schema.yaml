@@ -53,7 +53,11 @@ properties:
   method_error:
     type: string
     enum: [none, virtual_surgery, sensitivity]
-    description: "The method's own error added to each interval (docs/uncertainty.md): none = the annotation noise only; virtual_surgery = the RMS of the converged virtual surgeries' apparent displacement per component (results/verification/virtual_surgery.tsv, expected zero by construction); sensitivity = the spread of the sensitivity analyses method_error_analyses about each patient's default cell (results/sensitivity/<analysis>.tsv); never the demo's ground truth. Intervals: value +- z sqrt(SD_draws^2 + SD_method^2)."
+    description: "The method's own error added to each interval (docs/uncertainty.md): none = the annotation noise only; virtual_surgery = the RMS of the converged virtual surgeries' apparent displacement per component (results/verification/virtual_surgery.tsv, expected zero by construction); sensitivity = the spread of the sensitivity analyses method_error_analyses about each patient's default cell (results/sensitivity/<analysis>.tsv); never the demo's ground truth. Intervals: value +- k sqrt(SD_draws^2 + SD_method^2), k as coverage_factor."
+  coverage_factor:
+    type: string
+    enum: [welch_satterthwaite, normal]
+    description: "Coverage factor k of the reported interval value +- k sqrt(SD_draws^2 + SD_method^2) when a method-error term is used (docs/uncertainty.md): welch_satterthwaite = the Student t quantile at the Welch-Satterthwaite effective degrees of freedom nu_eff = u_c^4 / sum(u_i^4 / nu_i) (JCGM 100:2008, G.4), with draws_usable - 1 degrees of freedom for SD_draws and the method-error table's dof for SD_method; normal = the normal quantile z of uncertainty.level. With method_error: none the reported interval is the draws' percentile interval either way."
   method_error_analyses:
     type: array
     minItems: 1
@@ -61,4 +65,4 @@ properties:
     items: {type: string, enum: [rotation, magnification, ratio, sphere_area, nodes, resection]}
     description: "Sensitivity analyses whose spread is the method error with method_error: sensitivity: settings the method could equally have run with (the view grid, the mesh density), not deliberate perturbations of a fitted value or settings past the method's domain [-]."
 required: [in_document, draws, seed, level, components, contour_noise_mm, edge_noise_mm, view_window_steps, magnification_window_steps,
-           clavicle_window_steps, jitter_grid, method_error, method_error_analyses]
+           clavicle_window_steps, jitter_grid, method_error, coverage_factor, method_error_analyses]

@@ -7,8 +7,9 @@ from rtsa.uncertainty import targets as uncertainty_targets
 UNC = uncertainty_targets
 UNC_CFG = config["uncertainty"]
 # what the per-shoulder jobs use (uncertainty.in_document only decides which targets collect them,
-# method_error only how the cohort rule combines their draws)
-UNC_RUN = {k: v for k, v in UNC_CFG.items() if k not in ("in_document", "method_error", "method_error_analyses")}
+# method_error and coverage_factor only how the cohort rule combines their draws)
+UNC_RUN = {k: v for k, v in UNC_CFG.items()
+           if k not in ("in_document", "method_error", "method_error_analyses", "coverage_factor")}
 
 
 rule uncertainty_edge_noise:
@@ -95,6 +96,7 @@ rule uncertainty_cohort:
     params:
         components=UNC_CFG["components"],
         level=UNC_CFG["level"],
+        coverage_factor=UNC_CFG["coverage_factor"],
         cohort=config["cohort"],
     localrule: True
     threads: 1
@@ -119,6 +121,7 @@ rule uncertainty_validation:
     params:
         components=UNC_CFG["components"],
         level=UNC_CFG["level"],
+        coverage_factor=UNC_CFG["coverage_factor"],
     localrule: True
     threads: 1
     resources:

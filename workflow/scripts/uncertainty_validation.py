@@ -5,6 +5,7 @@ from rtsa.uncertainty.summary import coverage_table
 with logged(snakemake.log[0]) as log:
     cohort = read_tsv(snakemake.input.cohort, dtype={"shoulder_id": str})
     truth = read_tsv(snakemake.input.truth, dtype={"shoulder_id": str})
-    table = coverage_table(cohort, truth, snakemake.params.components, snakemake.params.level)
+    table = coverage_table(cohort, truth, snakemake.params.components, snakemake.params.level,
+                           coverage_factor_kind=snakemake.params.coverage_factor)
     log.info("coverage:\n%s", table.to_string())
     write_tsv(table, snakemake.output[0])
