@@ -164,12 +164,16 @@ def test_warm_started_refit_of_the_unperturbed_input_returns_the_default(demo_sh
 
     settings = geometry_settings(**SMALL)
     default, mesh = run_shoulder(demo_shoulder, ".", settings, **geometry_run_kw())
-    # the refit is the method's own steps: with every view and the configured scans it is measure_shoulder
+    # the refit is measure_shoulder: with every view and the configured scans it is the default exactly
     pre, post = _radiographs(demo_shoulder, settings)
-    model = method._model(mesh, settings)
+    model = method.humerus_model(mesh, settings)
     same = refit(model, pre, post, side=demo_shoulder["side"], glenosphere=demo_shoulder["glenosphere"],
                  settings=settings, views=list(range(len(model.angles))))
     assert same["results"] == default["results"] and same["preop_fit"] == default["preop_fit"]
+    assert same["postop_fit"] == default["postop_fit"] and same["clavicle_fit"] == default["clavicle_fit"]
+    # a prebuilt model gives measure_shoulder's result exactly (the model is not built again)
+    kw = dict(side=demo_shoulder["side"], glenosphere=demo_shoulder["glenosphere"], settings=settings)
+    assert method.measure_shoulder(None, pre, post, model=model, **kw) == method.measure_shoulder(mesh, pre, post, **kw)
     out = shoulder_uncertainty(demo_shoulder, default, settings, noise=Noise(0.35, 0.05), window=Window(0, 2, 2, True),
                                draws=3, seed=5, components=COMPONENTS, level=0.95, **geometry_run_kw())
     check = out["warm_start"]

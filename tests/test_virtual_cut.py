@@ -77,7 +77,9 @@ def _virtual(mesh, pre, cut: str):
     s = virtual_settings(cheap_settings(rotation_increment_deg=10.0, keep_views=4, postop_view_window_deg=0.0),
                          {**CUT, "virtual_cut": cut})
     if cut == "model_margin":
-        s, _ = margin_cut(mesh, pre, s, CUT["margin_outline_tolerance_mm"])
+        s, _, model = margin_cut(mesh, pre, s, CUT["margin_outline_tolerance_mm"])
+        # the cut's humerus model is the one the measurement fits (not built again)
+        return measure_shoulder(None, pre, None, side="L", glenosphere="concentric", settings=s, model=model)
     return measure_shoulder(mesh, pre, None, side="L", glenosphere="concentric", settings=s)
 
 

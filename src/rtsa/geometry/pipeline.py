@@ -134,23 +134,28 @@ def load_shoulder(row: dict, root, settings: GeometrySettings, *, threshold_hu: 
 
 
 def run_shoulder(row: dict, root, settings: GeometrySettings, *, threshold_hu: float, radiograph_kw: dict,
-                 parallax: dict | None = None):
+                 parallax: dict | None = None, model=None):
     """One shoulder from its sheet row (paths relative to ``root``) -> (result, mesh).
 
     ``threshold_hu`` is config geometry.bone_threshold_hu, ``radiograph_kw`` the spacing arguments
     of :func:`load_radiograph` (config magnification.spacing_tag, spacing_fallback, device_correction),
     ``parallax`` config geometry.parallax (None or correct false: the thesis's method; true: the
     clavicle contours corrected to the joint plane, :mod:`rtsa.geometry.parallax`; the virtual
-    surgery, one film, is never corrected)."""
+    surgery, one film, is never corrected). ``model``: the humerus model of this shoulder's CT
+    already built with ``settings`` (:func:`rtsa.geometry.shoulder.humerus_model`; not with the
+    parallax correction)."""
     root = Path(root)
     mesh, pre, post = load_shoulder(row, root, settings, threshold_hu=threshold_hu, radiograph_kw=radiograph_kw)
     par = check_config(parallax)
     if par is not None and post is not None:
+        if model is not None:
+            raise ValueError("run_shoulder: a prebuilt model is not passed to the parallax-corrected measurement")
         res = measure_with_parallax(mesh, pre, post, films_of(row, root, {"preop": pre, "postop": post}),
                                     side=row["side"], glenosphere=row["glenosphere"], settings=settings,
                                     depth_mm=par["clavicle_depth_mm"])
     else:
-        res = measure_shoulder(mesh, pre, post, side=row["side"], glenosphere=row["glenosphere"], settings=settings)
+        res = measure_shoulder(mesh, pre, post, side=row["side"], glenosphere=row["glenosphere"], settings=settings,
+                               model=model)
     res["shoulder_id"] = row["shoulder_id"]
     res["patient_id"] = row["patient_id"]
     res["segmentation_unit"] = segmentation_unit(row, settings)

@@ -300,8 +300,11 @@ class _Model:
     hulls: list[np.ndarray]  # the views' convex hulls (model frame)
 
 
-def _model(mesh, s: GeometrySettings) -> _Model:
-    """Decimate the mesh to ``mesh_nodes``, fit sphere and axis, project the views."""
+def humerus_model(mesh, s: GeometrySettings) -> _Model:
+    """The humerus model :func:`measure_shoulder` fits: the mesh decimated to ``mesh_nodes``, its
+    sphere and axis, the projected views. Built once, it can be passed to :func:`measure_shoulder`
+    (``model``) for several fits of the same CT (the uncertainty stage's draws, the virtual
+    surgery after its cut)."""
     if s.mesh_nodes is not None and len(mesh.vertices) > s.mesh_nodes:
         mesh = decimate(mesh, s.mesh_nodes)
     verts = np.asarray(mesh.vertices)
@@ -310,6 +313,9 @@ def _model(mesh, s: GeometrySettings) -> _Model:
     angles = view_angles(s.rotation_increment_deg)
     views = view_hulls(verts, axis, s.rotation_increment_deg)
     return _Model(mesh, verts, normals, axis, angles, views, [v.hull for v in views])
+
+
+_model = humerus_model  # the name the method's steps use
 
 
 def sphere_method(s: GeometrySettings) -> SphereMethod:
@@ -565,24 +571,45 @@ def _closed_outline(points, fn) -> list:
 
 
 def measure_shoulder(mesh, preop: RadiographInput, postop: RadiographInput | None, *, side: str,
-                     glenosphere: str, settings: GeometrySettings) -> dict:
+                     glenosphere: str, settings: GeometrySettings, model: _Model | None = None,
+                     preop_views=None) -> dict:
     """Run the method on one shoulder; return a JSON-serialisable dict (see module doc). A fit
-    that its scans repeat is run once (:func:`rtsa.geometry.fitting.shared_fits`: same results)."""
+    that its scans repeat is run once (:func:`rtsa.geometry.fitting.shared_fits`: same results).
+
+    ``model``: the humerus model of ``mesh`` already built (:func:`humerus_model` with the same
+    settings; ``mesh`` is then not read and may be None). ``preop_views``: view indices the
+    preoperative fit searches instead of every view (the uncertainty stage's window around a
+    shoulder's own solution), each refined as the full search would (``keep_views`` as
+    configured); the postoperative view is then the best within ``postop_view_window_deg`` of the
+    preoperative one (the thesis's rule: the joint rule's alternative pair would search the views
+    left out)."""
     with shared_fits():
-        return _measure_shoulder(mesh, preop, postop, side=side, glenosphere=glenosphere, settings=settings)
+        return _measure_shoulder(mesh, preop, postop, side=side, glenosphere=glenosphere, settings=settings,
+                                 model=model, preop_views=preop_views)
+
+
+def _fit_preop_views(preop: RadiographInput, model: _Model, mags: np.ndarray, s: GeometrySettings,
+                     views) -> ScanResult:
+    """The preoperative fit over the given view indices, ``keep_views`` as configured."""
+    return scan_humerus(_outline(preop.humerus, s), model.hulls, model.angles, mags, search=s.search,
+                        keep_views=s.keep_views, min_iou=s.min_iou_humerus, views=views)
 
 
 def _measure_shoulder(mesh, preop: RadiographInput, postop: RadiographInput | None, *, side: str,
-                      glenosphere: str, settings: GeometrySettings) -> dict:
+                      glenosphere: str, settings: GeometrySettings, model: _Model | None = None,
+                      preop_views=None) -> dict:
     if side not in ("L", "R"):
         raise ValueError(f"side must be L or R, got {side!r}")
     if glenosphere not in ("concentric", "eccentric"):
         raise ValueError(f"glenosphere must be concentric or eccentric, got {glenosphere!r}")
     s = settings
-    model = _model(mesh, s)
+    if model is None:
+        model = _model(mesh, s)
     mags = _magnifications(s)
     _check_contours(preop, postop, s)
     joint = None
+    if preop_views is not None and s.virtual_surgery:
+        raise ValueError("preop_views restricts a measured shoulder's fit, not the virtual surgery")
     if s.virtual_surgery:
         pre_fit = _fit_preop(preop, model, mags, s)
         postop = virtual_postop(preop, pre_fit.fit.pose, model.axis.sphere.radius, side, s)
@@ -591,6 +618,11 @@ def _measure_shoulder(mesh, preop: RadiographInput, postop: RadiographInput | No
         post_fit, post_hulls, res = _fit_postop(postop, model, pre_fit, m_post, s)
     elif postop is None:
         raise ValueError("postop segmentation is required unless virtual_surgery is set")
+    elif preop_views is not None:
+        pre_fit = _fit_preop_views(preop, model, mags, s, list(preop_views))
+        cl = _fit_clavicle(preop, postop, s)
+        m_post = _postop_magnifications(pre_fit, cl, mags, s)
+        post_fit, post_hulls, res = _fit_postop(postop, model, pre_fit, m_post, s)
     else:
         cl = _fit_clavicle(preop, postop, s)
         pre_fit, post_fit, m_post, post_hulls, res, joint = _fit_humerus_pair(preop, postop, model, mags, cl, s)
@@ -648,4 +680,4 @@ def _measure_shoulder(mesh, preop: RadiographInput, postop: RadiographInput | No
     }
 
 
-__all__ = ["GeometrySettings", "RadiographInput", "measure_shoulder", "virtual_postop", "OUTPUT_COLUMNS"]
+__all__ = ["GeometrySettings", "RadiographInput", "measure_shoulder", "humerus_model", "virtual_postop", "OUTPUT_COLUMNS"]

@@ -10,8 +10,8 @@ either side of the default preoperative magnification, the clavicle scan a windo
 ``clavicle_steps`` steps either side of the default ratio (then refined as configured); the
 postoperative views stay within the configured window of the preoperative one. Within the
 windows the search is the geometry stage's (:func:`rtsa.geometry.fitting.scan_humerus`, same
-settings), and the refit is the method's steps of :func:`rtsa.geometry.shoulder.measure_shoulder`
-(its helpers, so the two cannot drift apart; the humerus model is built once per shoulder).
+settings), and the refit is :func:`rtsa.geometry.shoulder.measure_shoulder` itself, given the
+humerus model (built once per shoulder) and the window of preoperative views.
 
 Why a view window: the humerus's projections at views some 60-90 deg apart can have nearly the
 same hull, so a global search may hop between two such views from one draw to the next (or on
@@ -37,7 +37,7 @@ import numpy as np
 
 from rtsa.errors import InputDataError
 from rtsa.geometry import shoulder as method
-from rtsa.geometry.fitting import magnification_values, scan_humerus
+from rtsa.geometry.fitting import magnification_values
 from rtsa.geometry.pipeline import load_humerus, load_radiograph
 from rtsa.geometry.shoulder import OUTPUT_COLUMNS, GeometrySettings, RadiographInput
 from rtsa.uncertainty.noise import perturb_contour, perturb_edge
@@ -90,23 +90,11 @@ def view_window(model, default: dict, steps: int) -> list[int]:
 def refit(model, pre: RadiographInput, post: RadiographInput, *, side: str, glenosphere: str,
           settings: GeometrySettings, views: list[int]) -> dict:
     """The method on one (perturbed) segmentation with the preoperative views restricted to
-    ``views``: the steps of :func:`rtsa.geometry.shoulder.measure_shoulder` (preoperative fit,
-    clavicle, postoperative fit, implant COR, decomposition); returns its ``results``, fits and
-    convergence as measure_shoulder does."""
-    s = settings
-    mags = method._magnifications(s)
-    method._check_contours(pre, post, s)
-    pre_fit = scan_humerus(method._outline(pre.humerus, s), model.hulls, model.angles, mags, search=s.search,
-                           keep_views=s.keep_views, min_iou=s.min_iou_humerus, views=views)
-    cl = method._fit_clavicle(pre, post, s)
-    m_post = method._postop_magnifications(pre_fit, cl, mags, s)
-    post_fit, _, _ = method._fit_postop(post, model, pre_fit, m_post, s)
-    frame = method._CommonFrame(pre_fit.fit.pose.scale, cl.fit.pose)
-    hp = method._humerus_points(model, pre_fit.fit.pose, post_fit.fit.pose, frame)
-    cor_postop, _, _ = method._implant_cor(post, glenosphere, frame, hp.cor_preop, s)
-    out = method._decomposition(hp.cor_preop, cor_postop, hp.head_centre_postop, hp.axis_postop, side)
-    return {"results": out, "converged": bool(pre_fit.converged and post_fit.converged and cl.converged),
-            "preop_fit": pre_fit.as_dict(), "postop_fit": post_fit.as_dict(), "clavicle_fit": cl.as_dict()}
+    ``views``: :func:`rtsa.geometry.shoulder.measure_shoulder` with the prebuilt humerus
+    ``model`` and ``preop_views``; returns its ``results``, fits and convergence."""
+    res = method.measure_shoulder(None, pre, post, side=side, glenosphere=glenosphere, settings=settings,
+                                  model=model, preop_views=views)
+    return {k: res[k] for k in ("results", "converged", "preop_fit", "postop_fit", "clavicle_fit")}
 
 
 def perturbed(r: RadiographInput, noise: Noise, magnification_pct: float, rng: np.random.Generator) -> RadiographInput:
@@ -166,7 +154,7 @@ def interval_table(draws: list[dict], components, level: float) -> dict:
 def run_draws(mesh, pre: RadiographInput, post: RadiographInput, default: dict, *, side: str, glenosphere: str,
               settings: GeometrySettings, noise: Noise, window: Window, draws: int, seed, log=None) -> tuple[dict, list[dict]]:
     """The warm-start check (the unperturbed refit) and ``draws`` perturbed refits of one shoulder."""
-    model = method._model(mesh, settings)
+    model = method.humerus_model(mesh, settings)
     views = view_window(model, default, window.view_steps)
     kw = dict(side=side, glenosphere=glenosphere, views=views)
     t0 = time.process_time()

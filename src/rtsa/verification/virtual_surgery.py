@@ -111,25 +111,27 @@ def margin_line(full_hull: np.ndarray, resected_hull: np.ndarray, radius: float,
     return centre, vt[0] / np.linalg.norm(vt[0])
 
 
-def margin_cut(mesh, pre, settings, tol_mm: float):
+def margin_cut(mesh, pre, settings, tol_mm: float, model=None):
     """``settings`` with ``virtual_cut_line`` for ``virtual_cut: model_margin``: the geometry
-    stage's model of ``mesh`` and preoperative fit of ``pre`` (the functions
+    stage's model of ``mesh`` (:func:`rtsa.geometry.shoulder.humerus_model`, or ``model`` when
+    already built) and preoperative fit of ``pre`` (the functions
     :func:`rtsa.geometry.shoulder.measure_shoulder` runs, so the fit is the one it repeats), the
     model's resection (``geometry.resection_rule``, as the postoperative fit's model), and
     :func:`margin_line` between the full and the resected model's outlines in the fitted view.
-    Returns (settings, the preoperative fit)."""
+    Returns (settings, the preoperative fit, the model: pass it to measure_shoulder)."""
     from rtsa.geometry import shoulder
     from rtsa.geometry.projection import project
 
     s = settings
-    model = shoulder._model(mesh, s)
+    if model is None:
+        model = shoulder.humerus_model(mesh, s)
     pre_fit = shoulder._fit_preop(pre, model, shoulder._magnifications(s), s)
     res = shoulder.resection(model.verts, model.axis, s, normals=model.normals, edges=model.mesh.edges_unique)
     kept = project(model.verts[res.keep], model.axis, pre_fit.angle_deg)
     hull = np.asarray(shapely.MultiPoint(kept).convex_hull.exterior.coords)[:-1]
     point, direction = margin_line(model.hulls[pre_fit.view_index], hull, model.axis.sphere.radius, tol_mm)
     line = tuple(float(v) for v in (*point, *direction))
-    return replace(s, virtual_cut_line=line), pre_fit
+    return replace(s, virtual_cut_line=line), pre_fit, model
 
 
 def virtual_surgery_record(result: dict, label: str) -> dict:
@@ -155,8 +157,9 @@ def virtual_surgery_record(result: dict, label: str) -> dict:
 
 def _virtual_run(row: dict, root, settings, cut: dict, *, threshold_hu: float, radiograph_kw: dict):
     """``run_shoulder`` with the virtual surgery; with ``model_margin`` the cut is found first
-    (:func:`margin_cut`, on the mesh and radiograph ``run_shoulder`` reads) and the repeated
-    humerus scan is taken from the cache (:func:`rtsa.verification.sensitivity.memoised_scans`)."""
+    (:func:`margin_cut`, on the mesh and radiograph ``run_shoulder`` reads), its humerus model is
+    the one the measurement fits (not built again) and the repeated humerus scan is taken from
+    the cache (:func:`rtsa.verification.sensitivity.memoised_scans`)."""
     from rtsa.geometry.pipeline import load_humerus, load_radiograph, radiograph_kwargs, run_shoulder
     from rtsa.verification.sensitivity import memoised_scans
 
@@ -170,8 +173,8 @@ def _virtual_run(row: dict, root, settings, cut: dict, *, threshold_hu: float, r
                             stl_orientation=s.stl_orientation)
         pre = load_radiograph(root / row["preop_radiograph"], root / row["preop_segmentation"], postop=False,
                               min_contour_points=s.min_contour_points, **radiograph_kwargs(row, radiograph_kw, s))
-        s, pre_fit = margin_cut(mesh, pre, s, float(cut[MARGIN_KEY]))
-        res = run_shoulder(row, root, s, **run_kw)[0]
+        s, pre_fit, model = margin_cut(mesh, pre, s, float(cut[MARGIN_KEY]))
+        res = run_shoulder(row, root, s, model=model, **run_kw)[0]
     if res["preop_fit"]["view_index"] != pre_fit.view_index or res["preop_fit"]["pose"] != pre_fit.fit.pose.as_dict():
         raise ValueError("the preoperative fit of the virtual surgery differs from the one its cut was found with")
     return res
