@@ -350,8 +350,8 @@ def coverage_table(cohort: pd.DataFrame, truth: pd.DataFrame, components, level:
                          "rms_error_mm": float(np.sqrt(np.mean(((est - true)[ok]) ** 2))) if n else np.nan,
                          "mean_sd_mm": float(np.mean(sd[ok])) if n else np.nan,
                          "method_sd_mm": float(np.mean(m[ok])) if n else np.nan,
-                         "nu_eff": float(np.median(nu[ok])) if n and np.isfinite(nu[ok]).any() else np.nan,
-                         "k": float(np.median(k[ok])) if n and np.isfinite(k[ok]).any() else np.nan})
+                         "nu_eff": float(np.nanmedian(nu[ok])) if n and np.isfinite(nu[ok]).any() else np.nan,
+                         "k": float(np.nanmedian(k[ok])) if n and np.isfinite(k[ok]).any() else np.nan})
     return pd.DataFrame(rows)
 
 
