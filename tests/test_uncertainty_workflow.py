@@ -3,8 +3,9 @@
 
 The demo geometry is built here (no other test builds the whole 32-shoulder cohort with its
 OpenSim anatomy), with the configuration as committed except the number of draws: 5 draws per
-shoulder instead of 20 keep the test inside the suite's budget. The coverage factor accounts for
-them: the draws' SD then has 4 degrees of freedom (Welch-Satterthwaite, uncertainty.coverage_factor).
+shoulder instead of 20; the coverage factor accounts for them: the draws' SD then has 4 degrees of
+freedom (Welch-Satterthwaite, uncertainty.coverage_factor). Marked `validation`: not in the default
+`pytest` run (the suite's 15-minute budget), run by `pytest -m validation` and by CI after the suite.
 
 Cost (docs/uncertainty.md "Coverage on the demo"): 571 CPU s (user + sys of `time pytest` on this
 file, the shared 2-core machine at a load of 6-7: 21 min wall), about 5 min wall on 2 idle cores."""
@@ -17,7 +18,7 @@ from conftest import copy_workflow, load_config, needs_msk_model, run_snakemake
 from rtsa.io.tables import read_tsv
 from rtsa.uncertainty import summary
 
-pytestmark = [pytest.mark.workflow, needs_msk_model]
+pytestmark = [pytest.mark.workflow, pytest.mark.validation, needs_msk_model]
 
 DRAWS = 5
 COVERAGE = "results/uncertainty/coverage.tsv"
