@@ -116,7 +116,7 @@ def fake_shoulder(tmp_path, monkeypatch):
         return RadiographInput(humerus=np.zeros((3, 2)), clavicle=clav.copy(), spacing_mm=(SPACING, SPACING),
                                path=str(seg_path))
 
-    def measure(mesh, pre, post, *, side, glenosphere, settings):
+    def measure(mesh, pre, post, *, side, glenosphere, settings, model=None):
         calls.append((pre.clavicle.copy(), post.clavicle.copy()))
         return _fake_result(12.0, 14.0, float(len(calls)))
 
