@@ -45,6 +45,7 @@ rule geometry_shoulder:
         row=_shoulder_row,
         **GEO_RUN,
     group: "shoulder"
+    priority: 10  # on the path to the cohort means and the RTSA stage (docs/performance.md)
     threads: 1
     resources:
         mem_mb=lambda wc, input: RES.geometry_mem_mb(_ct(input)),
@@ -86,6 +87,7 @@ rule geometry_cohort:
         cohort=report(GEO.COHORT, caption="../report/geometry_cohort.rst", category="5.2 Geometry"),
         exclusions=report(GEO.EXCLUSIONS, caption="../report/geometry_exclusions.rst", category="5.2 Geometry"),
     localrule: True
+    priority: 10  # on the path to the cohort means and the RTSA stage (docs/performance.md)
     threads: 1
     resources:
         mem_mb=1024,

@@ -33,6 +33,7 @@ rule surgery_states:
     params:
         cfg=SURG.state_config(config),
     localrule: True
+    priority: 10  # on the path to the cohort means and the RTSA stage (docs/performance.md)
     threads: 1
     resources:
         mem_mb=768,
@@ -61,6 +62,7 @@ rule surgery_geometry:
         arm_bodies=SURG_MSK_CFG["arm_bodies"],
         coordinate_margin_deg=config["plausibility"]["coordinate_margin_deg"],
     group: "msk"
+    priority: 10  # on the path to the cohort means and the RTSA stage (docs/performance.md)
     threads: 1
     resources:
         mem_mb=1024,
@@ -87,6 +89,7 @@ rule surgery_load:
         tables=lambda w: SURG.LOAD,  # a pattern the script fills in
         **msk_targets.solver_params(config),
     group: "msk"
+    priority: 10  # on the path to the cohort means and the RTSA stage (docs/performance.md)
     threads: 1
     resources:
         mem_mb=1024,
@@ -118,6 +121,7 @@ for _k, _part in enumerate(SURG.grid_geometry_parts(config), start=1):
             arm_bodies=SURG_MSK_CFG["arm_bodies"],
             **SURG_ANGLES,
         group: "grid"
+        priority: 10  # on the path to the cohort means and the RTSA stage (docs/performance.md)
         threads: 1
         resources:
             mem_mb=1024,
@@ -146,6 +150,7 @@ rule surgery_grid_load:
         model=SURG_CFG["model"],
         motions=SURG_MSK_CFG["trials"],
         **msk_targets.solver_params(config),
+    priority: 10  # on the path to the cohort means and the RTSA stage (docs/performance.md)
     threads: 1
     resources:
         mem_mb=768,
