@@ -129,3 +129,57 @@ def test_table_selects_columns_and_lets_long_headers_break():
     assert "edits" not in html
     with pytest.raises(ReportError, match="lacks column"):
         table_html(df, columns=["nope"])
+
+
+def test_print_column_widths_follow_the_text():
+    """The fixed print layout's column widths (rtsa.report.document.column_widths): in proportion
+    to the longest line when a table fits on one line; otherwise a column of short texts keeps
+    room for them and the long text takes the rest."""
+    from rtsa.report.document import column_widths, text_em
+
+    w = column_widths(["a", "b"], [["x" * 10], ["x" * 30]], line_em=66)
+    assert abs(sum(w) - 100) < 0.5 and w[1] > 2.5 * w[0]
+    long_text = ["Starting from neutral position, humerus abducted to 90 deg in the coronal plane; elbow fully extended"] * 3
+    numbers = [["154"], ["157.001"], ["abduction"]]
+    w = column_widths(["description", "x_max", "arm_elevation_max_deg", "motion"], [long_text] + numbers, line_em=30)
+    assert abs(sum(w) - 100) < 0.5 and w[0] == max(w)
+    for share, cells in zip(w[1:], numbers):  # each short column at least as wide as its text
+        assert share / 100 * 30 >= text_em(cells[0])
+    # more words than the line holds: the short column keeps its text's width, the long words share the rest
+    w = column_widths(["id", "name", "other"], [["G01"], ["a" * 40], ["b" * 40]], line_em=12)
+    assert w[0] / 100 * 12 >= text_em("G01") and w[1] == w[2]
+
+
+def test_render_writes_the_pdf_and_the_same_html(tmp_path):
+    """render: the PDF links the downscaled RGB copies, the HTML embeds the same bytes as
+    build_html (with one and with two processes)."""
+    pytest.importorskip("weasyprint")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from rtsa.report.document import build_page, render
+
+    figs = tmp_path / "results" / "figures"
+    figs.mkdir(parents=True)
+    (tmp_path / "captions").mkdir()
+    for i in range(3):
+        fig, ax = plt.subplots(figsize=(3 + i, 2))
+        ax.plot([0, 1], [0, i])
+        fig.savefig(figs / f"fig9{i}_extra.png", dpi=300)  # wider than the embedded copy: downscaled
+        plt.close(fig)
+    pd.DataFrame({"shoulder_id": ["G01", "G02"], "note": ["a long sentence of text " * 4, "short"]}).to_csv(
+        tmp_path / "t.tsv", sep="\t", index=False)
+    kw = dict(root=tmp_path, report_dir=tmp_path / "captions", schema_dir=ROOT / "config" / "schema",
+              provenance=collect_provenance({}, root=tmp_path, raw_inputs=[tmp_path / "t.tsv"], depth=2))
+    spec = {"title": "T", "chapters": [{"id": "c", "title": "C", "tables": [{"title": "Tab", "file": "t.tsv"}]}]}
+    expected = build_html(spec, {}, **kw)
+    page, embeds = build_page(spec, {}, **kw)
+    assert len(embeds) == 3 and page.count("rtsa-embed:") == 3
+    assert "<colgroup>" in page  # the print layout's column widths
+    for workers in (1, 2):
+        pdf = tmp_path / f"d{workers}.pdf"
+        assert render(page, embeds, pdf_path=pdf, workers=workers) == expected
+        assert pdf.read_bytes()[:5] == b"%PDF-" and pdf.stat().st_size > 10_000
+    assert render(page, embeds, workers=2) == expected  # no PDF

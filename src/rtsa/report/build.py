@@ -11,7 +11,7 @@ import yaml
 
 from rtsa.io.tables import write_tsv
 from rtsa.report import provenance as prov
-from rtsa.report.document import build_html, table_html, write_pdf
+from rtsa.report.document import build_page, render, table_html
 
 
 def collect_provenance(config: Mapping, *, root: str | Path, raw_inputs: Iterable[str | Path],
@@ -55,16 +55,16 @@ def build_report(spec_path: str | Path, config: Mapping, *, root: str | Path, re
                                     inputs_link=Path(os.path.relpath(inputs_tsv, html_path.parent)).as_posix())
     # the per-file checksums: the reproducibility record (the document shows them per folder)
     write_tsv(provenance["inputs_table"], inputs_tsv)
-    page = build_html(spec, config, root=root, report_dir=report_dir, schema_dir=schema_dir, provenance=provenance,
-                      expected_figures=expected_figures, registered=registered, chapter_figures=chapter_figures,
-                      workers=workers)
+    page, embeds = build_page(spec, config, root=root, report_dir=report_dir, schema_dir=schema_dir,
+                              provenance=provenance, expected_figures=expected_figures, registered=registered,
+                              chapter_figures=chapter_figures)
+    # the PDF is written inside render (while the HTML's image copies are made)
+    page = render(page, embeds, pdf_path=pdf_path, workers=workers)
     html_path.parent.mkdir(parents=True, exist_ok=True)
     tmp = html_path.with_suffix(".html.part")
     tmp.write_text(page, encoding="utf-8")
     tmp.replace(html_path)
-    written = [str(inputs_tsv), str(html_path)]
-    if pdf_path:
-        written.append(write_pdf(page, pdf_path))
+    written = [str(inputs_tsv), str(html_path)] + ([str(pdf_path)] if pdf_path else [])
     if log:
         log.info("report written (%s) in %.1f s", ", ".join(written), time.perf_counter() - start)
     return written

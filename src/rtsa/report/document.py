@@ -177,27 +177,39 @@ def caption_file(report_dir: Path, stem: str) -> Path | None:
 EMBED_WIDTH_PX = {"figure": 1400, "thumb": 700}  # embedded copies; the full-resolution files stay beside
 
 
-def _png_bytes(path: Path, max_width: int) -> bytes:
-    """The PNG, downscaled to ``max_width`` pixels for embedding (keeps the HTML and PDF small)."""
+def _scaled(path: Path, max_width: int):
+    """The PNG as an RGB image, downscaled to ``max_width`` pixels for embedding."""
     from PIL import Image
 
     with Image.open(path) as im:
         im = im.convert("RGB")
         if im.width > max_width:
             im = im.resize((max_width, round(im.height * max_width / im.width)), Image.LANCZOS)
-        # a 256-colour palette is lossless to the eye for line plots and 3-5 times smaller
-        small = im.quantize(colors=256, method=Image.Quantize.MEDIANCUT, dither=Image.Dither.NONE)
-        buf = io.BytesIO()
-        small.save(buf, format="PNG", optimize=True)
-        return buf.getvalue()
+        return im
+
+
+def _palette_png(im) -> bytes:
+    """The HTML's copy: a 256-colour palette is lossless to the eye for line plots and 3-5 times
+    smaller than RGB."""
+    from PIL import Image
+
+    small = im.quantize(colors=256, method=Image.Quantize.MEDIANCUT, dither=Image.Dither.NONE)
+    buf = io.BytesIO()
+    small.save(buf, format="PNG", optimize=True)
+    return buf.getvalue()
+
+
+def _png_bytes(path: Path, max_width: int) -> bytes:
+    """The PNG, downscaled to ``max_width`` pixels, as the HTML embeds it."""
+    return _palette_png(_scaled(path, max_width))
 
 
 _EMBED = re.compile(r'src="rtsa-embed:(\d+)"')
 
 
 def _img(ctx: Context, path: Path, alt: str, css: str = "figure") -> str:
-    """An <img> whose data :func:`_embed_images` fills in once the page is built (so that the
-    PNGs can be downscaled and encoded side by side)."""
+    """An <img> whose data :func:`embed_images` or :func:`render` fills in once the page is built
+    (so that the PNGs can be downscaled and encoded side by side)."""
     ctx.embeds.append((Path(path), EMBED_WIDTH_PX.get(css, 1400)))
     return f'<img class="{css}" alt="{html.escape(alt)}" src="rtsa-embed:{len(ctx.embeds) - 1}">'
 
@@ -207,7 +219,33 @@ def _png_data(item) -> str:
     return base64.b64encode(_png_bytes(path, width)).decode()
 
 
-def _embed_images(page: str, embeds: list, workers: int) -> str:
+def _scaled_file(item) -> str:
+    """The downscaled RGB copy written to ``out`` (fast zlib level: it is read once, by the PDF
+    renderer, which takes an RGB PNG as it is and re-encodes a palette PNG twice)."""
+    path, width, out = item
+    _scaled(path, width).save(out, format="PNG", compress_level=1)
+    return out
+
+
+def _palette_data(paths) -> list[str]:
+    from PIL import Image
+
+    out = []
+    for p in paths:
+        with Image.open(p) as im:
+            out.append(base64.b64encode(_palette_png(im.convert("RGB"))).decode())
+    return out
+
+
+def _fill(page: str, uris: list[str]) -> str:
+    return _EMBED.sub(lambda m: f'src="{uris[int(m.group(1))]}"', page)
+
+
+def _data_uri(data: str) -> str:
+    return f"data:image/png;base64,{data}"
+
+
+def embed_images(page: str, embeds: list, workers: int) -> str:
     """The page with every placeholder of :func:`_img` replaced by its PNG's data URI; with
     ``workers`` > 1 the images are prepared in that many processes (the same bytes)."""
     if workers > 1 and len(embeds) > 1:
@@ -217,7 +255,43 @@ def _embed_images(page: str, embeds: list, workers: int) -> str:
             data = list(pool.map(_png_data, embeds, chunksize=max(1, len(embeds) // (4 * workers))))
     else:
         data = [_png_data(e) for e in embeds]
-    return _EMBED.sub(lambda m: f'src="data:image/png;base64,{data[int(m.group(1))]}"', page)
+    return _fill(page, [_data_uri(d) for d in data])
+
+
+def render(page: str, embeds: list, *, pdf_path: str | Path | None = None, workers: int = 1) -> str:
+    """The HTML of ``page`` (a page of :func:`build_page`) with its images embedded, and, given
+    ``pdf_path``, its PDF. The downscaled copies are made once, in ``workers`` processes, and
+    written as RGB PNG files that the PDF links; the HTML's 256-colour copies of them (the same
+    bytes as :func:`embed_images`) are made in the other processes while WeasyPrint, which runs
+    in this one, lays out the PDF."""
+    import tempfile
+    from concurrent.futures import ProcessPoolExecutor
+
+    parallel = workers > 1 and len(embeds) > 1
+    with tempfile.TemporaryDirectory(prefix="rtsa-report-") as tmp:
+        items = [(path, width, str(Path(tmp) / f"{i}.png")) for i, (path, width) in enumerate(embeds)]
+        pool = ProcessPoolExecutor(max_workers=workers) if parallel else None
+        try:
+            if pool:
+                files = list(pool.map(_scaled_file, items, chunksize=max(1, len(items) // (4 * workers))))
+                # one process fewer than workers while the PDF is made: WeasyPrint keeps a core
+                n = max(1, workers - 1) if pdf_path else workers
+                chunks = [files[i::n] for i in range(n)]
+                futures = [pool.submit(_palette_data, c) for c in chunks]
+            else:
+                files = [_scaled_file(i) for i in items]
+            if pdf_path:
+                write_pdf(_fill(page, [Path(f).resolve().as_uri() for f in files]), pdf_path)
+            if pool:
+                data = [None] * len(files)
+                for i, (f, chunk) in enumerate(zip(futures, chunks)):
+                    data[i::n] = f.result()
+            else:
+                data = _palette_data(files)
+        finally:
+            if pool:
+                pool.shutdown()
+    return _fill(page, [_data_uri(d) for d in data])
 
 
 def figure_block(ctx: Context, stem: str, figures_dir: str) -> dict:
@@ -245,6 +319,66 @@ def figure_block(ctx: Context, stem: str, figures_dir: str) -> dict:
     }
 
 
+# The printed tables are laid out with `table-layout: fixed` (the print CSS of the template):
+# WeasyPrint's automatic layout measures every cell's text twice (min- and max-content) and was
+# about a third of the PDF's layout time. The column widths it would have found are estimated
+# here from each column's text instead (widths in em of the table's font, by character class of
+# DejaVu Sans), with the rule of CSS 2.1's automatic layout: columns in proportion to their
+# longest line when everything fits on one line, otherwise each column its longest word plus the
+# rest of the line shared in proportion to what it lacks.
+# The A4 text width (210 - 2 x 16 mm = 504 pt) in em of the printed table fonts: table.data
+# 0.62 x 12 pt, table.params 0.78 x 12 pt (a little less, for the cells' padding and borders).
+TABLE_LINE_EM = {"data": 66.0, "params": 52.0}
+MAX_WORD_EM = 13.0  # a longer word may break (the cells wrap anywhere) rather than widen its column
+SHORT_EM = 7.0  # a cell text this short (codes, numbers) is not broken; headers break after underscores
+CELL_PAD_EM = 0.8  # the cells' padding (3 px each side)
+_EM = {**{c: 0.3 for c in " .,:;'!|ijl"}, **{c: 0.4 for c in "frt()[]{}"}, **{c: 0.64 for c in "0123456789"},
+       **{chr(c): 0.7 for c in range(ord("A"), ord("Z") + 1)}, "m": 0.97, "w": 0.82, "M": 0.86, "W": 0.99, "%": 0.95}
+
+
+def text_em(text: str) -> float:
+    """Estimated width of ``text`` in em of DejaVu Sans (by character class; 0.61 em for the
+    other letters)."""
+    return sum(_EM.get(c, 0.61) for c in text)
+
+
+def column_widths(headers, columns, line_em: float, mono_em=None) -> list[float]:
+    """Per-cent widths of a table's columns from its header texts (bold; a header may break
+    after an underscore) and its columns' cell texts; ``mono_em``: per column, None or the
+    width of one character of its monospaced cells in em of the table's font."""
+    mono_em = list(mono_em) if mono_em is not None else [None] * len(headers)
+    lo, hi, short = [], [], []
+    for header, cells, mono in zip(headers, columns, mono_em):
+        header = str(header)
+        texts = [str(c) for c in cells]
+        width = text_em if mono is None else (lambda t, m=mono: m * len(t))
+        cell = max((width(t) for t in texts), default=0.0)
+        words = [width(w) for t in texts for w in t.split()] + [1.1 * text_em(w) for w in re.split(r"(?<=_)", header)]
+        lo.append(max(min(MAX_WORD_EM, max(words, default=0.0)), min(cell, SHORT_EM)) + CELL_PAD_EM)
+        hi.append(max(cell, 1.1 * text_em(header)) + CELL_PAD_EM)
+        short.append(cell <= SHORT_EM)
+    if not hi:
+        return []
+    if sum(hi) <= line_em:
+        w = hi
+    elif sum(lo) >= line_em:
+        # too narrow for every column's longest word: the columns of short texts keep theirs and
+        # the columns of long words (which may break anywhere) share the rest
+        rest = line_em - sum(v for v, s in zip(lo, short) if s)
+        flex = sum(v for v, s in zip(lo, short) if not s)
+        w = [v if s else v * rest / flex for v, s in zip(lo, short)] if rest > 0 and flex > 0 else lo
+    else:
+        spare = line_em - sum(lo)
+        lacks = [h - v for h, v in zip(hi, lo)]
+        w = [v + spare * d / sum(lacks) for v, d in zip(lo, lacks)]
+    total = sum(w)
+    return [round(100 * x / total, 1) for x in w]
+
+
+def colgroup(widths) -> str:
+    return "<colgroup>" + "".join(f'<col style="width: {w}%">' for w in widths) + "</colgroup>"
+
+
 def table_html(df: pd.DataFrame, columns: list[str] | None = None, digits: int = 3, rename: Mapping | None = None) -> str:
     if columns:
         missing = [c for c in columns if c not in df.columns]
@@ -258,6 +392,9 @@ def table_html(df: pd.DataFrame, columns: list[str] | None = None, digits: int =
     if rename:
         df = df.rename(columns=dict(rename))
     html = df.to_html(index=False, escape=True, na_rep="–", border=0, classes="data")
+    texts = df.astype(object).where(df.notna(), "–").astype(str)
+    widths = column_widths(list(df.columns), [texts.iloc[:, i].tolist() for i in range(texts.shape[1])], TABLE_LINE_EM["data"])
+    html = re.sub(r"(<table[^>]*>)", lambda m: m.group(1) + colgroup(widths), html, count=1)
     # long snake_case headers may break after an underscore, so wide tables fit a printed page
     html = re.sub(r"<th>([^<]*)</th>", lambda m: "<th>" + m.group(1).replace("_", "_<wbr>") + "</th>", html)
     return f'<div class="table-wrap">{html}</div>'
@@ -277,7 +414,8 @@ def flow_block(ctx: Context, spec: Mapping) -> dict:
     n_in = n_analysed + int(len(excluded))
     rows = [{"id": r[id_col], "reason": r[spec.get("reason", "reason")]} for _, r in excluded.iterrows()]
     out = {"n_in": n_in, "n_out": n_analysed, "unit_in": spec["unit_in"], "unit_out": spec["unit_out"],
-           "exclusions": rows}
+           "exclusions": rows, "colgroup": colgroup(column_widths(
+               ["excluded", "reason"], [[r["id"] for r in rows], [r["reason"] for r in rows]], TABLE_LINE_EM["data"]))}
     if spec.get("count_out_column"):
         out["n_out_groups"] = int(cohort[spec["count_out_column"]].nunique())
         out["unit_out_groups"] = spec.get("unit_out_groups", spec["count_out_column"])
@@ -302,6 +440,9 @@ def chapter_block(ctx: Context, chapter: Mapping, figures_dir: str) -> dict:
         params.append({"key": key, "value": value if not isinstance(value, (dict, list)) else yaml.safe_dump(value, default_flow_style=True).strip(),
                        "description": schema_description(ctx.schema_dir, key)})
     out["parameters"] = params
+    out["parameters_colgroup"] = colgroup(column_widths(
+        ["config key", "value", "meaning"], [[p[k] for p in params] for k in ("key", "value", "description")],
+        TABLE_LINE_EM["params"], mono_em=(0.85 * 0.602, None, None)))  # the keys: DejaVu Sans Mono at 0.85 em
     out["flows"] = [flow_block(ctx, f) for f in chapter.get("flows", [])]
     sentences = []
     for s in chapter.get("sentences", []):
@@ -332,12 +473,20 @@ def chapter_block(ctx: Context, chapter: Mapping, figures_dir: str) -> dict:
     return out
 
 
-def build_html(spec: Mapping, config: Mapping, *, root: str | Path, report_dir: str | Path,
+def build_html(spec: Mapping, config: Mapping, *, workers: int = 1, **kw) -> str:
+    """The document (:func:`build_page`) with its figures embedded; the embedded copies are made
+    in ``workers`` processes."""
+    page, embeds = build_page(spec, config, **kw)
+    return embed_images(page, embeds, workers)
+
+
+def build_page(spec: Mapping, config: Mapping, *, root: str | Path, report_dir: str | Path,
                schema_dir: str | Path, provenance: Mapping, figures_dir: str = "results/figures",
-               expected_figures=None, registered=None, chapter_figures=None, workers: int = 1) -> str:
-    """The document. A chapter's figures are ``chapter_figures[chapter id]`` (the figure registry's
-    stems of that stage), else the chapter's own ``figures`` list of the spec. The figures'
-    embedded copies are made in ``workers`` processes."""
+               expected_figures=None, registered=None, chapter_figures=None) -> tuple[str, list]:
+    """The document, its images as placeholders, and the images' (PNG, width) list
+    (:func:`render` or :func:`embed_images` fill them in). A chapter's figures are
+    ``chapter_figures[chapter id]`` (the figure registry's stems of that stage), else the
+    chapter's own ``figures`` list of the spec."""
     ctx = Context(config=config, root=Path(root), report_dir=Path(report_dir), schema_dir=Path(schema_dir),
                   expected_figures=None if expected_figures is None else set(expected_figures),
                   registered=None if registered is None else {Path(r).as_posix() for r in registered})
@@ -359,7 +508,7 @@ def build_html(spec: Mapping, config: Mapping, *, root: str | Path, report_dir: 
     )
     if re.search(r"\{\{|\{%", page):
         raise ReportError("an unfilled placeholder remains in the document")
-    return _embed_images(page, ctx.embeds, workers)
+    return page, ctx.embeds
 
 
 def write_pdf(html_text: str, path: str | Path) -> str:
@@ -373,6 +522,11 @@ def write_pdf(html_text: str, path: str | Path) -> str:
         ) from exc
     from rtsa.io.tables import atomic_path
 
+    # fontTools subsetting of the five DejaVu faces was about 3 s of the PDF; without
+    # HarfBuzz-subset (the fast one WeasyPrint uses when the system has it) the whole fonts are
+    # embedded instead (about 1.5 MB more)
+    from weasyprint.text.ffi import harfbuzz_subset
+
     with atomic_path(path) as tmp:
-        weasyprint.HTML(string=html_text).write_pdf(str(tmp))
+        weasyprint.HTML(string=html_text).write_pdf(str(tmp), full_fonts=harfbuzz_subset is None)
     return str(path)
