@@ -6,6 +6,7 @@
 # figure jobs and the document, nothing else.
 
 FIGURE_LIST = figure_registry.figures(config)
+FIGURE_JOB_FIRST = 10  # figures in a stage job from which it is scheduled before the others
 
 
 for _stage, _figs in figure_registry.stage_jobs(FIGURE_LIST).items():
@@ -23,6 +24,9 @@ for _stage, _figs in figure_registry.stage_jobs(FIGURE_LIST).items():
         # on a cluster, one job can run several stages' figure jobs (--group-components figures=N)
         group:
             "figures"
+        # the two jobs of many figures (msk, surgery: about 15 s of CPU each) start first, so that
+        # the short ones and the gallery fill the other core instead of one of them running last
+        priority: 1 if len(_figs) >= FIGURE_JOB_FIRST else 0
         threads: 1
         resources:
             mem_mb=1536,
