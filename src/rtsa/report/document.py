@@ -442,7 +442,7 @@ def chapter_block(ctx: Context, chapter: Mapping, figures_dir: str) -> dict:
     out["parameters"] = params
     out["parameters_colgroup"] = colgroup(column_widths(
         ["config key", "value", "meaning"], [[p[k] for p in params] for k in ("key", "value", "description")],
-        TABLE_LINE_EM["params"], mono_em=(0.85 * 0.602, None, None)))  # the keys: DejaVu Sans Mono at 0.85 em
+        TABLE_LINE_EM["params"], mono_em=(0.6, None, None)))  # the keys: DejaVu Sans Mono at 0.85 em, with room
     out["flows"] = [flow_block(ctx, f) for f in chapter.get("flows", [])]
     sentences = []
     for s in chapter.get("sentences", []):
