@@ -25,7 +25,7 @@ rule report:
         raw=raw_inputs(),
         figures=figure_stems(),
         chapter_figures=figure_registry.by_stage(FIGURE_LIST),
-    threads: 2  # the figures' embedded copies are made side by side (build_html workers)
+    threads: 2  # the figures' downscaled copies side by side, then the PDF beside the HTML's copies (render workers)
     resources:
         mem_mb=2048,
         runtime=5,
