@@ -8,9 +8,7 @@ block of the config (widths for a journal's single and double column, font size,
 
 from __future__ import annotations
 
-import io
 from collections.abc import Mapping
-from contextlib import nullcontext
 from pathlib import Path
 
 import matplotlib
@@ -106,64 +104,6 @@ def save(fig, stem: str | Path, style: Mapping | None = None) -> list[Path]:
         written.append(out)
     plt.close(fig)
     return written
-
-
-class _SubsetFont:
-    """A font subset as matplotlib's PDF backend embeds it (``save`` writes the subset's bytes);
-    any other use (the PostScript backend) gets the fontTools font of those bytes."""
-
-    def __init__(self, data: bytes):
-        self._data = data
-        self._font = None
-
-    def save(self, file, reorderTables=False):  # noqa: N803 - fontTools' name
-        file.write(self._data)
-
-    def __getattr__(self, name):
-        if self._font is None:
-            from fontTools.ttLib import TTFont
-
-            self._font = TTFont(io.BytesIO(self._data))
-        return getattr(self._font, name)
-
-    def __getitem__(self, key):
-        return self.__getattr__("__getitem__")(key)
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        return False
-
-
-# Every PDF embeds the subset of DejaVu Sans its text uses, made by fontTools (about 0.1 s a
-# call, 0.2-0.3 s of each figure; a third of the gallery's CPU). Figures drawn in one job share
-# most subsets (the same labels and digits), so the subsets are kept per process, by font file
-# and glyph set: the same subset, the same bytes as a fresh one (tests/test_figures_style.py).
-_SUBSETS: dict = {}
-
-
-def _memoise_font_subsets() -> None:
-    from matplotlib.backends import _backend_pdf_ps as pdf_ps
-
-    original = pdf_ps.get_glyphs_subset
-    if getattr(original, "rtsa_memoised", False):
-        return
-
-    def get_glyphs_subset(fontfile, glyphs):
-        key = (str(fontfile), getattr(fontfile, "face_index", 0), frozenset(glyphs))
-        if key not in _SUBSETS:
-            with original(fontfile, glyphs) as subset:
-                _SUBSETS[key] = (pdf_ps.font_as_file(subset.font).getvalue(), dict(subset.glyph_index_map))
-        data, index_map = _SUBSETS[key]
-        return nullcontext(pdf_ps.SubsetResults(_SubsetFont(data), dict(index_map)))
-
-    get_glyphs_subset.rtsa_memoised = True
-    get_glyphs_subset.original = original
-    pdf_ps.get_glyphs_subset = get_glyphs_subset
-
-
-_memoise_font_subsets()
 
 
 def _metadata(fmt: str) -> dict | None:
