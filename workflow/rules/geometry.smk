@@ -142,6 +142,7 @@ rule geometry_gallery:
     # no `group:` - a grouped job whose input waits on a checkpoint is not registered with its group
     # when the checkpoint re-plans the DAG (Snakemake 9: KeyError in DAG.update_ready on the
     # SLURM profile); it is one job anyway
+    priority: 1  # with the msk and surgery figure jobs: the longest figure jobs first (docs/performance.md)
     threads: 1
     resources:
         mem_mb=768,
