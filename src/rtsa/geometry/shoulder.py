@@ -315,8 +315,6 @@ def humerus_model(mesh, s: GeometrySettings) -> _Model:
     return _Model(mesh, verts, normals, axis, angles, views, [v.hull for v in views])
 
 
-_model = humerus_model  # the name the method's steps use
-
 
 def sphere_method(s: GeometrySettings) -> SphereMethod:
     """The articular-sphere settings of ``s`` (rtsa.geometry.sphere)."""
@@ -604,7 +602,7 @@ def _measure_shoulder(mesh, preop: RadiographInput, postop: RadiographInput | No
         raise ValueError(f"glenosphere must be concentric or eccentric, got {glenosphere!r}")
     s = settings
     if model is None:
-        model = _model(mesh, s)
+        model = humerus_model(mesh, s)
     mags = _magnifications(s)
     _check_contours(preop, postop, s)
     joint = None
