@@ -97,7 +97,7 @@ class Context:
     # required file that exists on disk but is not registered is left over from another
     # configuration and is not reported as a result
     registered: set | None = None
-    embeds: list = field(default_factory=list)  # (PNG path, embedded width) per <img>, filled in by build_html
+    embeds: list = field(default_factory=list)  # (PNG path, embedded width) per <img>, filled in by render
 
     def path(self, rel: str) -> Path:
         return self.root / rel
@@ -199,24 +199,14 @@ def _palette_png(im) -> bytes:
     return buf.getvalue()
 
 
-def _png_bytes(path: Path, max_width: int) -> bytes:
-    """The PNG, downscaled to ``max_width`` pixels, as the HTML embeds it."""
-    return _palette_png(_scaled(path, max_width))
-
-
 _EMBED = re.compile(r'src="rtsa-embed:(\d+)"')
 
 
 def _img(ctx: Context, path: Path, alt: str, css: str = "figure") -> str:
-    """An <img> whose data :func:`embed_images` or :func:`render` fills in once the page is built
+    """An <img> whose data :func:`render` fills in once the page is built
     (so that the PNGs can be downscaled and encoded side by side)."""
     ctx.embeds.append((Path(path), EMBED_WIDTH_PX.get(css, 1400)))
     return f'<img class="{css}" alt="{html.escape(alt)}" src="rtsa-embed:{len(ctx.embeds) - 1}">'
-
-
-def _png_data(item) -> str:
-    path, width = item
-    return base64.b64encode(_png_bytes(path, width)).decode()
 
 
 def _scaled_file(item) -> str:
@@ -245,25 +235,11 @@ def _data_uri(data: str) -> str:
     return f"data:image/png;base64,{data}"
 
 
-def embed_images(page: str, embeds: list, workers: int) -> str:
-    """The page with every placeholder of :func:`_img` replaced by its PNG's data URI; with
-    ``workers`` > 1 the images are prepared in that many processes (the same bytes)."""
-    if workers > 1 and len(embeds) > 1:
-        from concurrent.futures import ProcessPoolExecutor
-
-        with ProcessPoolExecutor(max_workers=workers) as pool:
-            data = list(pool.map(_png_data, embeds, chunksize=max(1, len(embeds) // (4 * workers))))
-    else:
-        data = [_png_data(e) for e in embeds]
-    return _fill(page, [_data_uri(d) for d in data])
-
-
 def render(page: str, embeds: list, *, pdf_path: str | Path | None = None, workers: int = 1) -> str:
     """The HTML of ``page`` (a page of :func:`build_page`) with its images embedded, and, given
     ``pdf_path``, its PDF. The downscaled copies are made once, in ``workers`` processes, and
-    written as RGB PNG files that the PDF links; the HTML's 256-colour copies of them (the same
-    bytes as :func:`embed_images`) are made in the other processes while WeasyPrint, which runs
-    in this one, lays out the PDF."""
+    written as RGB PNG files that the PDF links; the HTML's 256-colour copies of them are made in
+    the other processes while WeasyPrint, which runs in this one, lays out the PDF."""
     import tempfile
     from concurrent.futures import ProcessPoolExecutor
 
@@ -284,7 +260,7 @@ def render(page: str, embeds: list, *, pdf_path: str | Path | None = None, worke
                 write_pdf(_fill(page, [Path(f).resolve().as_uri() for f in files]), pdf_path)
             if pool:
                 data = [None] * len(files)
-                for i, (f, chunk) in enumerate(zip(futures, chunks)):
+                for i, f in enumerate(futures):
                     data[i::n] = f.result()
             else:
                 data = _palette_data(files)
@@ -477,14 +453,14 @@ def build_html(spec: Mapping, config: Mapping, *, workers: int = 1, **kw) -> str
     """The document (:func:`build_page`) with its figures embedded; the embedded copies are made
     in ``workers`` processes."""
     page, embeds = build_page(spec, config, **kw)
-    return embed_images(page, embeds, workers)
+    return render(page, embeds, workers=workers)
 
 
 def build_page(spec: Mapping, config: Mapping, *, root: str | Path, report_dir: str | Path,
                schema_dir: str | Path, provenance: Mapping, figures_dir: str = "results/figures",
                expected_figures=None, registered=None, chapter_figures=None) -> tuple[str, list]:
     """The document, its images as placeholders, and the images' (PNG, width) list
-    (:func:`render` or :func:`embed_images` fill them in). A chapter's figures are
+    (:func:`render` fills them in). A chapter's figures are
     ``chapter_figures[chapter id]`` (the figure registry's stems of that stage), else the
     chapter's own ``figures`` list of the spec."""
     ctx = Context(config=config, root=Path(root), report_dir=Path(report_dir), schema_dir=Path(schema_dir),
