@@ -165,6 +165,41 @@ def test_batched_fits_are_the_fits_one_by_one():
     assert many == [overlap.nelder_mead(f, sim, **o) for f, sim, o in problems]
 
 
+def test_stacked_poses_are_the_poses_one_by_one():
+    """Moving._placed (every pose of a batch placed at once) is bit for bit the per-pose
+    ``scale * centred @ _rot(alpha).T + m`` of Moving.iou, and Moving.ious bit for bit Moving.iou,
+    over non-convex outlines of several sizes, angles far outside [-180, 180], masked targets and
+    poses that miss the target."""
+    rng = np.random.default_rng(21)
+    for trial in range(300):
+        n = int(rng.integers(8, 40))
+        t = np.sort(rng.uniform(0, 2 * np.pi, n))
+        r = 30 * (1 + 0.15 * rng.standard_normal(n))
+        mv = overlap.Moving(np.c_[r * np.cos(t), 1.4 * r * np.sin(t)])
+        tgs = [overlap.Target(_blob(rng), shapely.Point(0.0, 0.0).buffer(9.0) if k == 2 else None) for k in range(3)]
+        k = int(rng.integers(1, 25))
+        xs = [[float(v) for v in np.r_[rng.normal(0, 5, 2), rng.uniform(-400, 400)]] for _ in range(k)]
+        if trial % 4 == 0:
+            xs[0] = [500.0, 0.0, 0.0]
+        scales = [float(v) for v in rng.uniform(0.7, 1.2, k)]
+        targets = [tgs[int(rng.integers(0, 3))] for _ in range(k)]
+        one_by_one = np.array([s * mv.centred @ overlap._rot(x[2]).T + x[:2] for x, s in zip(xs, scales)])
+        assert np.array_equal(mv._placed(xs, scales), one_by_one)
+        assert mv.ious(xs, scales, targets) == [mv.iou(x, s, tg) for x, s, tg in zip(xs, scales, targets)]
+
+
+def test_simplex_order_is_numpys_argsort():
+    """overlap._sorted orders the simplex as ``np.argsort`` does, ties (whose order numpy's sort
+    need not keep) and infinities included."""
+    import itertools
+
+    for vals in itertools.product([0.0, 0.5, 1.0, np.inf], repeat=4):
+        f = list(vals)
+        sim = [[float(i)] for i in range(4)]
+        ind = np.array(f).argsort()
+        assert overlap._sorted(sim, f) == ([sim[i] for i in ind], [f[i] for i in ind])
+
+
 def _reference_scan(contour_mm: np.ndarray, hulls: list[np.ndarray], angles_deg, magnifications_pct,
                     *, search: str = "pruned", keep_views: int = 6, min_iou: float = 0.85,
                     coarse_maxiter: int = 60, xatol: float = 0.01, mask=None, views=None) -> ScanResult:

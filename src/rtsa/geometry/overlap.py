@@ -227,26 +227,40 @@ class Moving:
                 for r, (_, scale, starts, _) in zip(nelder_mead_many(batch, problems), jobs)]
 
     def ious(self, xs: list, scales: list, targets: list[Target]) -> list[float]:
-        """``[self.iou(x, s, t) for x, s, t in zip(xs, scales, targets)]``: each pose placed as
-        :meth:`iou` places it, the polygons, intersections and areas made by one call of each of
-        shapely's array functions (the same GEOS operation on each, so the same numbers)."""
-        q = np.array([scale * self.centred @ _rot(x[2]).T + x[:2] for x, scale in zip(xs, scales)])
+        """``[self.iou(x, s, t) for x, s, t in zip(xs, scales, targets)]``: every pose placed at once
+        (the same elementwise products, rotations and matrix products as :meth:`iou`, stacked), the
+        polygons, intersections and areas made by one call of each of shapely's array functions (the
+        same GEOS operation on each, so the same numbers; tests/test_fit_equivalence.py)."""
+        q = self._placed(xs, scales)
         polys = _polygons(q)
-        inter = _area(_intersection(polys, np.array([t.polygon for t in targets], dtype=object))).tolist()
+        inter = _area(_intersection(polys, np.array([t.polygon for t in targets], dtype=object)))
+        s = np.asarray(scales, float)
+        area = s * s * self.area
         masked = [k for k, t in enumerate(targets) if t.outside is not None]
-        out_inter = {}
         if masked:
-            vals = _area(_intersection(polys[masked], np.array([targets[k].outside for k in masked], dtype=object)))
-            out_inter = dict(zip(masked, vals.tolist()))
-        res = []
-        for k, (scale, t, i) in enumerate(zip(scales, targets, inter)):
-            area = scale * scale * self.area
-            if t.outside is None:
-                union = area + t.area - i
-            else:
-                union = area + t.outside_area - out_inter[k]
-            res.append(float(i / union) if union > 0 else 0.0)
-        return res
+            union = area + np.array([t.area for t in targets])
+            union -= inter
+            out = _area(_intersection(polys[masked], np.array([targets[k].outside for k in masked], dtype=object)))
+            union[masked] = area[masked] + np.array([targets[k].outside_area for k in masked]) - out
+        else:
+            union = area + np.array([t.area for t in targets]) - inter
+        with np.errstate(divide="ignore", invalid="ignore"):
+            iou = np.where(union > 0, inter / union, 0.0)
+        return iou.tolist()
+
+    def _placed(self, xs: list, scales: list) -> np.ndarray:
+        """``np.array([scale * self.centred @ _rot(x[2]).T + x[:2] for x, scale in zip(xs, scales)])``
+        computed as one stack: each pose's rotation from the same cos and sin of the same radians,
+        each product the same matrix product (tests/test_fit_equivalence.py checks it bit for bit)."""
+        x = np.array(xs, float)
+        a = np.deg2rad(x[:, 2])
+        c, s = np.cos(a), np.sin(a)
+        rt = np.empty((len(x), 2, 2))  # _rot(alpha).T, stacked
+        rt[:, 0, 0] = c
+        rt[:, 0, 1] = s
+        rt[:, 1, 0] = -s
+        rt[:, 1, 1] = c
+        return (np.asarray(scales, float)[:, None, None] * self.centred) @ rt + x[:, None, :2]
 
     @staticmethod
     def _problem(scores, starts, step_mm, step_deg, xatol, fatol, maxiter) -> tuple:
@@ -267,7 +281,12 @@ class _MaxFev(Exception):
 
 
 def _sorted(sim: list, fsim: list) -> tuple[list, list]:
-    ind = np.array(fsim).argsort()  # numpy's sort, as scipy's (the order of ties included)
+    """``sim`` and ``fsim`` ordered by ``fsim`` as scipy orders them (``np.argsort``). Distinct
+    values have one order, which Python's sort finds faster; with ties (or a NaN) the order is
+    numpy's, whose sort need not keep ties in place."""
+    ind = sorted(range(len(fsim)), key=fsim.__getitem__)
+    if any(not (fsim[a] < fsim[b]) for a, b in zip(ind, ind[1:])):
+        ind = np.array(fsim).argsort()
     return [sim[i] for i in ind], [fsim[i] for i in ind]
 
 
