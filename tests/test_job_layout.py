@@ -104,3 +104,17 @@ def test_rules_write_every_file_of_the_item_layout(workflow):
     assert {f.replace("{gtrial}", t) for f in read for t in trials} == set(written)
     for r in [rules["msk_load"], rules["surgery_geometry"], rules["surgery_load"], *grid]:
         assert r.log and r.benchmark and "runtime" in r.resources and "mem_mb" in r.resources
+
+
+def test_the_path_to_the_rtsa_stage_goes_first(workflow):
+    """The RTSA stage waits for the cohort statistics (surgery_states reads them): every rule on the
+    path from the shoulders to it has the RTSA stage's priority, so that the scheduler does not run
+    the sensitivity cells first and leave the RTSA stage and its figures alone at the end of a run."""
+    rules = {r.name: r for r in workflow.rules}
+    stats = {_plain(f) for f in rules["surgery_states"].input}
+    assert stats & set(_outputs(rules["cohort_statistics"]))
+    assert {_plain(f) for f in rules["cohort_statistics"].input} & set(_outputs(rules["geometry_cohort"]))
+    path = ["geometry_shoulder", "geometry_cohort", "cohort_statistics", "surgery_states", "surgery_geometry",
+            "surgery_load"]
+    assert {name: rules[name].priority for name in path} == {name: rules["surgery_states"].priority for name in path}
+    assert rules["surgery_states"].priority > max(r.priority for n, r in rules.items() if n.startswith("sensitivity"))

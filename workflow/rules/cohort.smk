@@ -18,6 +18,7 @@ rule cohort_statistics:
     params:
         cfg=config["cohort"],
     localrule: True
+    priority: 10  # the RTSA stage (surgery_states) reads these statistics (docs/performance.md)
     threads: 1
     resources:
         mem_mb=1024,
