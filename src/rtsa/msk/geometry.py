@@ -64,18 +64,37 @@ class Poser:
         self._G = self.osim.Matrix()
         # mobilized body index -> a frame whose origin is that body's origin
         self.mobod_body = {self.idx.mobod[b]: self.body_obj[b] for b in self.idx.bodies}
+        # per-frame constants, looked up once: the coordinates in u order, the hand's centre of
+        # mass (a copy) and the unit vector of gravity
+        cs = self.model.getCoordinateSet()
+        self.coord_obj = [cs.get(c) for c in self.idx.coordinates]
+        self.hand_com = self.osim.Vec3(self.hand.getMassCenter())
+        gn = np.linalg.norm(self.gvec)
+        self.down = self.gvec / gn if gn > 0 else np.array([0.0, -1.0, 0.0])  # ground y is up
 
     # -- cheap kinematic measures for the frame selection
-    def pose(self, q: np.ndarray, assemble: bool = True) -> np.ndarray:
-        return mo.set_coordinates(self.model, self.state, self.idx, q, assemble=assemble)
+    def pose(self, q: np.ndarray, assemble: bool = True, read: bool = True) -> np.ndarray | None:
+        """Pose the model at ``q`` (u order); the coordinates after it, or None if not ``read``."""
+        return mo.set_coordinates(self.model, self.state, self.idx, q, assemble=assemble,
+                                  coords=self.coord_obj, read=read)
+
+    def x_value(self, axis: str) -> float:
+        """One measure of :meth:`kinematics` ('arm_elevation' [deg] or 'cor_y' [m]) of the posed
+        model, by the same operations, without the others."""
+        s = self.state
+        cor = _vec(self.cor_frame.getPositionInGround(s))
+        if axis == "cor_y":
+            return cor[1]
+        arm = _vec(self.hand.findStationLocationInGround(s, self.hand_com)) - cor
+        cosang = float(np.dot(arm, self.down) / np.linalg.norm(arm))
+        return float(np.degrees(np.arccos(np.clip(cosang, -1.0, 1.0))))
 
     def kinematics(self) -> dict:
         s = self.state
         cor = _vec(self.cor_frame.getPositionInGround(s))
-        hand = _vec(self.hand.findStationLocationInGround(s, self.hand.getMassCenter()))
+        hand = _vec(self.hand.findStationLocationInGround(s, self.hand_com))
         arm = hand - cor
-        gn = np.linalg.norm(self.gvec)
-        down = self.gvec / gn if gn > 0 else np.array([0.0, -1.0, 0.0])  # ground y is up
+        down = self.down
         cosang = float(np.dot(arm, down) / np.linalg.norm(arm))
         return {
             "arm_elevation_deg": float(np.degrees(np.arccos(np.clip(cosang, -1.0, 1.0)))),
@@ -151,17 +170,15 @@ def x_values(poser: Poser, q: np.ndarray, axis: str) -> np.ndarray:
     'cor_displacement' (vertical COR displacement from the first frame) [mm]."""
     if axis == "shoulder_elv":
         return np.degrees(q[:, poser.idx.coordinates.index("shoulder_elv")])
+    if axis not in ("arm_elevation", "cor_displacement"):
+        raise ValueError(f"unknown x axis {axis!r}")
+    measure = "arm_elevation" if axis == "arm_elevation" else "cor_y"
     vals = []
     for row in q:
-        poser.pose(row, assemble=False)
-        k = poser.kinematics()
-        vals.append(k["arm_elevation_deg"] if axis == "arm_elevation" else k["cor_y_m"])
+        poser.pose(row, assemble=False, read=False)
+        vals.append(poser.x_value(measure))
     vals = np.asarray(vals)
-    if axis == "cor_displacement":
-        return (vals - vals[0]) * 1000.0
-    if axis == "arm_elevation":
-        return vals
-    raise ValueError(f"unknown x axis {axis!r}")
+    return (vals - vals[0]) * 1000.0 if axis == "cor_displacement" else vals
 
 
 def select_frames(time: np.ndarray, x: np.ndarray, step: float, at=None,
@@ -208,7 +225,7 @@ def export_trial(model_path: str | Path, mot_path: str | Path, *, x_axis: str, s
                  at=None, arm_bodies=None, assemble: bool = True,
                  poser: Poser | None = None, timing: dict | None = None,
                  max_frames: int | None = None, coordinate_margin_deg: float | None = None,
-                 x: np.ndarray | None = None) -> Geometry:
+                 x: np.ndarray | None = None, motion: Motion | None = None) -> Geometry:
     """Geometry of one trial on one model state (see the module docstring).
 
     Without a ``poser`` one is made for ``arm_bodies`` (config msk.arm_bodies), which is then
@@ -217,12 +234,15 @@ def export_trial(model_path: str | Path, mot_path: str | Path, *, x_axis: str, s
     coordinate of the trial must lie within the model's range widened by it, else InputDataError
     naming the file and column (:func:`rtsa.plausibility.check_coordinates`). ``x``: the x axis of
     every raw frame when the caller has computed it on the same ``poser`` and trial
-    (:func:`x_values`; ``export_at_angles`` does), so the trial is not posed frame by frame twice."""
+    (:func:`x_values`; ``export_at_angles`` does), so the trial is not posed frame by frame twice.
+    ``motion``: the trial as read from ``mot_path`` (:func:`rtsa.msk.io.read_mot`), when the
+    caller has read it already (a job exporting one trial on many states reads it once)."""
     if poser is None:
         if arm_bodies is None:
             raise ValueError("export_trial needs arm_bodies (config msk.arm_bodies) or a poser")
         poser = Poser(model_path, arm_bodies)
-    motion: Motion = read_mot(mot_path)
+    if motion is None:
+        motion = read_mot(mot_path)
     q_raw = mo.coordinate_values(motion, poser.idx)
     if coordinate_margin_deg is not None:
         cs = poser.model.getCoordinateSet()
@@ -241,7 +261,7 @@ def export_trial(model_path: str | Path, mot_path: str | Path, *, x_axis: str, s
         times, grid = times[keep], grid[keep]
     q_sel = interpolate(motion.time, q_raw, times)
     # reference for the COR displacement: the trial's first frame
-    poser.pose(q_raw[0], assemble=False)
+    poser.pose(q_raw[0], assemble=False, read=False)
     cor0 = poser.kinematics()["cor_y_m"]
     rows, parts = [], []
     t0 = _time.perf_counter()

@@ -35,16 +35,34 @@ def quiet_opensim():
     yield
 
 
+# parsed model files, never initialised nor edited: path -> (file stamp, Model); a job that builds
+# many states of one model (the safe-zone grid) parses the XML once (~0.09 s) and copies it (~0.03 s)
+_PARSED: dict[str, tuple[tuple[int, int], object]] = {}
+
+
+def _parsed_copy(osim, path: Path):
+    """A fresh copy of the model file's parsed model (parsed on first use, again if the file changed)."""
+    st = path.stat()
+    stamp = (st.st_mtime_ns, st.st_size)
+    key = str(path.resolve())
+    hit = _PARSED.get(key)
+    if hit is None or hit[0] != stamp:
+        hit = (stamp, osim.Model(str(path)))
+        _PARSED[key] = hit
+    return osim.Model(hit[1])
+
+
 def load_model(path: str | Path, edit=None):
     """Load an OpenSim model, apply ``edit(model)`` (a model state's edits, see states.py)
-    before initialising it; return (model, state)."""
+    before initialising it; return (model, state). Each call returns a model of its own, a copy
+    of the file's model as parsed once per process."""
     osim = _opensim()
     path = Path(path)
     if not path.is_file():
         raise InputDataError(path, "OpenSim model file does not exist")
     with quiet_opensim():
         try:
-            model = osim.Model(str(path))
+            model = _parsed_copy(osim, path)
         except Exception as exc:
             raise InputDataError(path, f"OpenSim cannot load the model: {exc}") from None
         if edit is not None:
@@ -131,14 +149,22 @@ def coordinate_values(motion, idx: ModelIndex) -> np.ndarray:
 
 
 def set_coordinates(model, state, idx: ModelIndex, q: np.ndarray, assemble: bool = True,
-                    assemble_tol: float = 1e-5) -> np.ndarray:
+                    assemble_tol: float = 1e-5, coords=None, read: bool = True) -> np.ndarray | None:
     """Pose the model (speeds zero); if ``assemble``, assemble when a position constraint is
-    violated by more than ``assemble_tol`` [m]; return the coordinates after it."""
-    cs = model.getCoordinateSet()
-    for k, c in enumerate(idx.coordinates):
-        coord = cs.get(c)
-        coord.setValue(state, float(q[k]), False)
-        coord.setSpeedValue(state, 0.0)
+    violated by more than ``assemble_tol`` [m]; return the coordinates after it. ``coords``: the
+    model's Coordinate objects in ``idx.coordinates`` order, when the caller has looked them up
+    (a lookup by name per coordinate and frame costs about as much as posing the frame).
+    ``read=False`` returns None instead (for callers that only measure the posed model)."""
+    if coords is None:
+        cs = model.getCoordinateSet()
+        coords = [cs.get(c) for c in idx.coordinates]
+    for coord, v in zip(coords, q.tolist(), strict=True):
+        coord.setValue(state, v, False)
+    if state.getNU() == len(coords):  # one speed per coordinate (index_model checks the mapping)
+        state.updU().setToZero()
+    else:
+        for coord in coords:
+            coord.setSpeedValue(state, 0.0)
     model.realizePosition(state)
     if assemble:
         # assemble only frames that violate the constraints: the IK trials meet the
@@ -147,5 +173,7 @@ def set_coordinates(model, state, idx: ModelIndex, q: np.ndarray, assemble: bool
         if qerr.size and np.max(np.abs(qerr)) > assemble_tol:
             model.assemble(state)
             model.realizePosition(state)
-    return np.array([cs.get(c).getValue(state) for c in idx.coordinates])
+    if not read:
+        return None
+    return np.array([coord.getValue(state) for coord in coords])
 

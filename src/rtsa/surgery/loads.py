@@ -16,18 +16,19 @@ from rtsa.surgery.states import fmt
 
 # --------------------------------------------------------------------------- geometry at angles
 def export_at_angles(model_path, state, mot_path, *, x_axis: str, angles, tolerance: float,
-                     arm_bodies, poser=None):
+                     arm_bodies, poser=None, motion=None):
     """Geometry of ``state`` at the frames where the raising phase first reaches each angle.
 
     An angle above the trial's maximum (e.g. 90 deg when flexion peaks at 88.9 deg) but within
     ``tolerance`` is taken at the maximum; the frames table gets ``target_x`` (the requested
-    angle) beside ``x`` (the angle used). Further outside: InputDataError."""
+    angle) beside ``x`` (the angle used). Further outside: InputDataError. ``motion``: the trial
+    as read from ``mot_path`` (``rtsa.msk.io.read_mot``) when the caller has read it already."""
     from rtsa.msk import osim as mo
     from rtsa.msk.geometry import Poser, export_trial, x_values
     from rtsa.msk.io import read_mot
 
     poser = poser or Poser(model_path, arm_bodies, model_state=state)
-    motion = read_mot(mot_path)
+    motion = read_mot(mot_path) if motion is None else motion
     x = x_values(poser, mo.coordinate_values(motion, poser.idx), x_axis)
     rising = x[: int(np.argmax(x)) + 1]
     lo, hi = float(rising[0]), float(rising.max())
@@ -40,7 +41,7 @@ def export_at_angles(model_path, state, mot_path, *, x_axis: str, angles, tolera
         used.append(min(max(a, lo), hi))
     # the x axis just computed on this poser and trial: the trial is posed frame by frame once
     geo = export_trial(model_path, mot_path, x_axis=x_axis, step=1.0, at=used, arm_bodies=arm_bodies,
-                       poser=poser, x=x)
+                       poser=poser, x=x, motion=motion)
     geo.frames.insert(geo.frames.columns.get_loc("x"), "target_x", targets)
     return geo
 
