@@ -193,12 +193,9 @@ class Geometry:
         return self.length.shape[0]
 
 
-def save_geometry(geo: Geometry, path: str | Path) -> None:
-    """One wide parquet table per trial/state; metadata tables as extra parquet files inside
-    the same file's key-value metadata are avoided: muscle and body tables get own columns."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    cols = {c: geo.frames[c].to_numpy() for c in geo.frames.columns}
+def _geometry_columns(geo: Geometry) -> dict[str, np.ndarray]:
+    """The numeric columns of a geometry file, in file order (after the frames' columns)."""
+    cols = {}
     for j, m in enumerate(geo.muscles):
         cols[f"L|{m}"] = geo.length[:, j]
         for k, c in enumerate(geo.coordinates):
@@ -213,13 +210,46 @@ def save_geometry(geo: Geometry, path: str | Path) -> None:
     for r in range(geo.constraint_jac.shape[1]):
         for k, c in enumerate(geo.coordinates):
             cols[f"G|{r}|{c}"] = geo.constraint_jac[:, r, k]
-    table = pd.DataFrame(cols)
+    return cols
+
+
+def _geometry_table(geo: Geometry):
+    """The Arrow table of a geometry file: the frames' columns, then the numeric columns.
+
+    What ``pa.Table.from_pandas`` makes of one DataFrame of all the columns (the same schema, the
+    same ``pandas`` metadata, NaN as null), without building that ~800-column DataFrame: the
+    frames' columns go through pandas, the float64 arrays straight to Arrow (a fifth of the time)."""
+    import json
+
+    import pyarrow as pa
+
+    frames = pd.DataFrame({c: geo.frames[c].to_numpy() for c in geo.frames.columns})
+    cols = _geometry_columns(geo)
+    if any(v.dtype != np.float64 for v in cols.values()) or set(cols) & set(frames.columns):
+        return pa.Table.from_pandas(pd.concat([frames, pd.DataFrame(cols)], axis=1), preserve_index=False)
+    head = pa.Table.from_pandas(frames, preserve_index=False)
+    meta = json.loads(head.schema.metadata[b"pandas"])
+    if meta["index_columns"] or len(meta["columns"]) != head.num_columns:
+        return pa.Table.from_pandas(pd.concat([frames, pd.DataFrame(cols)], axis=1), preserve_index=False)
+    meta["columns"] += [{"name": n, "field_name": n, "pandas_type": "float64", "numpy_type": "float64",
+                         "metadata": None} for n in cols]
+    arrays = head.columns + [pa.array(np.ascontiguousarray(v), type=pa.float64(), from_pandas=True)
+                             for v in cols.values()]
+    schema = pa.schema([*head.schema, *(pa.field(n, pa.float64()) for n in cols)],
+                       metadata={**head.schema.metadata, b"pandas": json.dumps(meta).encode("utf8")})
+    return pa.Table.from_arrays(arrays, schema=schema)
+
+
+def save_geometry(geo: Geometry, path: str | Path) -> None:
+    """One wide parquet table per trial/state; metadata tables as extra parquet files inside
+    the same file's key-value metadata are avoided: muscle and body tables get own columns."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
     meta_m = geo.model_muscles.reset_index(drop=True)
     meta_b = geo.model_masses.rename("mass_kg").rename_axis("body").reset_index()
-    import pyarrow as pa
     import pyarrow.parquet as pq
 
-    t = pa.Table.from_pandas(table, preserve_index=False)
+    t = _geometry_table(geo)
     meta = dict(t.schema.metadata or {})
     meta[b"rtsa.model_muscles"] = meta_m.to_json(orient="records").encode()
     meta[b"rtsa.model_masses"] = meta_b.to_json(orient="records").encode()
@@ -241,7 +271,7 @@ def load_geometry(path: str | Path) -> Geometry:
     if not path.is_file():
         raise InputDataError(path, "geometry file does not exist")
     try:
-        t = pq.read_table(path)
+        t = pq.read_table(path, use_threads=False)  # one thread: ~20 % less CPU for these small files
     except Exception as exc:  # pyarrow raises ArrowInvalid/OSError for truncated or foreign files
         raise InputDataError(path, f"not a readable parquet file ({exc.__class__.__name__}: {exc}); "
                                    "delete it and run the job that writes it again") from exc
@@ -252,31 +282,38 @@ def load_geometry(path: str | Path) -> Geometry:
     coords = meta[b"rtsa.coordinates"].decode().split(",")
     muscles = meta[b"rtsa.muscles"].decode().split(",")
     bodies = meta[b"rtsa.bodies"].decode().split(",")
-    df = t.to_pandas()
-    scalar = [c for c in df.columns if "|" not in c]
-    F, M, U, B = len(df), len(muscles), len(coords), len(bodies)
-    length = np.stack([df[f"L|{m}"].to_numpy() for m in muscles], axis=1)
+    names = t.column_names
+    scalar = [c for c in names if "|" not in c]
+    # the frames through pandas, the numeric columns straight from Arrow (null -> NaN, as
+    # to_pandas gives them; building the ~800-column DataFrame was most of the reading time)
+    frames = t.select(scalar).to_pandas()
+
+    def col(name: str) -> np.ndarray:
+        return t.column(name).to_numpy()
+
+    F, M, U, B = t.num_rows, len(muscles), len(coords), len(bodies)
+    length = np.stack([col(f"L|{m}") for m in muscles], axis=1)
     r = np.empty((F, U, M))
     d = np.empty((F, M, 3))
     for j, m in enumerate(muscles):
         for k, c in enumerate(coords):
-            r[:, k, j] = df[f"r|{m}|{c}"].to_numpy()
+            r[:, k, j] = col(f"r|{m}|{c}")
         for a, ax in enumerate("xyz"):
-            d[:, j, a] = df[f"d|{m}|{ax}"].to_numpy()
+            d[:, j, a] = col(f"d|{m}|{ax}")
     g = np.empty((F, U, B))
     for b, body in enumerate(bodies):
         for k, c in enumerate(coords):
-            g[:, k, b] = df[f"g|{body}|{c}"].to_numpy()
-    gdir = np.stack([df[f"gdir|{ax}"].to_numpy() for ax in "xyz"], axis=1)
-    K = len({c.split("|")[1] for c in df.columns if c.startswith("G|")})
+            g[:, k, b] = col(f"g|{body}|{c}")
+    gdir = np.stack([col(f"gdir|{ax}") for ax in "xyz"], axis=1)
+    K = len({c.split("|")[1] for c in names if c.startswith("G|")})
     G = np.empty((F, K, U))
     for rr in range(K):
         for k, c in enumerate(coords):
-            G[:, rr, k] = df[f"G|{rr}|{c}"].to_numpy()
+            G[:, rr, k] = col(f"G|{rr}|{c}")
     mm = pd.read_json(_io.StringIO(meta[b"rtsa.model_muscles"].decode()), orient="records")
     mb = pd.read_json(_io.StringIO(meta[b"rtsa.model_masses"].decode()), orient="records")
     return Geometry(
-        frames=df[scalar].copy(), muscles=muscles, coordinates=coords, bodies=bodies,
+        frames=frames, muscles=muscles, coordinates=coords, bodies=bodies,
         length=length, moment_arm=r, arm_force_dir=d, gravity=g, gravity_dir=gdir,
         constraint_jac=G, model_muscles=mm.set_index("muscle", drop=False),
         model_masses=mb.set_index("body")["mass_kg"],
