@@ -262,9 +262,21 @@ def save_geometry(geo: Geometry, path: str | Path) -> None:
         pq.write_table(t.replace_schema_metadata(meta), tmp)
 
 
-def load_geometry(path: str | Path) -> Geometry:
+# the model tables of the geometry files read so far, by their JSON (a job reading many files of one
+# model - the safe-zone grid's load - parses each distinct table once; pandas.read_json takes ~5 ms)
+_RECORDS: dict[bytes, pd.DataFrame] = {}
+
+
+def _records(raw: bytes) -> pd.DataFrame:
+    """``pd.read_json`` of a records table (a fresh copy of it: callers may change theirs)."""
     import io as _io
 
+    if raw not in _RECORDS:
+        _RECORDS[raw] = pd.read_json(_io.StringIO(raw.decode()), orient="records")
+    return _RECORDS[raw].copy()
+
+
+def load_geometry(path: str | Path) -> Geometry:
     import pyarrow.parquet as pq
 
     path = Path(path)
@@ -310,8 +322,8 @@ def load_geometry(path: str | Path) -> Geometry:
     for rr in range(K):
         for k, c in enumerate(coords):
             G[:, rr, k] = col(f"G|{rr}|{c}")
-    mm = pd.read_json(_io.StringIO(meta[b"rtsa.model_muscles"].decode()), orient="records")
-    mb = pd.read_json(_io.StringIO(meta[b"rtsa.model_masses"].decode()), orient="records")
+    mm = _records(meta[b"rtsa.model_muscles"])
+    mb = _records(meta[b"rtsa.model_masses"])
     return Geometry(
         frames=frames, muscles=muscles, coordinates=coords, bodies=bodies,
         length=length, moment_arm=r, arm_force_dir=d, gravity=g, gravity_dir=gdir,
