@@ -51,7 +51,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import pandas as pd
-from scipy.optimize import lsq_linear
 
 from rtsa.msk import equilibrium
 from rtsa.msk.io import Geometry
@@ -158,6 +157,9 @@ def qp_min_norm(A, b, lo, hi, *, mu0=None, weight: float = 1e8, feasible_tol: fl
         sw = np.sqrt(weight)
         C = np.vstack([np.eye(n), sw * Af])
         d = np.concatenate([np.zeros(n), sw * rhs])
+        # imported here: only the fallback needs it, and scipy.optimize is ~0.3 s of a job's start-up
+        from scipy.optimize import lsq_linear  # noqa: PLC0415
+
         sol = lsq_linear(C, d, bounds=(lo[free], hi[free]), method="bvls")
         a[free] = np.clip(sol.x, lo[free], hi[free])
     res = float(np.max(np.abs(A @ a - b)))
