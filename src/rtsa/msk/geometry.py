@@ -80,14 +80,15 @@ class Poser:
 
     def x_value(self, axis: str) -> float:
         """One measure of :meth:`kinematics` ('arm_elevation' [deg] or 'cor_y' [m]) of the posed
-        model, by the same operations, without the others."""
+        model, without the others, by the same floating-point operations: ``np.linalg.norm`` of a
+        1-D float array is ``np.sqrt(x.dot(x))``, and clipping a float picks one of three values."""
         s = self.state
         cor = _vec(self.cor_frame.getPositionInGround(s))
         if axis == "cor_y":
             return cor[1]
         arm = _vec(self.hand.findStationLocationInGround(s, self.hand_com)) - cor
-        cosang = float(np.dot(arm, self.down) / np.linalg.norm(arm))
-        return float(np.degrees(np.arccos(np.clip(cosang, -1.0, 1.0))))
+        cosang = float(arm.dot(self.down) / np.sqrt(arm.dot(arm)))
+        return float(np.degrees(np.arccos(min(max(cosang, -1.0), 1.0))))
 
     def kinematics(self) -> dict:
         s = self.state
