@@ -22,8 +22,8 @@ GRID_LOAD = f"{SURGERY}/grid_load.tsv"
 SAFE_ZONE = f"{SURGERY}/safe_zone.tsv"
 COMPARISON_SUMMARY = f"{SURGERY}/comparison_summary.tsv"
 #: jobs the safe-zone grid's geometry is spread over (rows dealt out in order, the reference with the
-#: last): a job layout, not a setting of the analysis. Each grid row takes ~4 s of CPU, a job's
-#: start-up ~1.3 s; two jobs keep two cores busy (docs/performance.md)
+#: last): a job layout, not a setting of the analysis. Each grid row takes ~2.5 s of CPU (18 exports
+#: of ~0.13 s), a job's start-up ~1.3 s; two jobs keep two cores busy (docs/performance.md)
 GRID_GEOMETRY_JOBS = 2
 PUBLISHED = f"{SURGERY}/published_comparison.tsv"
 
