@@ -212,6 +212,32 @@ def write_distances(path: Path, film: Film) -> None:
 # --------------------------------------------------------------------------------------
 
 
+def near_background(mask: np.ndarray, dist_mm: float, sampling) -> np.ndarray:
+    """``scipy.ndimage.distance_transform_edt(mask, sampling=sampling) <= dist_mm``, without the
+    whole distance map: a voxel is within ``dist_mm`` of the background (a False voxel inside
+    the array, as the transform sees it) when a False voxel lies at one of the offsets whose
+    distance, computed as the transform computes it, is at most ``dist_mm``."""
+    mask = np.asarray(mask, bool)
+    background = ~mask
+    if not background.any():  # the transform's own convention for a volume without background
+        return ndimage.distance_transform_edt(mask, sampling=sampling) <= dist_mm
+    sampling = np.asarray(sampling, np.float64)
+    reach = [int(np.floor(dist_mm / s)) + 1 for s in sampling]
+    grid = np.stack(np.meshgrid(*[np.arange(-r, r + 1) for r in reach], indexing="ij"), 0).astype(np.float64)
+    for ii in range(len(sampling)):
+        grid[ii, ...] *= sampling[ii]
+    np.multiply(grid, grid, grid)
+    close = np.sqrt(np.add.reduce(grid, axis=0)) <= dist_mm
+    out = background.copy()
+    for off in np.argwhere(close) - np.array(reach):
+        if not off.any() or (np.abs(off) >= mask.shape).any():
+            continue
+        dst = tuple(slice(max(0, -o), n - max(0, o)) for o, n in zip(off, mask.shape))
+        src = tuple(slice(max(0, o), n - max(0, -o)) for o, n in zip(off, mask.shape))
+        out[dst] |= background[src]
+    return out
+
+
 def ct_volume(hum: anatomy.MeshHumerus, glenoid, cfg: Mapping, rng: np.random.Generator):
     """HU volume (z, y_local, x_local) and its grid: the humerus's partial volume with a
     cortical shell (``ct_cortical_mm`` thick at ``ct_cortical_hu``) around cancellous bone
@@ -224,8 +250,8 @@ def ct_volume(hum: anatomy.MeshHumerus, glenoid, cfg: Mapping, rng: np.random.Ge
     zs = np.arange(hum.z_crop + 0.5 * sl, hum.head_radius + 4.0, sl)  # first slice half a slice above the crop
     f_h = anatomy.coverage(hum.full.vertices, hum.full.faces, xs, ys, zs)
     f_g = anatomy.coverage(glenoid.vertices, glenoid.faces, xs, ys, zs)
-    depth = ndimage.distance_transform_edt(f_h >= 0.5, sampling=(sl, px, px))
-    bone = np.where(depth <= float(cfg["ct_cortical_mm"]), float(cfg["ct_cortical_hu"]), float(cfg["ct_bone_hu"]))
+    shell = near_background(f_h >= 0.5, float(cfg["ct_cortical_mm"]), (sl, px, px))
+    bone = np.where(shell, float(cfg["ct_cortical_hu"]), float(cfg["ct_bone_hu"]))
     hu = f_h * bone + f_g * float(cfg["ct_bone_hu"]) + rng.normal(0.0, float(cfg["ct_noise_hu"]), f_h.shape)
     return hu, xs, ys, zs, px, sl
 

@@ -24,6 +24,7 @@ from pydicom.dataset import FileDataset, FileMetaDataset
 from pydicom.uid import ExplicitVRLittleEndian, generate_uid
 
 from rtsa.errors import InputDataError
+from rtsa.io.dicom import EncodedFile
 
 CT_SOP_CLASS = "1.2.840.10008.5.1.4.1.1.2"
 
@@ -55,15 +56,22 @@ def write_ct_series(folder, hu, *, origin, pixel_mm: float, slice_mm: float, pat
 
     study, series, frame = _uid("study"), _uid("series"), _uid("frame")
     stored = np.clip(np.round(hu + 1024.0), 0, 4095).astype(np.uint16)
-    for k in range(hu.shape[0]):
+
+    def per_slice(k):
+        """The elements that differ between the slices (file meta: MediaStorageSOPInstanceUID)."""
+        uid = _uid(f"slice{k}")
+        z = float(origin[2]) + k * slice_mm
+        return uid, {"SOPInstanceUID": uid, "InstanceNumber": k + 1,
+                     "ImagePositionPatient": [float(origin[0]), float(origin[1]), round(z, 4)],
+                     "SliceLocation": round(z, 4), "PixelData": stored[k].tobytes()}
+
+    def dataset(path, uid, values):
         meta = FileMetaDataset()
         meta.MediaStorageSOPClassUID = CT_SOP_CLASS
-        uid = _uid(f"slice{k}")
         meta.MediaStorageSOPInstanceUID = uid
         meta.TransferSyntaxUID = ExplicitVRLittleEndian
-        path = folder / f"slice_{k + 1:03d}.dcm"
         ds = FileDataset(str(path), {}, file_meta=meta, preamble=b"\0" * 128)
-        ds.SOPClassUID, ds.SOPInstanceUID = CT_SOP_CLASS, uid
+        ds.SOPClassUID = CT_SOP_CLASS
         ds.StudyInstanceUID, ds.SeriesInstanceUID, ds.FrameOfReferenceUID = study, series, frame
         ds.Modality = "CT"
         ds.Manufacturer, ds.ManufacturerModelName = manufacturer, model
@@ -71,11 +79,8 @@ def write_ct_series(folder, hu, *, origin, pixel_mm: float, slice_mm: float, pat
         ds.PatientID, ds.PatientName, ds.PatientSex = patient_id, f"Anonymous^{patient_id}", sex
         ds.PatientAge = f"{int(age_years):03d}Y"
         ds.BodyPartExamined = "SHOULDER"
-        ds.SeriesNumber, ds.InstanceNumber = 1, k + 1
+        ds.SeriesNumber = 1
         ds.ImageOrientationPatient = [1, 0, 0, 0, 1, 0]
-        z = float(origin[2]) + k * slice_mm
-        ds.ImagePositionPatient = [float(origin[0]), float(origin[1]), round(z, 4)]
-        ds.SliceLocation = round(z, 4)
         ds.SliceThickness = slice_mm
         ds.PixelSpacing = [pixel_mm, pixel_mm]
         ds.Rows, ds.Columns = stored.shape[1], stored.shape[2]
@@ -83,8 +88,23 @@ def write_ct_series(folder, hu, *, origin, pixel_mm: float, slice_mm: float, pat
         ds.BitsAllocated, ds.BitsStored, ds.HighBit, ds.PixelRepresentation = 16, 12, 11, 0
         ds.RescaleIntercept, ds.RescaleSlope, ds.RescaleType = -1024, 1, "HU"
         ds.WindowCenter, ds.WindowWidth = 400, 1800
-        ds.PixelData = stored[k].tobytes()
-        ds.save_as(path, enforce_file_format=True)
+        for keyword, value in values.items():
+            setattr(ds, keyword, value)
+        return ds
+
+    # the first slice is encoded by pydicom; the others are its bytes with the per-slice
+    # elements re-encoded (rtsa.io.dicom.EncodedFile: the same bytes, without pydicom's
+    # per-file overhead)
+    template = None
+    for k in range(hu.shape[0]):
+        path = folder / f"slice_{k + 1:03d}.dcm"
+        uid, values = per_slice(k)
+        if template is None:
+            template = EncodedFile(dataset(path, uid, values))
+            data = template.bytes
+        else:
+            data = template.with_values({"MediaStorageSOPInstanceUID": uid, **values})
+        path.write_bytes(data)
     return folder
 
 

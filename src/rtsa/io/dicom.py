@@ -20,6 +20,7 @@ is visible in the results. A file with neither tag raises :class:`MissingTagErro
 from __future__ import annotations
 
 import datetime as _dt
+import struct
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -28,6 +29,7 @@ import pydicom
 import pydicom.errors
 from pydicom.dataset import FileDataset, FileMetaDataset
 from pydicom.uid import ExplicitVRLittleEndian, generate_uid
+from pydicom.valuerep import EXPLICIT_VR_LENGTH_32
 
 from rtsa.errors import InputDataError, MissingTagError
 
@@ -114,6 +116,7 @@ def _age(ds: pydicom.Dataset) -> float | None:
 
 PIXEL_DATA = 0x7FE00010
 _UNDEFINED_LENGTH = 0xFFFFFFFF
+_GROUP_LENGTH = 0x00020000  # FileMetaInformationGroupLength
 
 
 def open_dicom(path: str | Path, *, with_pixels: bool = False) -> pydicom.Dataset:
@@ -295,3 +298,65 @@ def write_radiograph(
     ds.PixelData = pixels.tobytes()
     ds.save_as(path, enforce_file_format=True)
     return path
+
+
+class EncodedFile:
+    """The bytes pydicom writes for ``ds.save_as(path, enforce_file_format=True)`` (a file in
+    Explicit VR Little Endian without sequences), split into its elements, to write many files
+    that differ from it in a few elements without pydicom's per-file cost: :meth:`with_values`
+    re-encodes only the given elements (with pydicom's own element writer, VR as written here)
+    and the file-meta group length, so a file's bytes are those ``save_as`` writes for the
+    dataset with those values (tests/test_demo_speed.py checks this)."""
+
+    def __init__(self, ds: pydicom.Dataset):
+        from pydicom.filebase import DicomBytesIO
+
+        buf = DicomBytesIO()
+        ds.save_as(buf, enforce_file_format=True)
+        data = buf.getvalue()
+        if data[128:132] != b"DICM" or str(ds.file_meta.TransferSyntaxUID) != ExplicitVRLittleEndian:
+            raise ValueError("EncodedFile needs a file in Explicit VR Little Endian")
+        self.bytes = data
+        self._head = data[:132]
+        self._tags, self._vrs, self._elems = [], [], []
+        pos = 132
+        while pos < len(data):
+            group, elem = struct.unpack_from("<HH", data, pos)
+            vr = data[pos + 4:pos + 6].decode("ascii")
+            if vr in EXPLICIT_VR_LENGTH_32:
+                (length,) = struct.unpack_from("<L", data, pos + 8)
+                end = pos + 12 + length
+            else:
+                (length,) = struct.unpack_from("<H", data, pos + 6)
+                end = pos + 8 + length
+            if length == _UNDEFINED_LENGTH or vr == "SQ":
+                raise ValueError("EncodedFile does not split sequences or undefined lengths")
+            self._tags.append((group << 16) | elem)
+            self._vrs.append(vr)
+            self._elems.append(data[pos:end])
+            pos = end
+        self._index = {t: i for i, t in enumerate(self._tags)}
+
+    def with_values(self, values: dict[str, object]) -> bytes:
+        """The file's bytes with the elements ``values`` (keyword -> value, as it would be
+        assigned to the dataset or its file meta) re-encoded; each must be in the file."""
+        from pydicom.dataelem import DataElement
+        from pydicom.datadict import tag_for_keyword
+        from pydicom.filebase import DicomBytesIO
+        from pydicom.filewriter import write_data_element
+
+        elems = list(self._elems)
+        for keyword, value in values.items():
+            tag = tag_for_keyword(keyword)
+            if tag not in self._index or tag == _GROUP_LENGTH:
+                raise ValueError(f"EncodedFile.with_values: {keyword} is not an element to re-encode in this file")
+            i = self._index[tag]
+            fp = DicomBytesIO()
+            fp.is_little_endian, fp.is_implicit_VR = True, False
+            write_data_element(fp, DataElement(tag, self._vrs[i], value))
+            elems[i] = fp.getvalue()
+        if _GROUP_LENGTH in self._index:
+            i = self._index[_GROUP_LENGTH]
+            meta = sum(len(e) for t, e in zip(self._tags, elems) if t >> 16 == 2 and t != _GROUP_LENGTH)
+            elems[i] = self._elems[i][:8] + struct.pack("<L", meta)
+        return self._head + b"".join(elems)
