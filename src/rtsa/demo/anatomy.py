@@ -91,6 +91,30 @@ def merge_close(points: np.ndarray, tris: np.ndarray, tol: float) -> trimesh.Tri
     return m
 
 
+def _loop_edges(g, comp) -> list | None:
+    """``networkx.find_cycle(g.subgraph(comp))`` (None without a cycle). A component in which
+    every node has one successor and one predecessor is one cycle, which find_cycle returns
+    from its first node (the subgraph's first node, as find_cycle iterates them) along the
+    successors: that is followed here directly; other components go to find_cycle."""
+    import networkx as nx
+
+    sub = g.subgraph(comp)
+    succ, pred = g.succ, g.pred
+    if all(len(succ[n]) == 1 and len(pred[n]) == 1 for n in comp):
+        start = next(sub.nbunch_iter())
+        edges, a = [], start
+        while True:
+            b = next(iter(succ[a]))
+            edges.append((a, b))
+            if b == start:
+                return edges
+            a = b
+    try:
+        return nx.find_cycle(sub)
+    except nx.NetworkXNoCycle:
+        return None
+
+
 def cut_and_cap(mesh: trimesh.Trimesh, normal, origin) -> trimesh.Trimesh:
     """The part of ``mesh`` on the side (p - origin).normal >= 0, each cut loop closed by a fan
     from its centroid (the shaft's sections are star-shaped about it)."""
@@ -104,9 +128,8 @@ def cut_and_cap(mesh: trimesh.Trimesh, normal, origin) -> trimesh.Trimesh:
     verts, faces = [cut.vertices], [cut.faces]
     k = len(cut.vertices)
     for comp in nx.weakly_connected_components(g):
-        try:
-            cyc = nx.find_cycle(g.subgraph(comp))
-        except nx.NetworkXNoCycle:
+        cyc = _loop_edges(g, comp)
+        if cyc is None:
             continue
         loop = [a for a, _ in cyc]
         verts.append(cut.vertices[loop].mean(axis=0, keepdims=True))

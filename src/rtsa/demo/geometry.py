@@ -35,6 +35,7 @@ the postoperative humeral axis), and d_T = d_COR + d_H.
 from __future__ import annotations
 
 import datetime as dt
+import functools
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -452,15 +453,31 @@ def draw_cohort(cfg: Mapping, rng: np.random.Generator) -> pd.DataFrame:
 # --------------------------------------------------------------------------------------
 
 
+@functools.lru_cache(maxsize=4)
+def _soft_tissue(rows: int, cols: int) -> np.ndarray:
+    """The radiographs' soft-tissue gradient (the same for every film of a size; read-only)."""
+    img = 600.0 + 250 * np.linspace(0, 1, rows)[:, None] + 80 * np.linspace(0, 1, cols)[None, :]
+    img.flags.writeable = False
+    return img
+
+
 def _render(rows, cols, polys_px, rng, values):
-    """A 12-bit radiograph: soft-tissue gradient, filled outlines (bone, metal), noise."""
+    """A 12-bit radiograph: soft-tissue gradient, filled outlines (bone, metal), noise.
+
+    Each outline adds its value (as a 32-bit float, PIL's "F" fill) on the pixels PIL fills
+    for the polygon, within the box of those pixels (elsewhere it would add 0)."""
     from PIL import Image, ImageDraw
 
-    img = 600.0 + 250 * np.linspace(0, 1, rows)[:, None] + 80 * np.linspace(0, 1, cols)[None, :]
+    img = _soft_tissue(rows, cols).copy()
     for poly, val in zip(polys_px, values):
-        layer = Image.new("F", (cols, rows), 0.0)
-        ImageDraw.Draw(layer).polygon([tuple(p) for p in np.asarray(poly, float)], fill=float(val))
-        img = img + np.asarray(layer)
+        layer = Image.new("L", (cols, rows), 0)
+        ImageDraw.Draw(layer).polygon([tuple(p) for p in np.asarray(poly, float)], fill=1)
+        box = layer.getbbox()
+        if box is None:
+            continue
+        x0, y0, x1, y1 = box
+        sub = img[y0:y1, x0:x1]
+        np.add(sub, np.float64(np.float32(val)), out=sub, where=np.asarray(layer.crop(box)).astype(bool))
     img += rng.normal(0.0, 30.0, img.shape)
     return img
 
