@@ -41,7 +41,7 @@ import numpy as np
 import pandas as pd
 from scipy import ndimage, special
 from skimage.feature import canny
-from skimage.transform import hough_line, hough_line_peaks
+from skimage.transform import hough_line
 
 from rtsa.errors import InputDataError
 from rtsa.io.dicom import read_radiograph
@@ -138,6 +138,83 @@ def _offset_at(theta_line, rho_line, theta, t):
     return float((rho_line - t * (d @ nl)) / (n @ nl))
 
 
+def hough_peaks(hspace, angles, dists, *, min_distance: int, min_angle: int, threshold: float, num_peaks: int):
+    """``skimage.transform.hough_line_peaks`` (skimage 0.26, ``_prominent_peaks``) with the same
+    result, without the two maximum filters over the whole accumulator: its peaks are read from
+    the accumulator's maximum over each point's (2 min_distance + 1) x (2 min_angle + 1)
+    neighbourhood (zero padding), needed only at the points above ``threshold`` and at the
+    regions' centroids; the suppressed neighbourhoods are kept as a mask. Labels, centroids,
+    the order of the regions (stable by their maximum, reversed) and the suppression with its
+    wrap-around in angle are skimage's."""
+    from skimage import measure
+
+    img = np.asarray(hspace)
+    rows, cols = img.shape
+    ry, rx = int(min_distance), int(min(min_angle, cols))
+
+    full = []
+
+    def local_max(y, x):  # the two maximum_filter1d passes at points (y, x), mode constant 0
+        if full or len(y) * (2 * ry + 1) * (2 * rx + 1) > img.size:  # many points: the filters themselves
+            if not full:
+                m = ndimage.maximum_filter1d(img, size=2 * ry + 1, axis=0, mode="constant", cval=0)
+                full.append(ndimage.maximum_filter1d(m, size=2 * rx + 1, axis=1, mode="constant", cval=0))
+            return full[0][y, x]
+        out = np.zeros(len(y), img.dtype)
+        for dy in range(-ry, ry + 1):
+            for dx in range(-rx, rx + 1):
+                yy, xx = y + dy, x + dx
+                ok = (yy >= 0) & (yy < rows) & (xx >= 0) & (xx < cols)
+                out[ok] = np.maximum(out[ok], img[yy[ok], xx[ok]])
+        return out
+
+    py, px = np.nonzero(img > threshold)
+    peak_mask = np.zeros(img.shape, bool)
+    if len(py):
+        peak_mask[py, px] = img[py, px] == local_max(py, px)  # img == img_max, above the threshold
+    labels = measure.label(peak_mask)
+    ly, lx = np.nonzero(labels)
+    lab = labels[ly, lx] - 1
+    n_lab = int(labels.max()) if labels.size else 0
+    count = np.bincount(lab, minlength=n_lab)
+    cy = np.bincount(lab, ly.astype(np.float64), minlength=n_lab) / count  # sums of integers: exact
+    cx = np.bincount(lab, lx.astype(np.float64), minlength=n_lab) / count
+    vmax = np.zeros(n_lab, img.dtype)
+    np.maximum.at(vmax, lab, local_max(ly, lx))
+    order = sorted(range(n_lab), key=lambda k: float(vmax[k]))[::-1]
+    coords = np.array([np.round((cy[k], cx[k])) for k in order], dtype=int).reshape(-1, 2)
+    at_coords = local_max(coords[:, 0], coords[:, 1])  # the accumulator never changes: read once
+
+    suppressed = np.zeros(img.shape, bool)
+    ycoords_ext, xcoords_ext = np.mgrid[-ry:ry + 1, -rx:rx + 1]
+    img_peaks, ycoords_peaks, xcoords_peaks = [], [], []
+    for (ycoords_idx, xcoords_idx), value in zip(coords, at_coords):
+        accum = img.dtype.type(0) if suppressed[ycoords_idx, xcoords_idx] else value
+        if accum > threshold:
+            ycoords_nh = ycoords_idx + ycoords_ext
+            xcoords_nh = xcoords_idx + xcoords_ext
+            ycoords_in = np.logical_and(ycoords_nh > 0, ycoords_nh < rows)
+            ycoords_nh = ycoords_nh[ycoords_in]
+            xcoords_nh = xcoords_nh[ycoords_in]
+            xcoords_low = xcoords_nh < 0
+            ycoords_nh[xcoords_low] = rows - ycoords_nh[xcoords_low]
+            xcoords_nh[xcoords_low] += cols
+            xcoords_high = xcoords_nh >= cols
+            ycoords_nh[xcoords_high] = rows - ycoords_nh[xcoords_high]
+            xcoords_nh[xcoords_high] -= cols
+            suppressed[ycoords_nh, xcoords_nh] = True
+            img_peaks.append(accum)
+            ycoords_peaks.append(ycoords_idx)
+            xcoords_peaks.append(xcoords_idx)
+    img_peaks, ycoords_peaks, xcoords_peaks = np.array(img_peaks), np.array(ycoords_peaks), np.array(xcoords_peaks)
+    if num_peaks < len(img_peaks):
+        idx_maxsort = np.argsort(img_peaks)[::-1][:num_peaks]
+        img_peaks, ycoords_peaks, xcoords_peaks = img_peaks[idx_maxsort], ycoords_peaks[idx_maxsort], xcoords_peaks[idx_maxsort]
+    if xcoords_peaks.size > 0:
+        return img_peaks, angles[xcoords_peaks], dists[ycoords_peaks]
+    return img_peaks, np.array([]), np.array([])
+
+
 def _candidates(coarse: np.ndarray, width_range: tuple[float, float], s: AutoreadSettings):
     """Parallel line pairs of the coarse image: (score, theta, rho_a, rho_b, along range), best first."""
     smooth = ndimage.gaussian_filter(coarse, 1.0)
@@ -145,8 +222,8 @@ def _candidates(coarse: np.ndarray, width_range: tuple[float, float], s: Autorea
     edges = canny(coarse, sigma=1.5, low_threshold=0.75, high_threshold=0.92, use_quantiles=True)
     thetas = np.linspace(-np.pi / 2, np.pi / 2, 720, endpoint=False)
     acc, angles, dists = hough_line(edges, theta=thetas)
-    _, th, rh = hough_line_peaks(acc, angles, dists, num_peaks=24, min_distance=4, min_angle=2,
-                                 threshold=0.15 * acc.max())
+    _, th, rh = hough_peaks(acc, angles, dists, num_peaks=24, min_distance=4, min_angle=2,
+                            threshold=0.15 * acc.max())
     ey, ex = np.nonzero(edges)
     yy, xx = np.mgrid[0:coarse.shape[0]:2, 0:coarse.shape[1]:2]  # every other pixel for the steps
     smooth = smooth[::2, ::2]
@@ -265,18 +342,30 @@ def _ransac_pair(pa, pb, threshold, trials, rng):
     return best
 
 
-def _edge_model(s_grid, e, sigma, amp, kappa, c, m):
+def _edge_model(s_grid, e, sigma, amp, kappa, c, m, _blur=None):
     """A projected metal cylinder's edge seen at ``s`` (interior toward +s): background c + m s
     plus amp (1 - exp(-kappa sqrt(u))) for u = s - e > 0 (the path length through a cylinder
-    near its edge grows as sqrt(u), saturating), blurred by a Gaussian of SD sigma."""
+    near its edge grows as sqrt(u), saturating), blurred by a Gaussian of SD sigma.
+
+    ``_blur``: a dict kept by the caller for one ``s_grid``: the normal CDF's weights, which
+    depend on sigma only, computed once per sigma (the least-squares Jacobian varies one
+    parameter at a time, so most evaluations share the sigma of another)."""
     fine = 0.2
     u = np.arange(s_grid[0] - 4.0 * 4 - 1, s_grid[-1] + 1, fine)
     h = 1.0 - np.exp(-kappa * np.sqrt(np.clip(u - e, 0.0, None)))
     h = np.append(h, h[-1])  # beyond the window: the last value
     u = np.append(u, s_grid[-1] + 100.0)
     # Gaussian blur as a weighted sum: the integral of h against the normal density
-    cdf = special.ndtr((u[None, :] - s_grid[:, None]) / sigma)
-    blurred = h[0] * cdf[:, 0] + ((cdf[:, 1:] - cdf[:, :-1]) * 0.5 * (h[1:] + h[:-1])[None, :]).sum(axis=1)
+    weights = None if _blur is None else _blur.get(float(sigma))
+    if weights is None:
+        cdf = special.ndtr((u[None, :] - s_grid[:, None]) / sigma)
+        weights = (cdf[:, 0], cdf[:, 1:] - cdf[:, :-1])
+        if _blur is not None:
+            if len(_blur) >= 16:
+                _blur.clear()
+            _blur[float(sigma)] = weights
+    cdf0, dcdf = weights
+    blurred = h[0] * cdf0 + (dcdf * 0.5 * (h[1:] + h[:-1])[None, :]).sum(axis=1)
     return c + m * s_grid + amp * blurred
 
 
@@ -292,7 +381,8 @@ def _profile_offset(img, line, points, inward: np.ndarray, window=(-8.0, 16.0)) 
     lo, hi = np.median(prof[s_grid < -4]), np.median(prof[s_grid > 12])
     x0 = [0.0, 1.0, hi - lo, 1.0, lo, 0.0]
     try:
-        fit = least_squares(lambda q: _edge_model(s_grid, *q) - prof, x0, x_scale=[1, 1, abs(hi - lo) + 1, 1, abs(lo) + 1, 1],
+        blur = {}
+        fit = least_squares(lambda q: _edge_model(s_grid, *q, _blur=blur) - prof, x0, x_scale=[1, 1, abs(hi - lo) + 1, 1, abs(lo) + 1, 1],
                             bounds=([-4, 0.2, 0, 0.05, -np.inf, -np.inf], [4, 4, np.inf, 50, np.inf, np.inf]),
                             max_nfev=120)
     except (ValueError, np.linalg.LinAlgError):
