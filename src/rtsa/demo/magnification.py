@@ -26,6 +26,7 @@ and is slightly higher in men through a sex term.
 from __future__ import annotations
 
 import datetime as dt
+import functools
 from collections.abc import Mapping
 from pathlib import Path
 
@@ -169,6 +170,23 @@ def _marker(x, y, centre, size, letter):
     return mask.astype(np.float32)
 
 
+@functools.lru_cache(maxsize=4)
+def _pixel_axes(rows: int, cols: int) -> tuple[np.ndarray, np.ndarray]:
+    """Column x (1, cols) and row y (rows, 1) of ``np.mgrid[0:rows, 0:cols].astype(np.float32)``."""
+    y, x = np.mgrid[0:rows, 0:1].astype(np.float32)[0], np.mgrid[0:1, 0:cols].astype(np.float32)[1]
+    x.flags.writeable = y.flags.writeable = False
+    return x, y
+
+
+@functools.lru_cache(maxsize=4)
+def _soft_tissue(rows: int, cols: int) -> np.ndarray:
+    """The soft tissue's smooth gradient (float32; the same in every image of a size; read-only)."""
+    y, x = np.mgrid[0:rows, 0:cols].astype(np.float32)
+    img = 650 + 250 * (x / cols) + 120 * np.sin(y / rows * np.pi)
+    img.flags.writeable = False
+    return img
+
+
 def render_radiograph(
     rng: np.random.Generator,
     rows: int,
@@ -188,19 +206,23 @@ def render_radiograph(
     glenosphere, and the stem below a conical taper; optionally a collimation edge (unexposed,
     white) and a lead side marker; then the focal spot's blur and quantum and electronic noise.
     """
-    y, x = np.mgrid[0:rows, 0:cols].astype(np.float32)
+    # pixel coordinates (float32): a column's x and a row's y, broadcast; an expression of x and
+    # y alone is evaluated on the row / column and broadcast (the same values per pixel)
+    x1, y1 = _pixel_axes(rows, cols)
+    x, y = np.broadcast_to(x1, (rows, cols)), np.broadcast_to(y1, (rows, cols))
     ux, uy = np.sin(angle_rad), np.cos(angle_rad)  # axis direction (x right, y down = distal)
-    dx, dy = x - centre[0], y - centre[1]
-    along = dx * ux + dy * uy
-    across = dx * uy - dy * ux
+    dx1, dy1 = x1 - centre[0], y1 - centre[1]
+    dx, dy = np.broadcast_to(dx1, (rows, cols)), np.broadcast_to(dy1, (rows, cols))
+    along = dx1 * ux + dy1 * uy
+    across = dx1 * uy - dy1 * ux
     r = width_px / 2.0
 
     # Soft tissue: smooth gradient and a few broad blobs.
-    img = 650 + 250 * (x / cols) + 120 * np.sin(y / rows * np.pi)
+    img = _soft_tissue(rows, cols).copy()
     for _ in range(4):
         bx, by = rng.uniform(0, cols), rng.uniform(0, rows)
         s = rng.uniform(0.15, 0.35) * min(rows, cols)
-        img += rng.uniform(80, 200) * np.exp(-((x - bx) ** 2 + (y - by) ** 2) / (2 * s * s))
+        img += rng.uniform(80, 200) * np.exp(-((x1 - bx) ** 2 + (y1 - by) ** 2) / (2 * s * s))
 
     # Body of the implant: from the proximal end a0 to the taper at a1 (centre at along 0).
     length = rng.uniform(0.45, 0.6) * rows

@@ -170,10 +170,10 @@ def hough_peaks(hspace, angles, dists, *, min_distance: int, min_angle: int, thr
 
     py, px = np.nonzero(img > threshold)
     peak_mask = np.zeros(img.shape, bool)
-    if len(py):
-        peak_mask[py, px] = img[py, px] == local_max(py, px)  # img == img_max, above the threshold
+    is_peak = img[py, px] == local_max(py, px) if len(py) else np.zeros(0, bool)  # img == img_max, above the threshold
+    peak_mask[py, px] = is_peak
     labels = measure.label(peak_mask)
-    ly, lx = np.nonzero(labels)
+    ly, lx = py[is_peak], px[is_peak]  # the labelled pixels in raster order, as np.nonzero(labels)
     lab = labels[ly, lx] - 1
     n_lab = int(labels.max()) if labels.size else 0
     count = np.bincount(lab, minlength=n_lab)
