@@ -1,0 +1,180 @@
+"""The speed-ups of the demo generator and the automatic reading (issue 15) give the bytes and
+numbers of the code they replace: the CT series written from one encoded slice, the cortical
+shell without the distance map, the cut loops followed without networkx's search, the film's
+outlines filled in their pixel box, the Hough peaks without the full maximum filters and the
+edge model's blur weights shared between evaluations."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import trimesh
+from PIL import Image, ImageDraw
+from pydicom.dataset import FileDataset, FileMetaDataset
+from pydicom.uid import ExplicitVRLittleEndian, generate_uid
+from scipy import ndimage
+from skimage.transform import hough_line, hough_line_peaks
+
+from rtsa.demo import anatomy, films
+from rtsa.demo.geometry import _render
+from rtsa.io.ct import CT_SOP_CLASS, read_ct_series, write_ct_series
+from rtsa.magnification import autoread
+
+
+def _reference_ct_series(folder, hu, *, origin, pixel_mm, slice_mm, patient_id, sex, age_years, uid_seed,
+                         study_date, manufacturer="SIEMENS", model="SOMATOM Definition"):
+    """write_ct_series as it was written before: one pydicom dataset and save_as per slice."""
+    folder.mkdir(parents=True, exist_ok=True)
+
+    def _uid(kind):
+        return generate_uid(entropy_srcs=[uid_seed, kind])
+
+    study, series, frame = _uid("study"), _uid("series"), _uid("frame")
+    stored = np.clip(np.round(hu + 1024.0), 0, 4095).astype(np.uint16)
+    for k in range(hu.shape[0]):
+        meta = FileMetaDataset()
+        meta.MediaStorageSOPClassUID = CT_SOP_CLASS
+        uid = _uid(f"slice{k}")
+        meta.MediaStorageSOPInstanceUID = uid
+        meta.TransferSyntaxUID = ExplicitVRLittleEndian
+        path = folder / f"slice_{k + 1:03d}.dcm"
+        ds = FileDataset(str(path), {}, file_meta=meta, preamble=b"\0" * 128)
+        ds.SOPClassUID, ds.SOPInstanceUID = CT_SOP_CLASS, uid
+        ds.StudyInstanceUID, ds.SeriesInstanceUID, ds.FrameOfReferenceUID = study, series, frame
+        ds.Modality = "CT"
+        ds.Manufacturer, ds.ManufacturerModelName = manufacturer, model
+        ds.StudyDate = ds.SeriesDate = study_date.strftime("%Y%m%d")
+        ds.PatientID, ds.PatientName, ds.PatientSex = patient_id, f"Anonymous^{patient_id}", sex
+        ds.PatientAge = f"{int(age_years):03d}Y"
+        ds.BodyPartExamined = "SHOULDER"
+        ds.SeriesNumber, ds.InstanceNumber = 1, k + 1
+        ds.ImageOrientationPatient = [1, 0, 0, 0, 1, 0]
+        z = float(origin[2]) + k * slice_mm
+        ds.ImagePositionPatient = [float(origin[0]), float(origin[1]), round(z, 4)]
+        ds.SliceLocation = round(z, 4)
+        ds.SliceThickness = slice_mm
+        ds.PixelSpacing = [pixel_mm, pixel_mm]
+        ds.Rows, ds.Columns = stored.shape[1], stored.shape[2]
+        ds.SamplesPerPixel, ds.PhotometricInterpretation = 1, "MONOCHROME2"
+        ds.BitsAllocated, ds.BitsStored, ds.HighBit, ds.PixelRepresentation = 16, 12, 11, 0
+        ds.RescaleIntercept, ds.RescaleSlope, ds.RescaleType = -1024, 1, "HU"
+        ds.WindowCenter, ds.WindowWidth = 400, 1800
+        ds.PixelData = stored[k].tobytes()
+        ds.save_as(path, enforce_file_format=True)
+
+
+@pytest.mark.parametrize("origin, slice_mm, seed", [((-10.5, 3.25, -20.0), 1.5, "a/b"),  # z -20.0 ... 13.0
+                                                    ((0.0, -0.1, -255.123456), 0.7, "x" * 40)])
+def test_ct_series_bytes_equal_one_save_as_per_slice(tmp_path, origin, slice_mm, seed):
+    import datetime as dt
+
+    hu = np.random.default_rng(1).normal(0, 600, (23, 7, 9))  # 23 slices: UIDs and positions of varying length
+    kw = dict(origin=origin, pixel_mm=0.8, slice_mm=slice_mm, patient_id="GP07", sex="F", age_years=70,
+              uid_seed=seed, study_date=dt.date(2015, 6, 1))
+    _reference_ct_series(tmp_path / "old", hu, **kw)
+    write_ct_series(tmp_path / "new", hu, **kw)
+    old, new = sorted((tmp_path / "old").iterdir()), sorted((tmp_path / "new").iterdir())
+    assert [p.name for p in old] == [p.name for p in new] and len(new) == 23
+    lengths = set()
+    for a, b in zip(old, new):
+        assert a.read_bytes() == b.read_bytes(), b.name
+        lengths.add(len(b.read_bytes()))
+    if origin[2] == -20.0:  # "-20.0 " and "-9.5": the per-slice elements change length
+        assert len(lengths) > 1
+    ct = read_ct_series(tmp_path / "new")
+    np.testing.assert_allclose(ct.hu, np.clip(np.round(hu + 1024), 0, 4095) - 1024)
+
+
+def test_cortical_shell_equals_the_distance_transform():
+    rng = np.random.default_rng(5)
+    for _ in range(60):
+        shape = tuple(int(n) for n in rng.integers(3, 22, 3))
+        mask = ndimage.gaussian_filter(rng.normal(size=shape), rng.uniform(0.5, 3)) > rng.normal(-0.1, 0.1)
+        sampling = (float(rng.choice([1.5, 1.0, rng.uniform(0.3, 3)])), 0.8, float(rng.choice([0.8, rng.uniform(0.3, 3)])))
+        dist = float(rng.choice([1.5, 0.8, 2.4, rng.uniform(0.1, 5)]))
+        ref = ndimage.distance_transform_edt(mask, sampling=sampling) <= dist
+        np.testing.assert_array_equal(films.near_background(mask, dist, sampling), ref)
+    full = np.ones((4, 5, 6), bool)  # no background at all: the transform's own answer
+    np.testing.assert_array_equal(films.near_background(full, 1.5, (1.5, 0.8, 0.8)),
+                                  ndimage.distance_transform_edt(full, sampling=(1.5, 0.8, 0.8)) <= 1.5)
+
+
+def test_cut_loops_are_the_cycles_networkx_finds():
+    import networkx as nx
+
+    rng = np.random.default_rng(2)
+    for _ in range(40):
+        n = int(rng.integers(3, 40))
+        nodes = rng.permutation(200)[:n]
+        cuts = np.sort(rng.choice(np.arange(1, n), int(rng.integers(0, 3)), replace=False))
+        edges = []
+        for loop in np.split(nodes, cuts):
+            if len(loop) >= 2:
+                edges += [(loop[i], loop[(i + 1) % len(loop)]) for i in range(len(loop))]
+        if rng.random() < 0.3:  # a path and a branch: networkx's own search
+            edges += [(500, 501), (501, 502), (nodes[0], 503)]
+        edges = [edges[i] for i in rng.permutation(len(edges))]
+        g = nx.DiGraph()
+        g.add_edges_from(np.array(edges))
+        for comp in nx.weakly_connected_components(g):
+            try:
+                ref = nx.find_cycle(g.subgraph(comp))
+            except nx.NetworkXNoCycle:
+                ref = None
+            assert anatomy._loop_edges(g, comp) == ref
+    box = trimesh.creation.box((10, 20, 30))
+    cap = anatomy.cut_and_cap(trimesh.creation.icosphere(3, 10.0), [0.3, 0.0, 1.0], [0.0, 0.0, 2.0])
+    assert cap.is_watertight and cap.volume > 0 and box.is_watertight
+
+
+def test_film_outlines_fill_the_pixels_of_a_full_layer():
+    rows, cols = 140, 120
+    t = np.linspace(0, 2 * np.pi, 50, endpoint=False)
+    polys = [np.c_[60 + 40 * np.cos(t), 70 + 55 * np.sin(t)], np.c_[-20 + 50 * np.cos(t), 10 + 30 * np.sin(t)],
+             np.array([[10.2, 10.7], [200.0, 30.0], [40.5, 130.5]]), np.array([[500.0, 500.0], [510, 500], [505, 520]])]
+    values = [900.0, 700.0, 1800.0, 0.1]
+    img = 600.0 + 250 * np.linspace(0, 1, rows)[:, None] + 80 * np.linspace(0, 1, cols)[None, :]
+    for poly, val in zip(polys, values):  # the former rendering: one float layer per outline
+        layer = Image.new("F", (cols, rows), 0.0)
+        ImageDraw.Draw(layer).polygon([tuple(p) for p in poly], fill=float(val))
+        img = img + np.asarray(layer)
+    img += np.random.default_rng(4).normal(0.0, 30.0, img.shape)
+    np.testing.assert_array_equal(_render(rows, cols, polys, np.random.default_rng(4), values), img)
+
+
+def _edge_images():
+    from rtsa.demo.magnification import render_radiograph
+
+    for k in range(3):
+        rng = np.random.default_rng([7, k])
+        img = render_radiograph(rng, 256, 256, 60.0 + 10 * k, np.radians(-12 + 9 * k), (128.0 + 5 * k, 120.0))
+        yield autoread.canny(img.astype(np.float32), sigma=1.5, low_threshold=0.75, high_threshold=0.92,
+                             use_quantiles=True), 24, 4, 2, 0.15
+    rng = np.random.default_rng(0)
+    for _ in range(25):  # random edge maps, few to many points above the threshold
+        e = rng.random((int(rng.integers(20, 150)), int(rng.integers(20, 150)))) < rng.uniform(0.002, 0.05)
+        yield e, int(rng.integers(1, 40)), int(rng.integers(1, 9)), int(rng.integers(1, 12)), float(rng.uniform(0.05, 0.9))
+
+
+def test_hough_peaks_are_skimages():
+    thetas = np.linspace(-np.pi / 2, np.pi / 2, 720, endpoint=False)
+    n_found = 0
+    for edges, num_peaks, min_distance, min_angle, frac in _edge_images():
+        acc, angles, dists = hough_line(edges, theta=thetas)
+        kw = dict(num_peaks=num_peaks, min_distance=min_distance, min_angle=min_angle, threshold=frac * acc.max())
+        ref = hough_line_peaks(acc, angles, dists, **kw)
+        got = autoread.hough_peaks(acc, angles, dists, **kw)
+        for a, b in zip(got, ref):
+            assert a.dtype == b.dtype
+            np.testing.assert_array_equal(a, b)
+        n_found += len(ref[0])
+    assert n_found > 50
+
+
+def test_edge_model_with_shared_blur_weights_is_the_model():
+    s_grid = np.arange(-8.0, 16.25, 0.5)
+    blur = {}
+    for q in ([0.0, 1.0, 900.0, 1.0, 700.0, 0.0], [0.3, 1.0, 900.0, 3.0, 650.0, 1.0], [0.3, 1.7, 800.0, 3.0, 650.0, 1.0],
+              [0.3, 1.0, 800.0, 2.0, 600.0, 1.0]):
+        np.testing.assert_array_equal(autoread._edge_model(s_grid, *q, _blur=blur), autoread._edge_model(s_grid, *q))
+    assert len(blur) == 2  # two sigmas: the weights were reused
