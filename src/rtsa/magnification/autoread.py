@@ -215,6 +215,18 @@ def hough_peaks(hspace, angles, dists, *, min_distance: int, min_angle: int, thr
     return img_peaks, np.array([]), np.array([])
 
 
+def _grid_box(n, rho_range, t_range, shape, step: int, margin: float) -> tuple[slice, slice]:
+    """Rows and columns of a grid of every ``step``-th pixel (``shape`` points) that hold the
+    points with rho = x n0 + y n1 in ``rho_range`` and t = -x n1 + y n0 in ``t_range``
+    (x = step column, y = step row), widened by ``margin`` pixels."""
+    d = np.array([-n[1], n[0]])
+    corners = np.array([r * np.asarray(n) + t * d for r in rho_range for t in t_range])
+    (x0, y0), (x1, y1) = corners.min(axis=0) - margin, corners.max(axis=0) + margin
+    rows = slice(int(np.clip(np.floor(y0 / step), 0, shape[0])), int(np.clip(np.ceil(y1 / step) + 1, 0, shape[0])))
+    cols = slice(int(np.clip(np.floor(x0 / step), 0, shape[1])), int(np.clip(np.ceil(x1 / step) + 1, 0, shape[1])))
+    return rows, cols
+
+
 def _candidates(coarse: np.ndarray, width_range: tuple[float, float], s: AutoreadSettings):
     """Parallel line pairs of the coarse image: (score, theta, rho_a, rho_b, along range), best first."""
     smooth = ndimage.gaussian_filter(coarse, 1.0)
@@ -266,17 +278,22 @@ def _candidates(coarse: np.ndarray, width_range: tuple[float, float], s: Autorea
             width = rho_b - rho_a
             if not width_range[0] <= width <= width_range[1]:
                 continue
-            p_rho = xx * n[0] + yy * n[1]
-            p_t = -xx * n[1] + yy * n[0]
-            strip = (p_t >= lo) & (p_t <= hi)
             # the step of each edge: just inside minus just outside (both edges of the metal
             # rise toward the interior; a bone cortex or the collimation's edge does not pair so)
             band = max(0.06 * width, 2.0)
             steps = []
             for rho, sign in ((rho_a, 1.0), (rho_b, -1.0)):
+                # the pixels of the strip within 1.5 + band of the edge lie in this box of the
+                # grid (2 px margin); the same values, masks and medians as over the whole grid
+                sub = _grid_box(n, (rho - 1.5 - band, rho + 1.5 + band), (lo, hi), xx.shape, 2, margin=2.0)
+                x_sub, y_sub = xx[sub], yy[sub]
+                p_rho = x_sub * n[0] + y_sub * n[1]
+                p_t = -x_sub * n[1] + y_sub * n[0]
+                strip = (p_t >= lo) & (p_t <= hi)
                 ins = strip & (sign * (p_rho - rho) > 1.5) & (sign * (p_rho - rho) < 1.5 + band)
                 outs = strip & (sign * (rho - p_rho) > 1.5) & (sign * (rho - p_rho) < 1.5 + band)
-                steps.append(np.median(smooth[ins]) - np.median(smooth[outs]) if ins.any() and outs.any() else -np.inf)
+                sm = smooth[sub]
+                steps.append(np.median(sm[ins]) - np.median(sm[outs]) if ins.any() and outs.any() else -np.inf)
             contrast = min(steps) / noise
             if contrast < s.min_contrast or min(steps) < 0.5 * max(steps):
                 continue
