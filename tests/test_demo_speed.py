@@ -195,3 +195,15 @@ def test_grid_box_holds_every_point_of_the_band():
         boxed = np.zeros_like(inside)
         boxed[sub] = inside[sub]
         np.testing.assert_array_equal(boxed, inside)
+
+
+def test_inside_out_is_the_sign_of_trimeshs_volume():
+    meshes = [trimesh.creation.icosphere(2, 12.0), trimesh.creation.box((3, 40, 7)),
+              trimesh.creation.cylinder(5.0, 60.0), trimesh.creation.annulus(4.0, 9.0, 20.0)]
+    for m in meshes:
+        m.apply_translation([100.0, -50.0, 300.0])
+        for flip in (False, True):
+            mesh = m.copy()
+            if flip:
+                mesh.invert()
+            assert anatomy._inside_out(mesh) == (mesh.volume < 0) == flip

@@ -136,9 +136,21 @@ def cut_and_cap(mesh: trimesh.Trimesh, normal, origin) -> trimesh.Trimesh:
         faces.append(np.array([[b, a, k] for a, b in cyc]))
         k += 1
     out = trimesh.Trimesh(np.vstack(verts), np.vstack(faces), process=True)
-    if out.volume < 0:
+    if _inside_out(out):
         out.invert()
     return out
+
+
+def _inside_out(mesh: trimesh.Trimesh) -> bool:
+    """``mesh.volume < 0``: the sign of the signed volume from the triple products of the faces,
+    which agrees with trimesh's integral unless the volume is within rounding of zero (then
+    trimesh's own is used); without trimesh's full mass properties (inertia, centre)."""
+    tri = mesh.triangles
+    vol = np.einsum("ij,ij->", tri[:, 0], np.cross(tri[:, 1], tri[:, 2])) / 6.0
+    scale = float(np.ptp(mesh.vertices, axis=0).max()) if len(mesh.vertices) else 0.0
+    if not abs(vol) > 1e-6 * scale ** 3:
+        return bool(mesh.volume < 0)
+    return bool(vol < 0)
 
 
 def _smoothstep(x):
@@ -563,7 +575,8 @@ def silhouette_2d(points2d: np.ndarray, mesh: trimesh.Trimesh) -> shapely.Polygo
             parts = [g for g in shapely.get_parts(shape) if g.geom_type == "Polygon"]
             shape = max(parts, key=lambda g: g.area) if parts else None
     # the contour generator did not close (rounding at a crossing): the union of the faces
-    if shape is None or not shapely.contains_xy(shape.buffer(0.05), *points2d[np.unique(mesh.faces)].T).all():
+    used = np.flatnonzero(np.bincount(np.asarray(mesh.faces).ravel(), minlength=len(points2d)))  # = np.unique(faces)
+    if shape is None or not shapely.contains_xy(shape.buffer(0.05), *points2d[used].T).all():
         front = tri[area > 0]
         shape = shapely.union_all(shapely.polygons(np.concatenate([front, front[:, :1]], axis=1)), grid_size=1e-4)
         if shape.geom_type != "Polygon":
