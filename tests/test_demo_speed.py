@@ -177,7 +177,7 @@ def test_edge_model_with_shared_blur_weights_is_the_model():
     for q in ([0.0, 1.0, 900.0, 1.0, 700.0, 0.0], [0.3, 1.0, 900.0, 3.0, 650.0, 1.0], [0.3, 1.7, 800.0, 3.0, 650.0, 1.0],
               [0.3, 1.0, 800.0, 2.0, 600.0, 1.0]):
         np.testing.assert_array_equal(autoread._edge_model(s_grid, *q, _blur=blur), autoread._edge_model(s_grid, *q))
-    assert len(blur) == 2  # two sigmas: the weights were reused
+    assert sorted(k for k in blur if k != "u") == [1.0, 1.7]  # two sigmas: the weights were reused
 
 
 def test_grid_box_holds_every_point_of_the_band():
