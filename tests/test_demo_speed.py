@@ -207,3 +207,27 @@ def test_inside_out_is_the_sign_of_trimeshs_volume():
             if flip:
                 mesh.invert()
             assert anatomy._inside_out(mesh) == (mesh.volume < 0) == flip
+
+
+def test_section_segments_pick_the_crossings_as_the_stable_argsort():
+    mesh = trimesh.creation.icosphere(3, 20.0)
+    mesh.vertices[:, 2] *= 1.7
+    zs = np.linspace(-33.0, 33.0, 57)
+    seg, pidx = anatomy.section_segments(np.asarray(mesh.vertices), np.asarray(mesh.faces), zs)
+    # the former selection, on the same crossings
+    tri = mesh.vertices[mesh.faces]
+    ref = []
+    for f, z in zip(*np.nonzero((tri[:, :, 2].min(1)[:, None] <= zs) & (zs < tri[:, :, 2].max(1)[:, None]))):
+        pts = []
+        for a, b in ((0, 1), (1, 2), (2, 0)):
+            za, zb = tri[f, a, 2], tri[f, b, 2]
+            if (za <= zs[z]) != (zb <= zs[z]):
+                s = (zs[z] - za) / (zb - za)
+                pts.append(tri[f, a, :2] + s * (tri[f, b, :2] - tri[f, a, :2]))
+        if len(pts) == 2:
+            ref.append((z, pts))
+    assert len(seg) == len(ref) > 1000
+    key = np.lexsort((seg[:, 0, 1], seg[:, 0, 0], pidx))
+    ref_sorted = sorted(ref, key=lambda r: (r[0], r[1][0][0], r[1][0][1]))
+    np.testing.assert_array_equal(pidx[key], [r[0] for r in ref_sorted])
+    np.testing.assert_array_equal(seg[key], np.array([r[1] for r in ref_sorted]))

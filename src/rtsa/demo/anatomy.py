@@ -498,8 +498,11 @@ def section_segments(vertices, faces, zs) -> tuple[np.ndarray, np.ndarray]:
     ok = np.isfinite(pts[:, :, 0])
     keep = ok.sum(1) == 2
     pts, ok, pidx = pts[keep], ok[keep], pidx[keep]
-    order = np.argsort(~ok, axis=1, kind="stable")[:, :2]
-    seg = np.take_along_axis(pts, order[:, :, None], axis=1)
+    # the two finite crossings in edge order (= np.argsort(~ok, axis=1, kind="stable")[:, :2]):
+    # the edges other than the one without a crossing
+    missing = np.argmin(ok, axis=1)
+    rows = np.arange(len(pts))
+    seg = np.stack([pts[rows, np.where(missing == 0, 1, 0)], pts[rows, np.where(missing == 2, 1, 2)]], axis=1)
     return seg, pidx
 
 
