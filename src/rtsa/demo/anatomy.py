@@ -91,6 +91,30 @@ def merge_close(points: np.ndarray, tris: np.ndarray, tol: float) -> trimesh.Tri
     return m
 
 
+def _loop_edges(g, comp) -> list | None:
+    """``networkx.find_cycle(g.subgraph(comp))`` (None without a cycle). A component in which
+    every node has one successor and one predecessor is one cycle, which find_cycle returns
+    from its first node (the subgraph's first node, as find_cycle iterates them) along the
+    successors: that is followed here directly; other components go to find_cycle."""
+    import networkx as nx
+
+    sub = g.subgraph(comp)
+    succ, pred = g.succ, g.pred
+    if all(len(succ[n]) == 1 and len(pred[n]) == 1 for n in comp):
+        start = next(sub.nbunch_iter())
+        edges, a = [], start
+        while True:
+            b = next(iter(succ[a]))
+            edges.append((a, b))
+            if b == start:
+                return edges
+            a = b
+    try:
+        return nx.find_cycle(sub)
+    except nx.NetworkXNoCycle:
+        return None
+
+
 def cut_and_cap(mesh: trimesh.Trimesh, normal, origin) -> trimesh.Trimesh:
     """The part of ``mesh`` on the side (p - origin).normal >= 0, each cut loop closed by a fan
     from its centroid (the shaft's sections are star-shaped about it)."""
@@ -104,18 +128,29 @@ def cut_and_cap(mesh: trimesh.Trimesh, normal, origin) -> trimesh.Trimesh:
     verts, faces = [cut.vertices], [cut.faces]
     k = len(cut.vertices)
     for comp in nx.weakly_connected_components(g):
-        try:
-            cyc = nx.find_cycle(g.subgraph(comp))
-        except nx.NetworkXNoCycle:
+        cyc = _loop_edges(g, comp)
+        if cyc is None:
             continue
         loop = [a for a, _ in cyc]
         verts.append(cut.vertices[loop].mean(axis=0, keepdims=True))
         faces.append(np.array([[b, a, k] for a, b in cyc]))
         k += 1
     out = trimesh.Trimesh(np.vstack(verts), np.vstack(faces), process=True)
-    if out.volume < 0:
+    if _inside_out(out):
         out.invert()
     return out
+
+
+def _inside_out(mesh: trimesh.Trimesh) -> bool:
+    """``mesh.volume < 0``: the sign of the signed volume from the triple products of the faces,
+    which agrees with trimesh's integral unless the volume is within rounding of zero (then
+    trimesh's own is used); without trimesh's full mass properties (inertia, centre)."""
+    tri = mesh.triangles
+    vol = np.einsum("ij,ij->", tri[:, 0], np.cross(tri[:, 1], tri[:, 2])) / 6.0
+    scale = float(np.ptp(mesh.vertices, axis=0).max()) if len(mesh.vertices) else 0.0
+    if not abs(vol) > 1e-6 * scale ** 3:
+        return bool(mesh.volume < 0)
+    return bool(vol < 0)
 
 
 def _smoothstep(x):
@@ -463,8 +498,11 @@ def section_segments(vertices, faces, zs) -> tuple[np.ndarray, np.ndarray]:
     ok = np.isfinite(pts[:, :, 0])
     keep = ok.sum(1) == 2
     pts, ok, pidx = pts[keep], ok[keep], pidx[keep]
-    order = np.argsort(~ok, axis=1, kind="stable")[:, :2]
-    seg = np.take_along_axis(pts, order[:, :, None], axis=1)
+    # the two finite crossings in edge order (= np.argsort(~ok, axis=1, kind="stable")[:, :2]):
+    # the edges other than the one without a crossing
+    missing = np.argmin(ok, axis=1)
+    rows = np.arange(len(pts))
+    seg = np.stack([pts[rows, np.where(missing == 0, 1, 0)], pts[rows, np.where(missing == 2, 1, 2)]], axis=1)
     return seg, pidx
 
 
@@ -540,7 +578,8 @@ def silhouette_2d(points2d: np.ndarray, mesh: trimesh.Trimesh) -> shapely.Polygo
             parts = [g for g in shapely.get_parts(shape) if g.geom_type == "Polygon"]
             shape = max(parts, key=lambda g: g.area) if parts else None
     # the contour generator did not close (rounding at a crossing): the union of the faces
-    if shape is None or not shapely.contains_xy(shape.buffer(0.05), *points2d[np.unique(mesh.faces)].T).all():
+    used = np.flatnonzero(np.bincount(np.asarray(mesh.faces).ravel(), minlength=len(points2d)))  # = np.unique(faces)
+    if shape is None or not shapely.contains_xy(shape.buffer(0.05), *points2d[used].T).all():
         front = tri[area > 0]
         shape = shapely.union_all(shapely.polygons(np.concatenate([front, front[:, :1]], axis=1)), grid_size=1e-4)
         if shape.geom_type != "Polygon":
