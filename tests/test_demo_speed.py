@@ -13,7 +13,6 @@ from PIL import Image, ImageDraw
 from pydicom.dataset import FileDataset, FileMetaDataset
 from pydicom.uid import ExplicitVRLittleEndian, generate_uid
 from scipy import ndimage
-from skimage.transform import hough_line, hough_line_peaks
 
 from rtsa.demo import anatomy, films
 from rtsa.demo.geometry import _render
@@ -140,35 +139,6 @@ def test_film_outlines_fill_the_pixels_of_a_full_layer():
         img = img + np.asarray(layer)
     img += np.random.default_rng(4).normal(0.0, 30.0, img.shape)
     np.testing.assert_array_equal(_render(rows, cols, polys, np.random.default_rng(4), values), img)
-
-
-def _edge_images():
-    from rtsa.demo.magnification import render_radiograph
-
-    for k in range(3):
-        rng = np.random.default_rng([7, k])
-        img = render_radiograph(rng, 256, 256, 60.0 + 10 * k, np.radians(-12 + 9 * k), (128.0 + 5 * k, 120.0))
-        yield autoread.canny(img.astype(np.float32), sigma=1.5, low_threshold=0.75, high_threshold=0.92,
-                             use_quantiles=True), 24, 4, 2, 0.15
-    rng = np.random.default_rng(0)
-    for _ in range(25):  # random edge maps, few to many points above the threshold
-        e = rng.random((int(rng.integers(20, 150)), int(rng.integers(20, 150)))) < rng.uniform(0.002, 0.05)
-        yield e, int(rng.integers(1, 40)), int(rng.integers(1, 9)), int(rng.integers(1, 12)), float(rng.uniform(0.05, 0.9))
-
-
-def test_hough_peaks_are_skimages():
-    thetas = np.linspace(-np.pi / 2, np.pi / 2, 720, endpoint=False)
-    n_found = 0
-    for edges, num_peaks, min_distance, min_angle, frac in _edge_images():
-        acc, angles, dists = hough_line(edges, theta=thetas)
-        kw = dict(num_peaks=num_peaks, min_distance=min_distance, min_angle=min_angle, threshold=frac * acc.max())
-        ref = hough_line_peaks(acc, angles, dists, **kw)
-        got = autoread.hough_peaks(acc, angles, dists, **kw)
-        for a, b in zip(got, ref):
-            assert a.dtype == b.dtype
-            np.testing.assert_array_equal(a, b)
-        n_found += len(ref[0])
-    assert n_found > 50
 
 
 def test_edge_model_with_shared_blur_weights_is_the_model():

@@ -41,7 +41,7 @@ import numpy as np
 import pandas as pd
 from scipy import ndimage, special
 from skimage.feature import canny
-from skimage.transform import hough_line
+from skimage.transform import hough_line, hough_line_peaks
 
 from rtsa.errors import InputDataError
 from rtsa.io.dicom import read_radiograph
@@ -138,83 +138,6 @@ def _offset_at(theta_line, rho_line, theta, t):
     return float((rho_line - t * (d @ nl)) / (n @ nl))
 
 
-def hough_peaks(hspace, angles, dists, *, min_distance: int, min_angle: int, threshold: float, num_peaks: int):
-    """``skimage.transform.hough_line_peaks`` (skimage 0.26, ``_prominent_peaks``) with the same
-    result, without the two maximum filters over the whole accumulator: its peaks are read from
-    the accumulator's maximum over each point's (2 min_distance + 1) x (2 min_angle + 1)
-    neighbourhood (zero padding), needed only at the points above ``threshold`` and at the
-    regions' centroids; the suppressed neighbourhoods are kept as a mask. Labels, centroids,
-    the order of the regions (stable by their maximum, reversed) and the suppression with its
-    wrap-around in angle are skimage's."""
-    from skimage import measure
-
-    img = np.asarray(hspace)
-    rows, cols = img.shape
-    ry, rx = int(min_distance), int(min(min_angle, cols))
-
-    full = []
-
-    def local_max(y, x):  # the two maximum_filter1d passes at points (y, x), mode constant 0
-        if full or len(y) * (2 * ry + 1) * (2 * rx + 1) > img.size:  # many points: the filters themselves
-            if not full:
-                m = ndimage.maximum_filter1d(img, size=2 * ry + 1, axis=0, mode="constant", cval=0)
-                full.append(ndimage.maximum_filter1d(m, size=2 * rx + 1, axis=1, mode="constant", cval=0))
-            return full[0][y, x]
-        out = np.zeros(len(y), img.dtype)
-        for dy in range(-ry, ry + 1):
-            for dx in range(-rx, rx + 1):
-                yy, xx = y + dy, x + dx
-                ok = (yy >= 0) & (yy < rows) & (xx >= 0) & (xx < cols)
-                out[ok] = np.maximum(out[ok], img[yy[ok], xx[ok]])
-        return out
-
-    py, px = np.nonzero(img > threshold)
-    peak_mask = np.zeros(img.shape, bool)
-    is_peak = img[py, px] == local_max(py, px) if len(py) else np.zeros(0, bool)  # img == img_max, above the threshold
-    peak_mask[py, px] = is_peak
-    labels = measure.label(peak_mask)
-    ly, lx = py[is_peak], px[is_peak]  # the labelled pixels in raster order, as np.nonzero(labels)
-    lab = labels[ly, lx] - 1
-    n_lab = int(labels.max()) if labels.size else 0
-    count = np.bincount(lab, minlength=n_lab)
-    cy = np.bincount(lab, ly.astype(np.float64), minlength=n_lab) / count  # sums of integers: exact
-    cx = np.bincount(lab, lx.astype(np.float64), minlength=n_lab) / count
-    vmax = np.zeros(n_lab, img.dtype)
-    np.maximum.at(vmax, lab, local_max(ly, lx))
-    order = sorted(range(n_lab), key=lambda k: float(vmax[k]))[::-1]
-    coords = np.array([np.round((cy[k], cx[k])) for k in order], dtype=int).reshape(-1, 2)
-    at_coords = local_max(coords[:, 0], coords[:, 1])  # the accumulator never changes: read once
-
-    suppressed = np.zeros(img.shape, bool)
-    ycoords_ext, xcoords_ext = np.mgrid[-ry:ry + 1, -rx:rx + 1]
-    img_peaks, ycoords_peaks, xcoords_peaks = [], [], []
-    for (ycoords_idx, xcoords_idx), value in zip(coords, at_coords):
-        accum = img.dtype.type(0) if suppressed[ycoords_idx, xcoords_idx] else value
-        if accum > threshold:
-            ycoords_nh = ycoords_idx + ycoords_ext
-            xcoords_nh = xcoords_idx + xcoords_ext
-            ycoords_in = np.logical_and(ycoords_nh > 0, ycoords_nh < rows)
-            ycoords_nh = ycoords_nh[ycoords_in]
-            xcoords_nh = xcoords_nh[ycoords_in]
-            xcoords_low = xcoords_nh < 0
-            ycoords_nh[xcoords_low] = rows - ycoords_nh[xcoords_low]
-            xcoords_nh[xcoords_low] += cols
-            xcoords_high = xcoords_nh >= cols
-            ycoords_nh[xcoords_high] = rows - ycoords_nh[xcoords_high]
-            xcoords_nh[xcoords_high] -= cols
-            suppressed[ycoords_nh, xcoords_nh] = True
-            img_peaks.append(accum)
-            ycoords_peaks.append(ycoords_idx)
-            xcoords_peaks.append(xcoords_idx)
-    img_peaks, ycoords_peaks, xcoords_peaks = np.array(img_peaks), np.array(ycoords_peaks), np.array(xcoords_peaks)
-    if num_peaks < len(img_peaks):
-        idx_maxsort = np.argsort(img_peaks)[::-1][:num_peaks]
-        img_peaks, ycoords_peaks, xcoords_peaks = img_peaks[idx_maxsort], ycoords_peaks[idx_maxsort], xcoords_peaks[idx_maxsort]
-    if xcoords_peaks.size > 0:
-        return img_peaks, angles[xcoords_peaks], dists[ycoords_peaks]
-    return img_peaks, np.array([]), np.array([])
-
-
 def _grid_box(n, rho_range, t_range, shape, step: int, margin: float) -> tuple[slice, slice]:
     """Rows and columns of a grid of every ``step``-th pixel (``shape`` points) that hold the
     points with rho = x n0 + y n1 in ``rho_range`` and t = -x n1 + y n0 in ``t_range``
@@ -234,8 +157,8 @@ def _candidates(coarse: np.ndarray, width_range: tuple[float, float], s: Autorea
     edges = canny(coarse, sigma=1.5, low_threshold=0.75, high_threshold=0.92, use_quantiles=True)
     thetas = np.linspace(-np.pi / 2, np.pi / 2, 720, endpoint=False)
     acc, angles, dists = hough_line(edges, theta=thetas)
-    _, th, rh = hough_peaks(acc, angles, dists, num_peaks=24, min_distance=4, min_angle=2,
-                            threshold=0.15 * acc.max())
+    _, th, rh = hough_line_peaks(acc, angles, dists, num_peaks=24, min_distance=4, min_angle=2,
+                                 threshold=0.15 * acc.max())
     ey, ex = np.nonzero(edges)
     yy, xx = np.mgrid[0:coarse.shape[0]:2, 0:coarse.shape[1]:2]  # every other pixel for the steps
     smooth = smooth[::2, ::2]
