@@ -11,7 +11,7 @@ import yaml
 
 from rtsa.io.tables import write_tsv
 from rtsa.report import provenance as prov
-from rtsa.report.document import build_page, render, table_html
+from rtsa.report.document import ImageCopies, build_page, render, table_html
 
 
 def collect_provenance(config: Mapping, *, root: str | Path, raw_inputs: Iterable[str | Path],
@@ -51,15 +51,25 @@ def build_report(spec_path: str | Path, config: Mapping, *, root: str | Path, re
     start = time.perf_counter()
     spec = yaml.safe_load(Path(spec_path).read_text())
     html_path = Path(html_path)
-    provenance = collect_provenance(config, root=root, raw_inputs=raw_inputs, depth=int(config["report"]["raw_inputs_depth"]),
-                                    inputs_link=Path(os.path.relpath(inputs_tsv, html_path.parent)).as_posix())
-    # the per-file checksums: the reproducibility record (the document shows them per folder)
-    write_tsv(provenance["inputs_table"], inputs_tsv)
-    page, embeds = build_page(spec, config, root=root, report_dir=report_dir, schema_dir=schema_dir,
-                              provenance=provenance, expected_figures=expected_figures, registered=registered,
-                              chapter_figures=chapter_figures)
-    # the PDF is written inside render (while the HTML's image copies are made)
-    page = render(page, embeds, pdf_path=pdf_path, workers=workers)
+
+    def provenance() -> dict:
+        out = collect_provenance(config, root=root, raw_inputs=raw_inputs, depth=int(config["report"]["raw_inputs_depth"]),
+                                 inputs_link=Path(os.path.relpath(inputs_tsv, html_path.parent)).as_posix())
+        # the per-file checksums: the reproducibility record (the document shows them per folder)
+        write_tsv(out["inputs_table"], inputs_tsv)
+        return out
+
+    # the figures' embedded copies are made in `workers` processes from the moment build_page
+    # meets the first figure, beside the rest of the page, the provenance and the PDF
+    copies = ImageCopies(workers, pdf=pdf_path is not None)
+    try:
+        page, _ = build_page(spec, config, root=root, report_dir=report_dir, schema_dir=schema_dir,
+                             provenance=provenance, expected_figures=expected_figures, registered=registered,
+                             chapter_figures=chapter_figures, copies=copies)
+        # the PDF is written inside render (while the HTML's image copies are made)
+        page = render(page, copies, pdf_path=pdf_path)
+    finally:
+        copies.close()
     html_path.parent.mkdir(parents=True, exist_ok=True)
     tmp = html_path.with_suffix(".html.part")
     tmp.write_text(page, encoding="utf-8")

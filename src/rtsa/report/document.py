@@ -98,6 +98,7 @@ class Context:
     # configuration and is not reported as a result
     registered: set | None = None
     embeds: list = field(default_factory=list)  # (PNG path, embedded width) per <img>, filled in by render
+    copies: "ImageCopies | None" = None  # given: the embedded copies are started as the images are met
 
     def path(self, rel: str) -> Path:
         return self.root / rel
@@ -199,32 +200,126 @@ def _palette_png(im) -> bytes:
     return buf.getvalue()
 
 
+def _palette_data(im) -> str:
+    return base64.b64encode(_palette_png(im)).decode()
+
+
+def _rgb_png(im) -> bytes:
+    """The PDF's copy: the downscaled RGB image as a PNG (fast zlib level: WeasyPrint decodes it
+    once and encodes the pixels again for the PDF, and takes an RGB PNG as it is, while a palette
+    PNG it would re-encode twice)."""
+    buf = io.BytesIO()
+    im.save(buf, format="PNG", compress_level=1)
+    return buf.getvalue()
+
+
 _EMBED = re.compile(r'src="rtsa-embed:(\d+)"')
 
 
 def _img(ctx: Context, path: Path, alt: str, css: str = "figure") -> str:
-    """An <img> whose data :func:`render` fills in once the page is built
-    (so that the PNGs can be downscaled and encoded side by side)."""
+    """An <img> whose data :func:`render` fills in once the page is built; with ``ctx.copies``
+    (an :class:`ImageCopies`) the copies are started as soon as the image is met."""
     ctx.embeds.append((Path(path), EMBED_WIDTH_PX.get(css, 1400)))
+    if ctx.copies is not None:
+        ctx.copies.add(*ctx.embeds[-1])
     return f'<img class="{css}" alt="{html.escape(alt)}" src="rtsa-embed:{len(ctx.embeds) - 1}">'
 
 
-def _scaled_file(item) -> str:
-    """The downscaled RGB copy written to ``out`` (fast zlib level: it is read once, by the PDF
-    renderer, which takes an RGB PNG as it is and re-encodes a palette PNG twice)."""
-    path, width, out = item
-    _scaled(path, width).save(out, format="PNG", compress_level=1)
-    return out
+def _copy_worker(tasks, results, pdf: bool) -> None:
+    """One process of :class:`ImageCopies`: each image it takes is read and downscaled once; with
+    a PDF its RGB copy goes back at once and the HTML's palette copies of the images it holds
+    follow when no image is left (so that the PDF's copies come first), else each image's palette
+    copy goes back at once."""
+    held, where = [], None
+    try:
+        while (task := tasks.get()) is not None:
+            i, where, width = task
+            im = _scaled(Path(where), width)
+            if pdf:
+                results.put(("pdf", i, _rgb_png(im)))
+                held.append((i, where, im))
+            else:
+                results.put(("html", i, _palette_data(im)))
+        for i, where, im in held:
+            results.put(("html", i, _palette_data(im)))
+    except Exception as exc:  # reported by the main process, naming the file
+        results.put(("error", where, f"{type(exc).__name__}: {exc}"))
 
 
-def _palette_data(paths) -> list[str]:
-    from PIL import Image
+class ImageCopies:
+    """The embedded copies of a page's PNGs, each read and downscaled once: an RGB PNG for the
+    PDF (:meth:`pdf_png`, WeasyPrint's url fetcher) and the 256-colour PNG of the HTML
+    (:meth:`html_data`). With ``workers`` > 1 the work runs in ``workers`` processes, started by
+    the first :meth:`add` (while the rest of the page is built); the copies are the same bytes as
+    in one process."""
 
-    out = []
-    for p in paths:
-        with Image.open(p) as im:
-            out.append(base64.b64encode(_palette_png(im.convert("RGB"))).decode())
-    return out
+    def __init__(self, workers: int = 1, *, pdf: bool = False):
+        self.workers, self.pdf = max(1, int(workers)), bool(pdf)
+        self.items: list[tuple[Path, int]] = []
+        self._got: dict = {}
+        self._held: dict = {}  # one process: the downscaled images kept for the palette copies
+        self._procs: list = []
+        self._ended = False
+
+    def add(self, path, width: int) -> int:
+        self.items.append((Path(path), int(width)))
+        if self.workers > 1:
+            if not self._procs:
+                import multiprocessing as mp
+
+                self._tasks, self._results = mp.Queue(), mp.Queue()
+                self._procs = [mp.Process(target=_copy_worker, args=(self._tasks, self._results, self.pdf), daemon=True)
+                               for _ in range(self.workers)]
+                for p in self._procs:
+                    p.start()
+            self._tasks.put((len(self.items) - 1, str(path), int(width)))
+        return len(self.items) - 1
+
+    def _wait(self, kind: str, i: int):
+        import queue
+
+        while (kind, i) not in self._got:
+            try:
+                what, j, value = self._results.get(timeout=2)
+            except queue.Empty:
+                if not all(p.is_alive() for p in self._procs):
+                    raise ReportError("a process making the embedded image copies ended unexpectedly") from None
+                continue
+            if what == "error":
+                raise ReportError(f"cannot embed the image {j}: {value}")
+            self._got[(what, j)] = value
+        return self._got.pop((kind, i))
+
+    def pdf_png(self, i: int) -> bytes:
+        """The RGB PNG copy of image ``i`` (waits for it)."""
+        if self._procs and self.pdf:
+            return self._wait("pdf", i)
+        im = self._held.get(i)
+        if im is None:
+            im = _scaled(*self.items[i])
+        if not self._procs:
+            self._held[i] = im
+        return _rgb_png(im)
+
+    def html_data(self) -> list[str]:
+        """The base64 palette PNG of every image, in order (ends the processes)."""
+        if not self._procs:
+            held = [self._held.pop(i, None) for i in range(len(self.items))]
+            return [_palette_data(_scaled(*item) if im is None else im) for im, item in zip(held, self.items)]
+        if not self._ended:
+            self._ended = True
+            for _ in self._procs:
+                self._tasks.put(None)
+        data = [self._wait("html", i) for i in range(len(self.items))]
+        self.close()
+        return data
+
+    def close(self) -> None:
+        for p in self._procs:
+            if p.is_alive() and not self._ended:
+                p.terminate()
+            p.join()
+        self._procs = []
 
 
 def _fill(page: str, uris: list[str]) -> str:
@@ -235,38 +330,23 @@ def _data_uri(data: str) -> str:
     return f"data:image/png;base64,{data}"
 
 
-def render(page: str, embeds: list, *, pdf_path: str | Path | None = None, workers: int = 1) -> str:
+def render(page: str, embeds, *, pdf_path: str | Path | None = None, workers: int = 1) -> str:
     """The HTML of ``page`` (a page of :func:`build_page`) with its images embedded, and, given
-    ``pdf_path``, its PDF. The downscaled copies are made once, in ``workers`` processes, and
-    written as RGB PNG files that the PDF links; the HTML's 256-colour copies of them are made in
-    the other processes while WeasyPrint, which runs in this one, lays out the PDF."""
-    import tempfile
-    from concurrent.futures import ProcessPoolExecutor
-
-    parallel = workers > 1 and len(embeds) > 1
-    with tempfile.TemporaryDirectory(prefix="rtsa-report-") as tmp:
-        items = [(path, width, str(Path(tmp) / f"{i}.png")) for i, (path, width) in enumerate(embeds)]
-        pool = ProcessPoolExecutor(max_workers=workers) if parallel else None
-        try:
-            if pool:
-                files = list(pool.map(_scaled_file, items, chunksize=max(1, len(items) // (4 * workers))))
-                # one process fewer than workers while the PDF is made: WeasyPrint keeps a core
-                n = max(1, workers - 1) if pdf_path else workers
-                chunks = [files[i::n] for i in range(n)]
-                futures = [pool.submit(_palette_data, c) for c in chunks]
-            else:
-                files = [_scaled_file(i) for i in items]
-            if pdf_path:
-                write_pdf(_fill(page, [Path(f).resolve().as_uri() for f in files]), pdf_path)
-            if pool:
-                data = [None] * len(files)
-                for i, f in enumerate(futures):
-                    data[i::n] = f.result()
-            else:
-                data = _palette_data(files)
-        finally:
-            if pool:
-                pool.shutdown()
+    ``pdf_path``, its PDF. ``embeds``: the page's (PNG, width) list, or the :class:`ImageCopies`
+    that build_page filled (already at work). Each image is read and downscaled once, in
+    ``workers`` processes: the RGB copies go to WeasyPrint (in this process) as it asks for them,
+    the HTML's 256-colour copies are made while it lays out the PDF."""
+    copies = embeds if isinstance(embeds, ImageCopies) else None
+    if copies is None:
+        copies = ImageCopies(workers if len(embeds) > 1 else 1, pdf=pdf_path is not None)
+        for path, width in embeds:
+            copies.add(path, width)
+    try:
+        if pdf_path:
+            write_pdf(page, pdf_path, images=copies.pdf_png)
+        data = copies.html_data()
+    finally:
+        copies.close()
     return _fill(page, [_data_uri(d) for d in data])
 
 
@@ -452,18 +532,28 @@ def chapter_block(ctx: Context, chapter: Mapping, figures_dir: str) -> dict:
 def build_html(spec: Mapping, config: Mapping, *, workers: int = 1, **kw) -> str:
     """The document (:func:`build_page`) with its figures embedded; the embedded copies are made
     in ``workers`` processes."""
-    page, embeds = build_page(spec, config, **kw)
-    return render(page, embeds, workers=workers)
+    copies = ImageCopies(workers)
+    try:
+        page, _ = build_page(spec, config, copies=copies, **kw)
+        return render(page, copies)
+    finally:
+        copies.close()
 
 
 def build_page(spec: Mapping, config: Mapping, *, root: str | Path, report_dir: str | Path,
-               schema_dir: str | Path, provenance: Mapping, figures_dir: str = "results/figures",
-               expected_figures=None, registered=None, chapter_figures=None) -> tuple[str, list]:
+               schema_dir: str | Path, provenance, figures_dir: str = "results/figures",
+               expected_figures=None, registered=None, chapter_figures=None,
+               copies: ImageCopies | None = None) -> tuple[str, list]:
     """The document, its images as placeholders, and the images' (PNG, width) list
     (:func:`render` fills them in). A chapter's figures are
     ``chapter_figures[chapter id]`` (the figure registry's stems of that stage), else the
-    chapter's own ``figures`` list of the spec."""
+    chapter's own ``figures`` list of the spec. ``provenance``: a mapping, or a function that
+    returns it (called once the chapters are built, so its work overlaps the image copies');
+    ``copies``: an empty :class:`ImageCopies`, fed the page's images as they are met."""
+    if copies is not None and copies.items:
+        raise ValueError("build_page: the ImageCopies given already hold images")
     ctx = Context(config=config, root=Path(root), report_dir=Path(report_dir), schema_dir=Path(schema_dir),
+                  copies=copies,
                   expected_figures=None if expected_figures is None else set(expected_figures),
                   registered=None if registered is None else {Path(r).as_posix() for r in registered})
     chapter_figures = dict(chapter_figures or {})
@@ -480,15 +570,18 @@ def build_page(spec: Mapping, config: Mapping, *, root: str | Path, report_dir: 
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(TEMPLATES), autoescape=jinja2.select_autoescape(["html"]),
                              undefined=jinja2.StrictUndefined)
     page = env.get_template("dissertation.html.j2").render(
-        title=render_text(spec["title"], ctx), chapters=chapters, provenance=provenance,
+        title=render_text(spec["title"], ctx), chapters=chapters,
+        provenance=provenance() if callable(provenance) else provenance,
     )
     if re.search(r"\{\{|\{%", page):
         raise ReportError("an unfilled placeholder remains in the document")
     return page, ctx.embeds
 
 
-def write_pdf(html_text: str, path: str | Path) -> str:
-    """Render the HTML to PDF with WeasyPrint; raise ReportError naming what is missing."""
+def write_pdf(html_text: str, path: str | Path, images=None) -> str:
+    """Render the HTML to PDF with WeasyPrint; raise ReportError naming what is missing.
+    ``images``: a function giving the PNG bytes of the page's image ``i`` (``src="rtsa-embed:i"``,
+    :meth:`ImageCopies.pdf_png`); WeasyPrint asks for each image as it builds the page."""
     try:
         import weasyprint
     except (ImportError, OSError) as exc:  # OSError: pango/cairo system libraries missing
@@ -503,6 +596,15 @@ def write_pdf(html_text: str, path: str | Path) -> str:
     # embedded instead (about 1.5 MB more)
     from weasyprint.text.ffi import harfbuzz_subset
 
+    class Fetcher(weasyprint.URLFetcher):
+        def fetch(self, url, headers=None):
+            m = re.fullmatch(r"rtsa-embed:(\d+)", url)
+            if m is None:
+                return super().fetch(url, headers)
+            return weasyprint.urls.URLFetcherResponse(url, images(int(m.group(1))), {"Content-Type": "image/png"})
+
+    # an image that cannot be made stops the PDF (rather than a warning and a hole in the page)
+    fetcher = Fetcher(fail_on_errors=True) if images is not None else None
     with atomic_path(path) as tmp:
-        weasyprint.HTML(string=html_text).write_pdf(str(tmp), full_fonts=harfbuzz_subset is None)
+        weasyprint.HTML(string=html_text, url_fetcher=fetcher).write_pdf(str(tmp), full_fonts=harfbuzz_subset is None)
     return str(path)
