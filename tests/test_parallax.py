@@ -122,7 +122,7 @@ def fake_shoulder(tmp_path, monkeypatch):
 
     monkeypatch.setattr(pipeline, "load_humerus", lambda *a, **k: None)
     monkeypatch.setattr(pipeline, "load_radiograph", load_radiograph)
-    monkeypatch.setattr(pipeline, "measure_shoulder", measure)
+    # run_shoulder and the parallax correction import the method when they run: replaced where it lives
     monkeypatch.setattr("rtsa.geometry.shoulder.measure_shoulder", measure)
     settings = SimpleNamespace(virtual_surgery=False, min_contour_points=8, segmentation_unit="px",
                                mesh_nodes=None, stl_orientation="rotate")

@@ -10,6 +10,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
@@ -17,22 +18,23 @@ import pandas as pd
 from rtsa.errors import InputDataError
 from rtsa.geometry.columns import (COHORT_COLUMNS, COVARIATES, FIT_COLUMNS, INDICATIONS,  # noqa: F401
                                    OUTPUT_COLUMNS, SHEET_COLUMNS)
-from rtsa.geometry.mesh import ct_to_mesh, decimate
-from rtsa.geometry.parallax import check_config, films_of, measure_with_parallax
-from rtsa.geometry.segmentation import UNITS as SEGMENTATION_UNITS
-from rtsa.geometry.segmentation import read_segmentation
-from rtsa.geometry.shoulder import GeometrySettings, RadiographInput, measure_shoulder
-from rtsa.geometry.stl import read_humerus_stl
-from rtsa.io.ct import read_ct_series
-from rtsa.io.dicom import read_radiograph
 from rtsa.geometry.targets import FILE_COLUMNS
 from rtsa.io.sheets import numeric_columns, read_table
 from rtsa.plausibility import covariate_problem
+
+# The method's modules (trimesh, scikit-image, pydicom, shapely, scipy: about 1 s of start-up)
+# are imported by the functions that run it, so that the jobs that only read and write tables
+# (the checked sheet, the cohort table, the validation table, the draws of the verification)
+# start without them.
+if TYPE_CHECKING:
+    from rtsa.geometry.shoulder import GeometrySettings, RadiographInput
 
 
 
 def read_shoulder_sheet(path) -> pd.DataFrame:
     """The shoulder sheet, checked: ids, side, sex, indication, glenosphere, numbers."""
+    from rtsa.geometry.segmentation import UNITS as SEGMENTATION_UNITS
+
     df = read_table(path, SHEET_COLUMNS, "shoulder_id")
     for col, allowed in (("side", {"L", "R"}), ("sex", {"F", "M"}), ("indication", INDICATIONS),
                          ("glenosphere", {"concentric", "eccentric"})):
@@ -63,6 +65,10 @@ def load_humerus(path, *, threshold_hu: float, n_nodes: int | None, stl_orientat
     :mod:`rtsa.geometry.stl`) and decimated. ``threshold_hu``: config geometry.bone_threshold_hu;
     ``n_nodes``: geometry.mesh_nodes (None: as given); ``stl_orientation``: geometry.stl_orientation
     (the stage passes it; callers that don't get ``rotate``)."""
+    from rtsa.geometry.mesh import ct_to_mesh, decimate
+    from rtsa.geometry.stl import read_humerus_stl
+    from rtsa.io.ct import read_ct_series
+
     path = Path(path)
     if path.suffix.lower() == ".stl":
         mesh = read_humerus_stl(path, stl_orientation=stl_orientation)
@@ -91,6 +97,10 @@ def load_radiograph(dicom_path, segmentation_path, *, postop: bool, spacing_tag:
     (as the geometry rule passes them), ``min_contour_points`` is geometry.min_contour_points,
     ``segmentation_unit`` the unit of the CSV's X, Y (px | mm; :mod:`rtsa.geometry.segmentation`;
     :func:`run_shoulder` passes the sheet's or geometry.segmentation_unit)."""
+    from rtsa.geometry.segmentation import read_segmentation
+    from rtsa.geometry.shoulder import RadiographInput
+    from rtsa.io.dicom import read_radiograph
+
     rad = read_radiograph(dicom_path, spacing_tag, spacing_fallback, device_correction)
     seg = read_segmentation(segmentation_path, required=(0, 1, 2, 3, 4, 5) if postop else (0, 1),
                             min_contour_points=min_contour_points)
@@ -144,6 +154,9 @@ def run_shoulder(row: dict, root, settings: GeometrySettings, *, threshold_hu: f
     surgery, one film, is never corrected). ``model``: the humerus model of this shoulder's CT
     already built with ``settings`` (:func:`rtsa.geometry.shoulder.humerus_model`; not with the
     parallax correction)."""
+    from rtsa.geometry.parallax import check_config, films_of, measure_with_parallax
+    from rtsa.geometry.shoulder import measure_shoulder
+
     root = Path(root)
     mesh, pre, post = load_shoulder(row, root, settings, threshold_hu=threshold_hu, radiograph_kw=radiograph_kw)
     par = check_config(parallax)
@@ -233,6 +246,8 @@ def magnification_range_from_statistics(path) -> tuple[float, float]:
 def settings_from_config(cfg: dict, statistics_path=None, **override) -> GeometrySettings:
     """GeometrySettings from the config's ``geometry`` block; an empty magnification range is
     taken from the magnification study's statistics table."""
+    from rtsa.geometry.shoulder import GeometrySettings
+
     kw = dict(override)
     rng = list(cfg["magnification_range_pct"] or [])
     if "magnification_range_pct" not in kw:
