@@ -3,6 +3,8 @@ become statements, every figure is included, provenance is complete."""
 
 from __future__ import annotations
 
+import importlib.util
+
 import pandas as pd
 import pytest
 
@@ -183,3 +185,37 @@ def test_render_writes_the_pdf_and_the_same_html(tmp_path):
         assert render(page, embeds, pdf_path=pdf, workers=workers) == expected
         assert pdf.read_bytes()[:5] == b"%PDF-" and pdf.stat().st_size > 10_000
     assert render(page, embeds, workers=2) == expected  # no PDF
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_an_unreadable_figure_is_an_error_naming_it(tmp_path, workers):
+    """A figure file that is not an image stops the document with its name (with and without the
+    PDF, in one process and in two), and no process making the copies is left behind."""
+    import multiprocessing
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from rtsa.report.document import build_page, render
+
+    figs = tmp_path / "results" / "figures"
+    figs.mkdir(parents=True)
+    (tmp_path / "captions").mkdir()
+    for i in range(3):
+        fig, ax = plt.subplots(figsize=(2, 2))
+        ax.plot([0, 1], [0, i])
+        fig.savefig(figs / f"fig9{i}_extra.png")
+        plt.close(fig)
+    (figs / "fig91_extra.png").write_bytes(b"not a PNG at all")
+    kw = dict(root=tmp_path, report_dir=tmp_path / "captions", schema_dir=ROOT / "config" / "schema",
+              provenance=collect_provenance({}, root=tmp_path, raw_inputs=[], depth=2))
+    with pytest.raises(ReportError, match="fig91_extra.png"):
+        build_html({"title": "T", "chapters": []}, {}, workers=workers, **kw)
+    if importlib.util.find_spec("weasyprint"):
+        page, embeds = build_page({"title": "T", "chapters": []}, {}, **kw)
+        with pytest.raises(ReportError, match="fig91_extra.png"):
+            render(page, embeds, pdf_path=tmp_path / "d.pdf", workers=workers)
+        assert not (tmp_path / "d.pdf").exists()
+    assert not multiprocessing.active_children()

@@ -25,7 +25,7 @@ rule report:
         raw=raw_inputs(),
         figures=figure_stems(),
         chapter_figures=figure_registry.by_stage(FIGURE_LIST),
-    threads: 2  # the figures' downscaled copies side by side, then the PDF beside the HTML's copies (render workers)
+    threads: 2  # the figures' embedded copies in 2 processes, beside the page, the provenance and the PDF (rtsa.report.document.ImageCopies)
     resources:
         mem_mb=2048,
         runtime=5,

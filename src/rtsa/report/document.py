@@ -189,6 +189,14 @@ def _scaled(path: Path, max_width: int):
         return im
 
 
+def _scaled_or_error(path, max_width: int):
+    """:func:`_scaled`, a file that is not a readable image a ReportError naming it."""
+    try:
+        return _scaled(Path(path), max_width)
+    except (OSError, ValueError) as exc:  # PIL.UnidentifiedImageError is an OSError
+        raise ReportError(f"cannot embed the image {path}: {type(exc).__name__}: {exc}") from exc
+
+
 def _palette_png(im) -> bytes:
     """The HTML's copy: a 256-colour palette is lossless to the eye for line plots and 3-5 times
     smaller than RGB."""
@@ -234,7 +242,7 @@ def _copy_worker(tasks, results, pdf: bool) -> None:
     try:
         while (task := tasks.get()) is not None:
             i, where, width = task
-            im = _scaled(Path(where), width)
+            im = _scaled_or_error(where, width)
             if pdf:
                 results.put(("pdf", i, _rgb_png(im)))
                 held.append((i, where, im))
@@ -242,8 +250,9 @@ def _copy_worker(tasks, results, pdf: bool) -> None:
                 results.put(("html", i, _palette_data(im)))
         for i, where, im in held:
             results.put(("html", i, _palette_data(im)))
-    except Exception as exc:  # reported by the main process, naming the file
-        results.put(("error", where, f"{type(exc).__name__}: {exc}"))
+    except Exception as exc:  # reported by the main process
+        results.put(("error", where, str(exc) if isinstance(exc, ReportError) else
+                     f"cannot embed the image {where}: {type(exc).__name__}: {exc}"))
 
 
 class ImageCopies:
@@ -259,7 +268,8 @@ class ImageCopies:
         self._got: dict = {}
         self._held: dict = {}  # one process: the downscaled images kept for the palette copies
         self._procs: list = []
-        self._ended = False
+        self._ended = False  # the end of the images was sent
+        self._complete = False  # every copy was received (the processes end by themselves)
 
     def add(self, path, width: int) -> int:
         self.items.append((Path(path), int(width)))
@@ -286,7 +296,7 @@ class ImageCopies:
                     raise ReportError("a process making the embedded image copies ended unexpectedly") from None
                 continue
             if what == "error":
-                raise ReportError(f"cannot embed the image {j}: {value}")
+                raise ReportError(value)
             self._got[(what, j)] = value
         return self._got.pop((kind, i))
 
@@ -296,7 +306,7 @@ class ImageCopies:
             return self._wait("pdf", i)
         im = self._held.get(i)
         if im is None:
-            im = _scaled(*self.items[i])
+            im = _scaled_or_error(*self.items[i])
         if not self._procs:
             self._held[i] = im
         return _rgb_png(im)
@@ -305,20 +315,25 @@ class ImageCopies:
         """The base64 palette PNG of every image, in order (ends the processes)."""
         if not self._procs:
             held = [self._held.pop(i, None) for i in range(len(self.items))]
-            return [_palette_data(_scaled(*item) if im is None else im) for im, item in zip(held, self.items)]
+            return [_palette_data(_scaled_or_error(*item) if im is None else im) for im, item in zip(held, self.items)]
         if not self._ended:
             self._ended = True
             for _ in self._procs:
                 self._tasks.put(None)
         data = [self._wait("html", i) for i in range(len(self.items))]
+        self._complete = True
         self.close()
         return data
 
     def close(self) -> None:
+        """End the processes (those still at work when a copy failed are stopped)."""
         for p in self._procs:
-            if p.is_alive() and not self._ended:
+            if p.is_alive() and not self._complete:
                 p.terminate()
             p.join()
+        if self._procs:
+            self._tasks.close()
+            self._results.close()
         self._procs = []
 
 
@@ -605,6 +620,11 @@ def write_pdf(html_text: str, path: str | Path, images=None) -> str:
 
     # an image that cannot be made stops the PDF (rather than a warning and a hole in the page)
     fetcher = Fetcher(fail_on_errors=True) if images is not None else None
-    with atomic_path(path) as tmp:
-        weasyprint.HTML(string=html_text, url_fetcher=fetcher).write_pdf(str(tmp), full_fonts=harfbuzz_subset is None)
+    try:
+        with atomic_path(path) as tmp:
+            weasyprint.HTML(string=html_text, url_fetcher=fetcher).write_pdf(str(tmp), full_fonts=harfbuzz_subset is None)
+    except weasyprint.urls.FatalURLFetchingError as exc:  # an image copy that failed: its own error
+        if isinstance(exc.__cause__, ReportError):
+            raise exc.__cause__ from None
+        raise
     return str(path)
