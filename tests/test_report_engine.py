@@ -219,3 +219,21 @@ def test_an_unreadable_figure_is_an_error_naming_it(tmp_path, workers):
             render(page, embeds, pdf_path=tmp_path / "d.pdf", workers=workers)
         assert not (tmp_path / "d.pdf").exists()
     assert not multiprocessing.active_children()
+
+
+def test_the_html_copy_is_the_quantised_image_exactly():
+    """The HTML's 256-colour copy (zlib at its default level) decodes to the quantised image:
+    the same palette and the same index of every pixel."""
+    import io
+
+    import numpy as np
+    from PIL import Image
+
+    from rtsa.report.document import _palette_png
+
+    rng = np.random.default_rng(3)
+    rgb = Image.fromarray(rng.integers(0, 256, size=(60, 90, 3), dtype=np.uint8), "RGB")
+    want = rgb.quantize(colors=256, method=Image.Quantize.MEDIANCUT, dither=Image.Dither.NONE)
+    got = Image.open(io.BytesIO(_palette_png(rgb)))
+    assert got.mode == "P" and got.size == want.size
+    assert np.array_equal(np.asarray(got), np.asarray(want)) and got.getpalette() == want.getpalette()

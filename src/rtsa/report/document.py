@@ -199,12 +199,13 @@ def _scaled_or_error(path, max_width: int):
 
 def _palette_png(im) -> bytes:
     """The HTML's copy: a 256-colour palette is lossless to the eye for line plots and 3-5 times
-    smaller than RGB."""
+    smaller than RGB. zlib's default level: ``optimize=True`` (level 9) took 5 times the CPU
+    (4.2 s against 0.8 s for the document's 80 images) for 2.6 % fewer bytes, the same pixels."""
     from PIL import Image
 
     small = im.quantize(colors=256, method=Image.Quantize.MEDIANCUT, dither=Image.Dither.NONE)
     buf = io.BytesIO()
-    small.save(buf, format="PNG", optimize=True)
+    small.save(buf, format="PNG", compress_level=6)
     return buf.getvalue()
 
 
