@@ -96,14 +96,35 @@ def save(fig, stem: str | Path, style: Mapping | None = None) -> list[Path]:
     if stem.suffix in {".pdf", ".png", ".svg"}:
         stem = stem.with_suffix("")
     stem.parent.mkdir(parents=True, exist_ok=True)
+    dpi = int(s["dpi"])
+    bbox = fixed_layout(fig, dpi)
     written = []
     for fmt in s["formats"]:
         out = stem.with_suffix(f".{fmt}")
         with atomic_path(out) as tmp:
-            fig.savefig(tmp, format=fmt, dpi=int(s["dpi"]), metadata=_metadata(fmt))
+            fig.savefig(tmp, format=fmt, dpi=dpi, bbox_inches=bbox, metadata=_metadata(fmt))
         written.append(out)
     plt.close(fig)
     return written
+
+
+def fixed_layout(fig, dpi: int):
+    """Lay ``fig`` out once for all its formats; return the box to save (inches).
+
+    ``savefig`` with a layout engine (constrained layout) and ``bbox_inches="tight"`` draws the
+    figure twice per file - once without output, to lay it out and measure the tight box, and
+    once to write it - so two formats cost four draws and two layouts, most of a figure's time
+    in the dense grids. Here the layout is made once, at the raster dpi (the positions the PNG
+    had), the axes stay where it put them (no layout engine) and the tight box, padded by
+    ``savefig.pad_inches``, is handed to every ``savefig``: one draw per file.
+    """
+    fig.set_dpi(dpi)
+    fig.draw_without_rendering()  # runs the layout engine
+    bbox = fig.get_tightbbox(fig.canvas.get_renderer())
+    pad = plt.rcParams["savefig.pad_inches"]
+    with plt.rc_context({"figure.autolayout": False, "figure.constrained_layout.use": False}):
+        fig.set_layout_engine(None)  # no engine at all ('none' keeps a placeholder that savefig draws for)
+    return bbox.padded(pad)
 
 
 def _metadata(fmt: str) -> dict | None:
