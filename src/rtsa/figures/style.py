@@ -9,6 +9,7 @@ block of the config (widths for a journal's single and double column, font size,
 from __future__ import annotations
 
 from collections.abc import Mapping
+from contextlib import contextmanager, nullcontext
 from pathlib import Path
 
 import matplotlib
@@ -101,7 +102,7 @@ def save(fig, stem: str | Path, style: Mapping | None = None) -> list[Path]:
     written = []
     for fmt in s["formats"]:
         out = stem.with_suffix(f".{fmt}")
-        with atomic_path(out) as tmp:
+        with atomic_path(out) as tmp, (pdf_font_subsets() if fmt == "pdf" else nullcontext()):
             fig.savefig(tmp, format=fmt, dpi=dpi, bbox_inches=bbox, metadata=_metadata(fmt))
         written.append(out)
     plt.close(fig)
@@ -125,6 +126,36 @@ def fixed_layout(fig, dpi: int):
     with plt.rc_context({"figure.autolayout": False, "figure.constrained_layout.use": False}):
         fig.set_layout_engine(None)  # no engine at all ('none' keeps a placeholder that savefig draws for)
     return bbox.padded(pad)
+
+
+# OpenType tables that only a text-shaping engine reads (substitution, positioning, glyph classes,
+# maths layout); a PDF places every glyph itself, by glyph id, so its embedded fonts do not need them.
+SHAPING_TABLES = ("GSUB", "GPOS", "GDEF", "MATH")
+
+
+@contextmanager
+def pdf_font_subsets():
+    """Leave the shaping tables out of the font subsets the PDF backend embeds.
+
+    Every PDF embeds subsets of DejaVu Sans (``pdf.fonttype`` 42: TrueType, editable text), made by
+    fontTools: about 0.08 s of CPU a subset, two a figure, most of it the closure and pruning of
+    the font's large GSUB/GPOS tables, which no PDF viewer uses. matplotlib offers no option for
+    the subsetter, so fontTools' list of tables to drop (``subset.Options._drop_tables_default``,
+    copied by every ``Options()``) is extended for the duration of one ``savefig`` and restored
+    after it. The glyphs, their outlines, metrics, the cmap (text search and copy) and the font
+    name are what they were. Without that attribute (another fontTools) it does nothing.
+    """
+    try:
+        from fontTools.subset import Options
+        default = Options._drop_tables_default
+    except (ImportError, AttributeError):
+        yield
+        return
+    Options._drop_tables_default = list(default) + [t for t in SHAPING_TABLES if t not in default]
+    try:
+        yield
+    finally:
+        Options._drop_tables_default = default
 
 
 def _metadata(fmt: str) -> dict | None:
