@@ -2,8 +2,12 @@
 
 from __future__ import annotations
 
+import textwrap
+
+import matplotlib
 import numpy as np
 import pandas as pd
+from matplotlib.font_manager import FontProperties
 
 from rtsa.figures.style import new_figure, save
 
@@ -30,6 +34,15 @@ def label_muscle_grid(axes, n: int, ncols: int, xlabel: str) -> None:
         ax.set_ylabel("Force [N]", fontsize="x-small")
     for ax in axes[max(0, n - ncols):n]:
         ax.set_xlabel(xlabel, fontsize="xx-small")
+
+
+def shared_xlabel(fig, text: str) -> None:
+    """One x label under a grid whose columns share the x axis, in the axes labels' size and
+    wrapped to the figure's width (the long labels of X_LABEL, one per bottom panel, ran into each
+    other and past the figure's edge)."""
+    size = FontProperties(size=matplotlib.rcParams["axes.labelsize"]).get_size_in_points()
+    per_line = max(20, int(fig.get_figwidth() * 72 / (0.6 * size)))  # DejaVu Sans: about 0.55 em a character
+    fig.supxlabel("\n".join(textwrap.wrap(text, per_line)), fontsize=size)
 
 
 def _curve(curves, model, element):
@@ -107,8 +120,7 @@ def _grid(style, x_axis, title, flag_fraction=None):
         ax.axhline(0, color="0.7", linewidth=0.5)
     if flag_fraction is not None:
         axes[5].axhline(flag_fraction, color="0.3", linewidth=0.6, linestyle=":")
-    for ax in axes[4:]:
-        ax.set_xlabel(X_LABEL[x_axis])
+    shared_xlabel(fig, X_LABEL[x_axis])
     for ax in axes[0:4:2]:
         ax.set_ylabel("GH joint force [N]")
     fig.suptitle(title + " (x: reserve above the flag fraction or not converged)", fontsize="small")

@@ -38,8 +38,7 @@ def load_before_after(comp: pd.DataFrame, motion: str, x_axis: str, stem, style=
                 ax.scatter(x[bad], y[bad], marker="x", s=8, color=colour, linewidths=0.6)
         ax.axhline(0, color="0.7", linewidth=0.5)
         ax.set_title(label)
-    for ax in axes[2:]:
-        ax.set_xlabel(X_LABEL[x_axis])
+    msk_figs.shared_xlabel(fig, X_LABEL[x_axis])
     for ax in axes[::2]:
         ax.set_ylabel("GH joint force [N]")
     axes[0].legend(loc="best", fontsize="x-small")

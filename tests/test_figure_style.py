@@ -1,0 +1,127 @@
+"""The figure style's save path: one layout for every format, lean PDF font subsets, shared x labels."""
+
+from __future__ import annotations
+
+import re
+import zlib
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+from fontTools.ttLib import TTFont  # noqa: E402
+from PIL import Image  # noqa: E402
+
+from rtsa.figures import msk as msk_figs  # noqa: E402
+from rtsa.figures.style import DEFAULT_STYLE, SHAPING_TABLES, new_figure, pdf_font_subsets, save  # noqa: E402
+
+STYLE = {**DEFAULT_STYLE, "dpi": 100}
+
+
+def _grid(style, title="Fig"):
+    """A dense grid of shared-x panels with titles, labels, an offset text and a colorbar."""
+    fig, axes = new_figure(style, 3, 4, aspect=0.8, sharex=True)
+    x = np.linspace(0, 150, 60)
+    for i, ax in enumerate(axes.ravel()):
+        ax.plot(x, np.sin(x / (10 + i)) * 10 ** (i - 4), label=f"line {i}")
+        ax.set_title(f"panel {i} [N]", fontsize="x-small")
+    im = axes[0, 0].imshow(np.arange(12.0).reshape(3, 4), extent=(0, 150, 0, 1e-4), aspect="auto")
+    fig.colorbar(im, ax=axes[0, 0]).set_label("value [-]")
+    axes[0, 0].legend(loc="best", fontsize="xx-small")
+    fig.suptitle(title)
+    return fig
+
+
+def _pixels(path):
+    return np.asarray(Image.open(path).convert("RGB"))
+
+
+@pytest.mark.parametrize("preset", ["single_column", "double_column"])
+def test_one_layout_gives_the_png_of_a_plain_tight_savefig(tmp_path, preset):
+    """save() lays the figure out once and hands the box to every format; its PNG is the PNG that
+    savefig with constrained layout and bbox_inches='tight' writes for the same figure."""
+    style = {**STYLE, "preset": preset}
+    reference = _grid(style)
+    reference.savefig(tmp_path / "plain.png", dpi=style["dpi"], bbox_inches="tight", metadata={"Software": "rtsa"})
+    plt.close(reference)
+    written = save(_grid(style), tmp_path / "fig", style)
+    assert [p.name for p in written] == ["fig.pdf", "fig.png"]
+    assert np.array_equal(_pixels(tmp_path / "plain.png"), _pixels(tmp_path / "fig.png"))
+
+
+def test_save_leaves_no_layout_engine_and_the_same_box_for_each_format(tmp_path, monkeypatch):
+    boxes = []
+    real = matplotlib.figure.Figure.savefig
+
+    def spy(self, *args, **kwargs):
+        assert self.get_layout_engine() is None  # savefig neither lays out nor draws to measure
+        boxes.append(kwargs["bbox_inches"])
+        return real(self, *args, **kwargs)
+
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", spy)
+    save(_grid(STYLE), tmp_path / "fig", {**STYLE, "formats": ["pdf", "png", "svg"]})
+    assert len(boxes) == 3 and all(b is boxes[0] for b in boxes)
+    w, h = Image.open(tmp_path / "fig.png").size
+    assert (w, h) == pytest.approx((boxes[0].width * STYLE["dpi"], boxes[0].height * STYLE["dpi"]), abs=1)
+
+
+def test_an_empty_figure_is_saved(tmp_path):
+    written = save(plt.figure(), tmp_path / "empty", STYLE)
+    assert all(p.stat().st_size > 0 for p in written)
+
+
+def _embedded_fonts(pdf: bytes) -> list[TTFont]:
+    import io
+
+    fonts = []
+    for raw in re.findall(rb"/FontFile2 (\d+) 0 R", pdf):
+        obj = re.search(rb"\n" + raw + rb" 0 obj\s*<<(.*?)>>\s*stream\r?\n", pdf, re.S)
+        start = obj.end()
+        data = pdf[start:pdf.index(b"endstream", start)]
+        fonts.append(TTFont(io.BytesIO(zlib.decompress(data) if b"FlateDecode" in obj.group(1) else data)))
+    return fonts
+
+
+def test_pdf_font_subsets_leave_out_the_shaping_tables_only(tmp_path):
+    from fontTools.subset import Options
+
+    default = list(Options._drop_tables_default)
+    fig = _grid(STYLE, title="Ωμ − d_COR [mm] ± fi")
+    save(fig, tmp_path / "fig", STYLE)
+    assert Options._drop_tables_default == default  # restored after the savefig
+    fonts = _embedded_fonts((tmp_path / "fig.pdf").read_bytes())
+    assert fonts
+    for font in fonts:
+        assert not set(SHAPING_TABLES) & set(font.keys())
+        assert {"glyf", "cmap", "hmtx", "name"} <= set(font.keys())
+        assert "DejaVu Sans" in font["name"].getDebugName(1)
+    # without the context manager the backend embeds them (DejaVu Sans has GSUB and GPOS)
+    fig = _grid(STYLE)
+    fig.savefig(tmp_path / "plain.pdf")
+    plt.close(fig)
+    assert any({"GSUB", "GPOS"} & set(f.keys()) for f in _embedded_fonts((tmp_path / "plain.pdf").read_bytes()))
+
+
+def test_pdf_font_subsets_restore_the_default_after_an_error():
+    from fontTools.subset import Options
+
+    default = list(Options._drop_tables_default)
+    with pytest.raises(RuntimeError), pdf_font_subsets():
+        assert "GSUB" in Options().drop_tables
+        raise RuntimeError
+    assert Options._drop_tables_default == default and "GSUB" not in Options().drop_tables
+
+
+@pytest.mark.parametrize("preset", ["single_column", "double_column"])
+def test_shared_x_label_fits_the_figure_width(preset):
+    style = {**STYLE, "preset": preset}
+    fig, axes = new_figure(style, 2, 2, sharex=True)
+    msk_figs.shared_xlabel(fig, msk_figs.X_LABEL["arm_elevation"])
+    fig.draw_without_rendering()
+    label = fig._supxlabel
+    assert label.get_fontsize() == pytest.approx(matplotlib.rcParams["axes.labelsize"])
+    assert label.get_window_extent().width <= fig.bbox.width
+    assert label.get_text().replace("\n", " ") == msk_figs.X_LABEL["arm_elevation"]
+    plt.close(fig)
