@@ -125,3 +125,42 @@ def test_shared_x_label_fits_the_figure_width(preset):
     assert label.get_window_extent().width <= fig.bbox.width
     assert label.get_text().replace("\n", " ") == msk_figs.X_LABEL["arm_elevation"]
     plt.close(fig)
+
+
+def test_png_is_rgb_when_opaque_with_the_pixels_dpi_and_software_of_matplotlibs_png(tmp_path):
+    fig = _grid(STYLE)
+    fig.savefig(tmp_path / "plain.png", dpi=STYLE["dpi"], bbox_inches="tight", metadata={"Software": "rtsa"})
+    plt.close(fig)
+    save(_grid(STYLE), tmp_path / "fig", {**STYLE, "formats": ["png"]})
+    ours, theirs = Image.open(tmp_path / "fig.png"), Image.open(tmp_path / "plain.png")
+    assert (ours.mode, theirs.mode) == ("RGB", "RGBA")
+    assert ours.info["Software"] == "rtsa" and ours.info["dpi"] == pytest.approx(theirs.info["dpi"])
+    assert np.array_equal(np.asarray(ours), np.asarray(theirs)[..., :3])
+
+
+def test_png_keeps_its_alpha_channel_when_something_is_transparent(tmp_path):
+    fig, ax = new_figure(STYLE)
+    fig.patch.set_alpha(0.0)
+    ax.plot([0, 1], [0, 1])
+    save(fig, tmp_path / "fig", {**STYLE, "formats": ["png"]})
+    image = Image.open(tmp_path / "fig.png")
+    assert image.mode == "RGBA" and np.asarray(image)[..., 3].min() == 0
+
+
+def test_png_of_an_unexpected_canvas_size_is_matplotlibs_own(tmp_path, monkeypatch):
+    """Should the canvas not be int(width) x int(height) of the box, matplotlib writes the PNG."""
+    import rtsa.figures.style as style
+
+    real = matplotlib.figure.Figure.savefig
+
+    def short_canvas(self, fname, *args, **kwargs):
+        real(self, fname, *args, **kwargs)
+        if kwargs.get("format") == "rgba":
+            fname.truncate(fname.tell() - 4)  # one pixel short
+
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", short_canvas)
+    fig, ax = new_figure(STYLE)
+    ax.plot([0, 1], [0, 1])
+    style.save(fig, tmp_path / "fig", {**STYLE, "formats": ["png"]})
+    image = Image.open(tmp_path / "fig.png")
+    assert image.mode == "RGBA" and image.info["Software"] == "rtsa"

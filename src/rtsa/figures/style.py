@@ -8,14 +8,18 @@ block of the config (widths for a journal's single and double column, font size,
 
 from __future__ import annotations
 
+import io
 from collections.abc import Mapping
 from contextlib import contextmanager, nullcontext
 from pathlib import Path
 
 import matplotlib
+import numpy as np
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from PIL import Image  # noqa: E402
+from PIL.PngImagePlugin import PngInfo  # noqa: E402
 from rtsa.io.tables import atomic_path  # noqa: E402
 
 MM_PER_INCH = 25.4
@@ -102,8 +106,12 @@ def save(fig, stem: str | Path, style: Mapping | None = None) -> list[Path]:
     written = []
     for fmt in s["formats"]:
         out = stem.with_suffix(f".{fmt}")
-        with atomic_path(out) as tmp, (pdf_font_subsets() if fmt == "pdf" else nullcontext()):
-            fig.savefig(tmp, format=fmt, dpi=dpi, bbox_inches=bbox, metadata=_metadata(fmt))
+        with atomic_path(out) as tmp:
+            if fmt == "png":
+                write_png(fig, tmp, dpi, bbox)
+            else:
+                with pdf_font_subsets() if fmt == "pdf" else nullcontext():
+                    fig.savefig(tmp, format=fmt, dpi=dpi, bbox_inches=bbox, metadata=_metadata(fmt))
         written.append(out)
     plt.close(fig)
     return written
@@ -126,6 +134,35 @@ def fixed_layout(fig, dpi: int):
     with plt.rc_context({"figure.autolayout": False, "figure.constrained_layout.use": False}):
         fig.set_layout_engine(None)  # no engine at all ('none' keeps a placeholder that savefig draws for)
     return bbox.padded(pad)
+
+
+def write_png(fig, path, dpi: int, bbox) -> None:
+    """The PNG of ``fig`` (laid out by :func:`fixed_layout`, ``bbox`` its box), as RGB when every
+    pixel is opaque.
+
+    matplotlib writes the Agg canvas as RGBA; a figure on its opaque background has alpha 255
+    everywhere, and the fourth channel only costs: the same pixels as RGB take about half the
+    time to compress (zlib at PIL's default level) and make a file about a tenth smaller. The
+    canvas is drawn by ``savefig`` (format ``rgba``: the same draw and box as for ``png``; the
+    canvas is int(width) x int(height) of the box at the dpi, as matplotlib's Agg renderer makes
+    it), the file written by PIL with what matplotlib's PNG has: the dpi and the ``Software``
+    text. A canvas with a transparent pixel is written as RGBA, and one of another size by
+    matplotlib's own PNG writer.
+    """
+    buf = io.BytesIO()
+    fig.savefig(buf, format="rgba", dpi=dpi, bbox_inches=bbox)
+    width, height = int(bbox.width * dpi), int(bbox.height * dpi)
+    raw = np.frombuffer(buf.getbuffer(), np.uint8)
+    if raw.size != 4 * width * height:
+        fig.savefig(path, format="png", dpi=dpi, bbox_inches=bbox, metadata=_metadata("png"))
+        return
+    rgba = raw.reshape(height, width, 4)
+    opaque = bool((rgba[..., 3] == 255).all())
+    image = Image.fromarray(np.ascontiguousarray(rgba[..., :3]) if opaque else rgba, "RGB" if opaque else "RGBA")
+    info = PngInfo()
+    for key, value in _metadata("png").items():
+        info.add_text(key, value)
+    image.save(path, format="png", pnginfo=info, dpi=(dpi, dpi))
 
 
 # OpenType tables that only a text-shaping engine reads (substitution, positioning, glyph classes,
