@@ -8,13 +8,18 @@ block of the config (widths for a journal's single and double column, font size,
 
 from __future__ import annotations
 
+import io
 from collections.abc import Mapping
+from contextlib import contextmanager, nullcontext
 from pathlib import Path
 
 import matplotlib
+import numpy as np
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from PIL import Image  # noqa: E402
+from PIL.PngImagePlugin import PngInfo  # noqa: E402
 from rtsa.io.tables import atomic_path  # noqa: E402
 
 MM_PER_INCH = 25.4
@@ -96,14 +101,98 @@ def save(fig, stem: str | Path, style: Mapping | None = None) -> list[Path]:
     if stem.suffix in {".pdf", ".png", ".svg"}:
         stem = stem.with_suffix("")
     stem.parent.mkdir(parents=True, exist_ok=True)
+    dpi = int(s["dpi"])
+    bbox = fixed_layout(fig, dpi)
     written = []
     for fmt in s["formats"]:
         out = stem.with_suffix(f".{fmt}")
         with atomic_path(out) as tmp:
-            fig.savefig(tmp, format=fmt, dpi=int(s["dpi"]), metadata=_metadata(fmt))
+            if fmt == "png":
+                write_png(fig, tmp, dpi, bbox)
+            else:
+                with pdf_font_subsets() if fmt == "pdf" else nullcontext():
+                    fig.savefig(tmp, format=fmt, dpi=dpi, bbox_inches=bbox, metadata=_metadata(fmt))
         written.append(out)
     plt.close(fig)
     return written
+
+
+def fixed_layout(fig, dpi: int):
+    """Lay ``fig`` out once for all its formats; return the box to save (inches).
+
+    ``savefig`` with a layout engine (constrained layout) and ``bbox_inches="tight"`` draws the
+    figure twice per file - once without output, to lay it out and measure the tight box, and
+    once to write it - so two formats cost four draws and two layouts, most of a figure's time
+    in the dense grids. Here the layout is made once, at the raster dpi (the positions the PNG
+    had), the axes stay where it put them (no layout engine) and the tight box, padded by
+    ``savefig.pad_inches``, is handed to every ``savefig``: one draw per file.
+    """
+    fig.set_dpi(dpi)
+    fig.draw_without_rendering()  # runs the layout engine
+    bbox = fig.get_tightbbox(fig.canvas.get_renderer())
+    pad = plt.rcParams["savefig.pad_inches"]
+    with plt.rc_context({"figure.autolayout": False, "figure.constrained_layout.use": False}):
+        fig.set_layout_engine(None)  # no engine at all ('none' keeps a placeholder that savefig draws for)
+    return bbox.padded(pad)
+
+
+def write_png(fig, path, dpi: int, bbox) -> None:
+    """The PNG of ``fig`` (laid out by :func:`fixed_layout`, ``bbox`` its box), as RGB when every
+    pixel is opaque.
+
+    matplotlib writes the Agg canvas as RGBA; a figure on its opaque background has alpha 255
+    everywhere, and the fourth channel only costs: the same pixels as RGB take about half the
+    time to compress (zlib at PIL's default level) and make a file about a tenth smaller. The
+    canvas is drawn by ``savefig`` (format ``rgba``: the same draw and box as for ``png``; the
+    canvas is int(width) x int(height) of the box at the dpi, as matplotlib's Agg renderer makes
+    it), the file written by PIL with what matplotlib's PNG has: the dpi and the ``Software``
+    text. A canvas with a transparent pixel is written as RGBA, and one of another size by
+    matplotlib's own PNG writer.
+    """
+    buf = io.BytesIO()
+    fig.savefig(buf, format="rgba", dpi=dpi, bbox_inches=bbox)
+    width, height = int(bbox.width * dpi), int(bbox.height * dpi)
+    raw = np.frombuffer(buf.getbuffer(), np.uint8)
+    if raw.size != 4 * width * height:
+        fig.savefig(path, format="png", dpi=dpi, bbox_inches=bbox, metadata=_metadata("png"))
+        return
+    rgba = raw.reshape(height, width, 4)
+    opaque = bool((rgba[..., 3] == 255).all())
+    image = Image.fromarray(np.ascontiguousarray(rgba[..., :3]) if opaque else rgba, "RGB" if opaque else "RGBA")
+    info = PngInfo()
+    for key, value in _metadata("png").items():
+        info.add_text(key, value)
+    image.save(path, format="png", pnginfo=info, dpi=(dpi, dpi))
+
+
+# OpenType tables that only a text-shaping engine reads (substitution, positioning, glyph classes,
+# maths layout); a PDF places every glyph itself, by glyph id, so its embedded fonts do not need them.
+SHAPING_TABLES = ("GSUB", "GPOS", "GDEF", "MATH")
+
+
+@contextmanager
+def pdf_font_subsets():
+    """Leave the shaping tables out of the font subsets the PDF backend embeds.
+
+    Every PDF embeds subsets of DejaVu Sans (``pdf.fonttype`` 42: TrueType, editable text), made by
+    fontTools: about 0.08 s of CPU a subset, two a figure, most of it the closure and pruning of
+    the font's large GSUB/GPOS tables, which no PDF viewer uses. matplotlib offers no option for
+    the subsetter, so fontTools' list of tables to drop (``subset.Options._drop_tables_default``,
+    copied by every ``Options()``) is extended for the duration of one ``savefig`` and restored
+    after it. The glyphs, their outlines, metrics, the cmap (text search and copy) and the font
+    name are what they were. Without that attribute (another fontTools) it does nothing.
+    """
+    try:
+        from fontTools.subset import Options
+        default = Options._drop_tables_default
+    except (ImportError, AttributeError):
+        yield
+        return
+    Options._drop_tables_default = list(default) + [t for t in SHAPING_TABLES if t not in default]
+    try:
+        yield
+    finally:
+        Options._drop_tables_default = default
 
 
 def _metadata(fmt: str) -> dict | None:
