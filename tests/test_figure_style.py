@@ -1,9 +1,6 @@
-"""The figure style's save path: one layout for every format, lean PDF font subsets, shared x labels."""
+"""The figure style's save path: one layout for every format, opaque PNGs as RGB, shared x labels."""
 
 from __future__ import annotations
-
-import re
-import zlib
 
 import matplotlib
 
@@ -11,11 +8,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
-from fontTools.ttLib import TTFont  # noqa: E402
 from PIL import Image  # noqa: E402
 
 from rtsa.figures import msk as msk_figs  # noqa: E402
-from rtsa.figures.style import DEFAULT_STYLE, SHAPING_TABLES, new_figure, pdf_font_subsets, save  # noqa: E402
+from rtsa.figures.style import DEFAULT_STYLE, new_figure, save  # noqa: E402
 
 STYLE = {**DEFAULT_STYLE, "dpi": 100}
 
@@ -70,48 +66,6 @@ def test_save_leaves_no_layout_engine_and_the_same_box_for_each_format(tmp_path,
 def test_an_empty_figure_is_saved(tmp_path):
     written = save(plt.figure(), tmp_path / "empty", STYLE)
     assert all(p.stat().st_size > 0 for p in written)
-
-
-def _embedded_fonts(pdf: bytes) -> list[TTFont]:
-    import io
-
-    fonts = []
-    for raw in re.findall(rb"/FontFile2 (\d+) 0 R", pdf):
-        obj = re.search(rb"\n" + raw + rb" 0 obj\s*<<(.*?)>>\s*stream\r?\n", pdf, re.S)
-        start = obj.end()
-        data = pdf[start:pdf.index(b"endstream", start)]
-        fonts.append(TTFont(io.BytesIO(zlib.decompress(data) if b"FlateDecode" in obj.group(1) else data)))
-    return fonts
-
-
-def test_pdf_font_subsets_leave_out_the_shaping_tables_only(tmp_path):
-    from fontTools.subset import Options
-
-    default = list(Options._drop_tables_default)
-    fig = _grid(STYLE, title="Ωμ − d_COR [mm] ± fi")
-    save(fig, tmp_path / "fig", STYLE)
-    assert Options._drop_tables_default == default  # restored after the savefig
-    fonts = _embedded_fonts((tmp_path / "fig.pdf").read_bytes())
-    assert fonts
-    for font in fonts:
-        assert not set(SHAPING_TABLES) & set(font.keys())
-        assert {"glyf", "cmap", "hmtx", "name"} <= set(font.keys())
-        assert "DejaVu Sans" in font["name"].getDebugName(1)
-    # without the context manager the backend embeds them (DejaVu Sans has GSUB and GPOS)
-    fig = _grid(STYLE)
-    fig.savefig(tmp_path / "plain.pdf")
-    plt.close(fig)
-    assert any({"GSUB", "GPOS"} & set(f.keys()) for f in _embedded_fonts((tmp_path / "plain.pdf").read_bytes()))
-
-
-def test_pdf_font_subsets_restore_the_default_after_an_error():
-    from fontTools.subset import Options
-
-    default = list(Options._drop_tables_default)
-    with pytest.raises(RuntimeError), pdf_font_subsets():
-        assert "GSUB" in Options().drop_tables
-        raise RuntimeError
-    assert Options._drop_tables_default == default and "GSUB" not in Options().drop_tables
 
 
 @pytest.mark.parametrize("preset", ["single_column", "double_column"])

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import io
 from collections.abc import Mapping
-from contextlib import contextmanager, nullcontext
 from pathlib import Path
 
 import matplotlib
@@ -110,8 +109,7 @@ def save(fig, stem: str | Path, style: Mapping | None = None) -> list[Path]:
             if fmt == "png":
                 write_png(fig, tmp, dpi, bbox)
             else:
-                with pdf_font_subsets() if fmt == "pdf" else nullcontext():
-                    fig.savefig(tmp, format=fmt, dpi=dpi, bbox_inches=bbox, metadata=_metadata(fmt))
+                fig.savefig(tmp, format=fmt, dpi=dpi, bbox_inches=bbox, metadata=_metadata(fmt))
         written.append(out)
     plt.close(fig)
     return written
@@ -163,36 +161,6 @@ def write_png(fig, path, dpi: int, bbox) -> None:
     for key, value in _metadata("png").items():
         info.add_text(key, value)
     image.save(path, format="png", pnginfo=info, dpi=(dpi, dpi))
-
-
-# OpenType tables that only a text-shaping engine reads (substitution, positioning, glyph classes,
-# maths layout); a PDF places every glyph itself, by glyph id, so its embedded fonts do not need them.
-SHAPING_TABLES = ("GSUB", "GPOS", "GDEF", "MATH")
-
-
-@contextmanager
-def pdf_font_subsets():
-    """Leave the shaping tables out of the font subsets the PDF backend embeds.
-
-    Every PDF embeds subsets of DejaVu Sans (``pdf.fonttype`` 42: TrueType, editable text), made by
-    fontTools: about 0.08 s of CPU a subset, two a figure, most of it the closure and pruning of
-    the font's large GSUB/GPOS tables, which no PDF viewer uses. matplotlib offers no option for
-    the subsetter, so fontTools' list of tables to drop (``subset.Options._drop_tables_default``,
-    copied by every ``Options()``) is extended for the duration of one ``savefig`` and restored
-    after it. The glyphs, their outlines, metrics, the cmap (text search and copy) and the font
-    name are what they were. Without that attribute (another fontTools) it does nothing.
-    """
-    try:
-        from fontTools.subset import Options
-        default = Options._drop_tables_default
-    except (ImportError, AttributeError):
-        yield
-        return
-    Options._drop_tables_default = list(default) + [t for t in SHAPING_TABLES if t not in default]
-    try:
-        yield
-    finally:
-        Options._drop_tables_default = default
 
 
 def _metadata(fmt: str) -> dict | None:
