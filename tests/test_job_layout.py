@@ -117,4 +117,8 @@ def test_the_path_to_the_rtsa_stage_goes_first(workflow):
     path = ["geometry_shoulder", "geometry_cohort", "cohort_statistics", "surgery_states", "surgery_geometry",
             "surgery_load"]
     assert {name: rules[name].priority for name in path} == {name: rules["surgery_states"].priority for name in path}
-    assert rules["surgery_states"].priority > max(r.priority for n, r in rules.items() if n.startswith("sensitivity"))
+    cells = [r for n, r in rules.items() if n.startswith("sensitivity_cells_")]
+    assert cells and rules["surgery_states"].priority > max(r.priority for r in cells)
+    # the sensitivity cells, the longest jobs, go before every figure job
+    figures = [r for n, r in rules.items() if n.startswith("figures_") or n == "geometry_gallery"]
+    assert min(r.priority for r in cells) > max(r.priority for r in figures)

@@ -131,6 +131,9 @@ for _k, _part in enumerate(SENS_PARTS, start=1):
             grids={a: SENS_CFG["grids"][a] for a in _part},
             cache=SENS_CFG["cache_scans"],
             **VER_RUN,
+        # the longest jobs of a run: after the path to the RTSA stage (10), before the figure and
+        # table jobs, so that the short jobs fill the cores at the end (docs/performance.md)
+        priority: 5
         threads: 1
         resources:
             mem_mb=lambda wc, input: RES.geometry_mem_mb(_shoulder_ct(wc, input)),
