@@ -27,7 +27,11 @@ from pathlib import Path
 import numpy as np
 import pydicom
 import pydicom.errors
+from pydicom.datadict import tag_for_keyword
+from pydicom.dataelem import DataElement
 from pydicom.dataset import FileDataset, FileMetaDataset
+from pydicom.filebase import DicomBytesIO
+from pydicom.filewriter import write_data_element
 from pydicom.uid import ExplicitVRLittleEndian, generate_uid
 from pydicom.valuerep import EXPLICIT_VR_LENGTH_32
 
@@ -309,8 +313,6 @@ class EncodedFile:
     dataset with those values (tests/test_demo_speed.py checks this)."""
 
     def __init__(self, ds: pydicom.Dataset):
-        from pydicom.filebase import DicomBytesIO
-
         buf = DicomBytesIO()
         ds.save_as(buf, enforce_file_format=True)
         data = buf.getvalue()
@@ -340,11 +342,6 @@ class EncodedFile:
     def with_values(self, values: dict[str, object]) -> bytes:
         """The file's bytes with the elements ``values`` (keyword -> value, as it would be
         assigned to the dataset or its file meta) re-encoded; each must be in the file."""
-        from pydicom.dataelem import DataElement
-        from pydicom.datadict import tag_for_keyword
-        from pydicom.filebase import DicomBytesIO
-        from pydicom.filewriter import write_data_element
-
         elems = list(self._elems)
         for keyword, value in values.items():
             tag = tag_for_keyword(keyword)

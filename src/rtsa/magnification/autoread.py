@@ -291,16 +291,12 @@ def _edge_model(s_grid, e, sigma, amp, kappa, c, m, _blur=None):
     depend on sigma only, computed once per sigma (the least-squares Jacobian varies one
     parameter at a time, so most evaluations share the sigma of another)."""
     fine = 0.2
-    u = None if _blur is None else _blur.get("u")
-    if u is None:
-        u = np.arange(s_grid[0] - 4.0 * 4 - 1, s_grid[-1] + 1, fine)
+    u = np.arange(s_grid[0] - 4.0 * 4 - 1, s_grid[-1] + 1, fine)
     h = 1.0 - np.exp(-kappa * np.sqrt(np.clip(u - e, 0.0, None)))
     h = np.append(h, h[-1])  # beyond the window: the last value
     # Gaussian blur as a weighted sum: the integral of h against the normal density
     weights = None if _blur is None else _blur.get(float(sigma))
     if weights is None:
-        if _blur is not None:
-            _blur["u"] = u
         u = np.append(u, s_grid[-1] + 100.0)
         cdf = special.ndtr((u[None, :] - s_grid[:, None]) / sigma)
         weights = (cdf[:, 0], cdf[:, 1:] - cdf[:, :-1])
