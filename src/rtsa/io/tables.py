@@ -79,8 +79,9 @@ def write_tsv(df: pd.DataFrame, path: str | Path, float_format: str = "%.6g") ->
 
 def read_tsv(path: str | Path, **kwargs) -> pd.DataFrame:
     """A tab-separated table; a missing or unparsable file is an InputDataError naming it."""
+    kwargs.setdefault("keep_default_na", True)
     try:
-        return pd.read_csv(path, sep="\t", keep_default_na=True, **kwargs)
+        return pd.read_csv(path, sep="\t", **kwargs)
     except FileNotFoundError as exc:
         raise InputDataError(path, "table not found") from exc
     except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
