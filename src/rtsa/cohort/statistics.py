@@ -22,18 +22,16 @@ import math
 import numpy as np
 import pandas as pd
 
+from rtsa.cohort import targets
 from rtsa.errors import InputDataError
 from rtsa.stats import (describe, line_band, one_way_anova, pearson, select_groups, shapiro_wilk, tukey_hsd,
                         welch_comparison)
 from rtsa.stats import sentences as s
 
-STAT_COLUMNS = ["name", "groups", "statistic", "df1", "df2", "p", "estimate", "ci_low", "ci_high",
-                "effect_size", "es_ci_low", "es_ci_high", "sentence",
-                "variable", "n", "sd", "min", "max", "mean_a", "mean_b", "n_a", "n_b", "effect_size_type",
-                "note"]
-TUKEY_COLUMNS = ["comparison", "group_a", "group_b", "n_a", "n_b", "mean_a", "mean_b", "diff", "ci_low",
-                 "ci_high", "p_adj", "significant"]
-CORR_COLUMNS = ["var_x", "var_y", "n", "r", "df", "p", "ci_low", "ci_high", "significant"]
+# the tables' columns, as their contracts declare them (rtsa.cohort.targets)
+STAT_COLUMNS = targets.STATISTICS.columns
+TUKEY_COLUMNS = targets.TUKEY_INDICATION.columns
+CORR_COLUMNS = targets.CORRELATIONS.columns
 
 # column -> (words in sentences, axis label with unit)
 VARIABLES = {

@@ -8,21 +8,42 @@ import os
 from pathlib import Path
 
 from rtsa import source
+from rtsa.geometry.columns import COHORT_COLUMNS, OUTPUT_COLUMNS, SHEET_COLUMNS
+from rtsa.io import BOOL, FLOAT, INT, NUMBER, STR, Table
 from rtsa.magnification import targets as magnification
 
 DIR = "results/geometry"
-SHEET = f"{DIR}/shoulders.tsv"  # the checked sheet (checkpoint), file columns relative to the working directory
+_OUTPUTS = {c: FLOAT for c in OUTPUT_COLUMNS}
+_COVARIATES = {"shoulder_id": STR, "patient_id": STR, "side": STR, "sex": STR, "age_years": NUMBER,
+               "height_cm": NUMBER, "weight_kg": NUMBER, "bmi_kg_m2": FLOAT, "indication": STR, "surgeon": STR,
+               "glenosphere": STR}
+# the checked sheet (checkpoint), file columns relative to the working directory; the study's
+# sheet's columns in its order, its further columns kept as text
+SHEET = Table(f"{DIR}/shoulders.tsv", "shoulder of the study's sheet, checked (files found, excluded or not, why)", {
+    **{c: _COVARIATES.get(c, STR) for c in SHEET_COLUMNS}, "bmi_kg_m2": FLOAT, "exclude": STR,
+    "exclusion_reason": STR, "segmentation_unit": STR, "ct_series": STR, "excluded": BOOL, "{column}": STR},
+    optional=("ct_series",), ordered=False)
 SHOULDER_JSON = DIR + "/{shoulder}/geometry.json"
 SHOULDER_STL = DIR + "/{shoulder}/humerus.stl"
 # the per-shoulder gallery: one job draws every included shoulder into this folder, one file per
 # shoulder and format (<shoulder>.pdf, <shoulder>.png); FIGURE_INDEX lists them
 GALLERY = f"{DIR}/shoulder_complex"
 SHOULDER_FIGURE = GALLERY + "/{shoulder}"
-COHORT = f"{DIR}/cohort.tsv"
-EXCLUSIONS = f"{DIR}/exclusions.tsv"
-VALIDATION = f"{DIR}/validation.tsv"
-SEARCH_CHECK = f"{DIR}/search_check.tsv"
-FIGURE_INDEX = f"{DIR}/shoulder_complex_figures.tsv"
+COHORT = Table(f"{DIR}/cohort.tsv", "shoulder of the cohort: covariates, geometry change, fit quality (contract in "
+               "docs/cohort.md)", {c: _COVARIATES.get(c, FLOAT) for c in COHORT_COLUMNS})
+EXCLUSIONS = Table(f"{DIR}/exclusions.tsv", "shoulder left out of the cohort, at which stage, why", {
+    "shoulder_id": STR, "patient_id": STR, "stage": STR, "reason": STR})
+VALIDATION = Table(f"{DIR}/validation.tsv", "demo only: a shoulder's outputs measured against the true ones, or a "
+                   "summary of the errors (shoulder_id summary_<statistic>)", {
+    "shoulder_id": STR, **{f"{c}_{what}": FLOAT for c in OUTPUT_COLUMNS for what in ("measured", "true", "error")}})
+SEARCH_CHECK = Table(f"{DIR}/search_check.tsv", "search (pruned, exhaustive) of the first included shoulder: the fits "
+                     "chosen, the outputs, the CPU time", {
+    "shoulder_id": STR, "search": STR, "cpu_s": FLOAT,
+    **{f"{w}_{k}": d for w in ("preop", "postop")
+       for k, d in (("view_angle_deg", NUMBER), ("magnification_pct", FLOAT), ("iou", FLOAT), ("n_fits", INT))},
+    **_OUTPUTS})
+FIGURE_INDEX = Table(f"{DIR}/shoulder_complex_figures.tsv", "file of the shoulder gallery (one per shoulder and format)",
+                     {"shoulder_id": STR, "file": STR})
 FILE_COLUMNS = ("ct", "preop_radiograph", "postop_radiograph", "preop_segmentation", "postop_segmentation")
 ROW_COLUMNS = ("shoulder_id", "patient_id", "side", "glenosphere", "segmentation_unit")  # segmentation_unit: optional
 

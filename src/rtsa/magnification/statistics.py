@@ -1,8 +1,8 @@
 """Statistics of the magnification study (thesis 4.1, 4.7, 5.1) as result tables.
 
-Every row carries the sentence the thesis would print for it. Column contract of
-``statistics.tsv`` (later stages and the report read it): name, groups, n, statistic, df1, df2,
-p, estimate, sd, min, max, se, ci_low, ci_high, sentence - the vocabulary of the cohort
+Every row carries the sentence the thesis would print for it. The columns of ``statistics.tsv``
+(later stages and the report read it) are its contract's (:data:`rtsa.magnification.targets.STATISTICS`):
+name, groups, n, statistic, df1, df2, p, estimate, sd, min, max, se, ci_low, ci_high, sentence - the vocabulary of the cohort
 statistics (``rtsa.cohort.statistics``): ``groups`` is the group or comparison a row is about,
 ``df1``/``df2`` the (first/second) degrees of freedom. The descriptive row with
 name == "magnification" and groups == "all" holds the cohort's mean (estimate), SD, min and
@@ -14,11 +14,11 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from rtsa.magnification import targets
 from rtsa.stats import describe, icc21, line_band, ols, pearson, shapiro_wilk, welch_ttest
 from rtsa.stats import sentences as s
 
-STAT_COLUMNS = ["name", "groups", "n", "statistic", "df1", "df2", "p", "estimate", "sd", "min", "max",
-                "se", "ci_low", "ci_high", "sentence"]
+STAT_COLUMNS = targets.STATISTICS.columns
 # the statistics helpers' keys -> the table's columns
 _COLUMN_NAMES = {"group": "groups", "df": "df1"}
 SEX_WORDS = {"all": "all patients", "F": "female patients", "M": "male patients"}

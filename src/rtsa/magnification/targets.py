@@ -5,19 +5,47 @@ from __future__ import annotations
 from pathlib import Path
 
 from rtsa import source
+from rtsa.io import BOOL, FLOAT, INT, NUMBER, STR, Table
 
 DIR = "results/magnification"
-PER_IMAGE = f"{DIR}/per_image.tsv"
-EXCLUSIONS = f"{DIR}/exclusions.tsv"
-COHORT = f"{DIR}/cohort.tsv"
-ICC = f"{DIR}/icc.tsv"
-STATISTICS = f"{DIR}/statistics.tsv"
-FIT_LINES = f"{DIR}/fit_lines.tsv"
-VALIDATION = f"{DIR}/validation.tsv"
-AUTOREAD = f"{DIR}/autoread.tsv"  # the detector's result per image (read or refused, why)
-AUTO_ANNOTATIONS = f"{DIR}/auto_annotations"  # <image_id>/<auto_observer>.csv of the images read
-AGREEMENT_AUTO = f"{DIR}/agreement_auto.tsv"  # ICC and Bland-Altman of the automatic reading
+# the statistics' and agreement tables' rows: one test, estimate or description each, the
+# columns that do not apply to it blank
+_STATISTICS = {"name": STR, "groups": STR, "n": NUMBER, "statistic": FLOAT, "df1": FLOAT, "df2": FLOAT, "p": FLOAT,
+               "estimate": FLOAT, "sd": FLOAT, "min": FLOAT, "max": FLOAT, "se": FLOAT, "ci_low": FLOAT,
+               "ci_high": FLOAT, "sentence": STR}
+_FIT_LINES = {"predictor": STR, "x": FLOAT, "fit": FLOAT, "ci_low": FLOAT, "ci_high": FLOAT}
 
+PER_IMAGE = Table(f"{DIR}/per_image.tsv", "reading of one radiograph by one observer (an automatic reading among them)", {
+    "image_id": STR, "patient_id": STR, "observer": STR, "diameter_mm": FLOAT, "magnification_pct": FLOAT,
+    "edge_angle_deg": FLOAT, "spacing_mm": FLOAT, "spacing_source": STR})
+EXCLUSIONS = Table(f"{DIR}/exclusions.tsv", "radiograph, or one observer's reading of it, left out, with the reason "
+                   "(observer blank: the whole radiograph)", {"image_id": STR, "observer": STR, "reason": STR})
+COHORT = Table(f"{DIR}/cohort.tsv", "radiograph of the cohort analysis: the main observer's reading and the patient", {
+    "image_id": STR, "patient_id": STR, "sex": STR, "age": NUMBER, "height_cm": NUMBER, "weight_kg": NUMBER,
+    "diameter_mm": FLOAT, "magnification_pct": FLOAT})
+ICC = Table(f"{DIR}/icc.tsv", "inter-observer agreement statistic (ICC(2,1)) with its sentence", {
+    "name": STR, "icc": FLOAT, "ci_low": FLOAT, "ci_high": FLOAT, "F": FLOAT, "df1": NUMBER, "df2": NUMBER, "p": FLOAT,
+    "n_targets": INT, "n_raters": INT, "raters": STR, "main_observer_included": BOOL, "sentence": STR})
+STATISTICS = Table(f"{DIR}/statistics.tsv", "descriptive statistic or test of the magnification (Shapiro-Wilk, "
+                   "Welch t, regressions, Pearson) with its sentence", _STATISTICS)
+FIT_LINES = Table(f"{DIR}/fit_lines.tsv", "point of a fitted regression line and its confidence band (Fig. 72)",
+                  _FIT_LINES)
+VALIDATION = Table(f"{DIR}/validation.tsv", "demo only: one reading against the true magnification (row image), or an "
+                   "observer's summary (row summary)", {
+    "row": STR, "image_id": STR, "observer": STR, "magnification_pct": FLOAT, "true_magnification_pct": FLOAT,
+    "error_pct": FLOAT, "n": NUMBER, "mean_error_pct": FLOAT, "sd_error_pct": FLOAT, "mae_pct": FLOAT,
+    "max_abs_error_pct": FLOAT})
+# the detector's result per image (read or refused, why)
+AUTOREAD = Table(f"{DIR}/autoread.tsv", "radiograph the automatic edge reader read or refused (why)", {
+    "image_id": STR, "status": STR, "confidence": FLOAT, "diameter_px": FLOAT, "edge_angle_deg": FLOAT, "rms_px": FLOAT,
+    "stretch_mm": FLOAT, "inlier_fraction": FLOAT, "n_lateral": INT, "n_medial": INT, "n_candidates": INT,
+    "profile_model": BOOL, "seconds": FLOAT, "reason": STR})
+AUTO_ANNOTATIONS = f"{DIR}/auto_annotations"  # <image_id>/<auto_observer>.csv of the images read
+# ICC and Bland-Altman of the automatic reading
+AGREEMENT_AUTO = Table(f"{DIR}/agreement_auto.tsv", "agreement of the automatic reading with the observers (ICC or "
+                       "Bland-Altman) with its sentence", {
+    "name": STR, "raters": STR, "n_targets": NUMBER, "n_raters": NUMBER, "icc": FLOAT, "ci_low": FLOAT,
+    "ci_high": FLOAT, "bias": FLOAT, "sd": FLOAT, "loa_low": FLOAT, "loa_high": FLOAT, "sentence": STR})
 
 def inputs(config) -> dict[str, str]:
     """Sheet, image folder and annotation folder of the study. Raises FileNotFoundError naming a

@@ -10,20 +10,68 @@ from __future__ import annotations
 from itertools import product
 from pathlib import Path
 
+from rtsa.io import BOOL, FLOAT, INT, NUMBER, STR, Table
 from rtsa.msk.muscles import MODEL_NAMES
 
 MSK = "results/msk"
 GEOMETRY = MSK + "/geometry/{state}/{trial}.parquet"
-LOAD = MSK + "/load/{state}/{model}/{trial}_{mode}.tsv"
-TAB08 = f"{MSK}/tab08_motions.tsv"
-TAB09 = f"{MSK}/tab09_muscles.tsv"
-TAB10 = f"{MSK}/tab10_segments.tsv"
-CURVES = f"{MSK}/curves/force_length.tsv"
-SUMMARY = f"{MSK}/load_summary.tsv"
-OPENSIM_COMPARISON = f"{MSK}/opensim_comparison.tsv"
-FEASIBILITY = f"{MSK}/feasibility.tsv"
-PUBLISHED = f"{MSK}/published_comparison.tsv"
-OPENSIM_FRAMES = MSK + "/opensim/{trial}.tsv"
+# the joint load of one state, muscle model, trial and mode, per frame (the surgery stage's load
+# tables are of the same form): the arm's angles (x is the trial's x axis, on its grid: whole
+# degrees or not), the reaction force, the solver's state, the reserve torque per equilibrium
+# coordinate, each muscle's activation and force, the solver's time
+LOAD = Table(MSK + "/load/{state}/{model}/{trial}_{mode}.tsv", "frame of a trial solved with one muscle model and "
+             "mode (active or passive) in one model state", {
+    "state": STR, "trial": STR, "model": STR, "mode": STR, "frame": INT, "x": NUMBER, "shoulder_elv_deg": NUMBER,
+    "arm_elevation_deg": NUMBER, "cor_displacement_mm": FLOAT, "R_N": FLOAT, "Rx_N": FLOAT, "Ry_N": FLOAT,
+    "Rz_N": FLOAT, "converged": BOOL, "residual_Nm": FLOAT, "iterations": INT, "reserve_norm_Nm": FLOAT,
+    "gravity_torque_Nm": FLOAT, "reserve_fraction": FLOAT, "reserve_flag": BOOL, "reserve_Nm:{coordinate}": FLOAT,
+    "a:{muscle}": FLOAT, "F:{muscle}": FLOAT, "solve_ms": FLOAT, "solve_cpu_ms": FLOAT})
+TAB08 = Table(f"{MSK}/tab08_motions.tsv", "trial (Tab. 8): its motion and the range of the exported frames", {
+    "trial": STR, "motion": STR, "description": STR, "glenoid_motion": STR, "x_axis": STR, "frames": INT,
+    "x_min": NUMBER, "x_max": NUMBER, "shoulder_elv_min_deg": NUMBER, "shoulder_elv_max_deg": NUMBER,
+    "arm_elevation_min_deg": NUMBER, "arm_elevation_max_deg": NUMBER, "cor_displacement_max_mm": FLOAT,
+    "duration_raising_s": FLOAT})
+TAB09 = Table(f"{MSK}/tab09_muscles.tsv", "muscle (Tab. 9): the parameters the solver uses and their source", {
+    "muscle": STR, "label": STR, "group": STR, "f_max_N": FLOAT, "l_opt_m": FLOAT, "l_slack_m": FLOAT,
+    "pennation_deg": NUMBER, "vdh_bundles": STR, "excluded_rtsa": BOOL, "model_f_max_N": FLOAT,
+    "model_l_opt_m": FLOAT, "model_l_slack_m": FLOAT, "model_pennation_deg": NUMBER, "model_min_control": FLOAT,
+    "table_f_max_N": FLOAT, "parameter_source": STR})
+TAB10 = Table(f"{MSK}/tab10_segments.tsv", "body (Tab. 10): the mass the solver uses, its source, its centre of mass", {
+    "body": STR, "mass_kg": FLOAT, "model_mass_kg": FLOAT, "mass_source": STR, "com_x_m": FLOAT, "com_y_m": FLOAT,
+    "com_z_m": FLOAT})
+CURVES = Table(f"{MSK}/curves/force_length.tsv", "point of a force-length curve of one muscle, model and element "
+               "(Fig. 64-68)", {"muscle": STR, "model": STR, "element": STR, "x_quantity": STR, "x": FLOAT,
+                                "force_N": FLOAT})
+SUMMARY = Table(f"{MSK}/load_summary.tsv", "load table (state, model, trial, mode): convergence, peak and mean load, "
+                "reserve use, solver time", {
+    "state": STR, "model": STR, "trial": STR, "mode": STR, "frames": INT, "converged": INT, "not_converged": INT,
+    "max_residual_Nm": FLOAT, "peak_R_N": FLOAT, "x_at_peak": NUMBER, "mean_R_N": FLOAT, "peak_R_pct_bw": FLOAT,
+    "reserve_flagged": INT, "max_reserve_Nm": FLOAT, "max_reserve_fraction": FLOAT, "solve_ms_per_frame": FLOAT,
+    "solve_cpu_ms_per_frame": FLOAT})
+# on demand: OpenSim's StaticOptimization and JointReaction against the solver, per trial (the
+# summary's differences of one muscle's force, F_<muscle>_..., and a Pearson r where both vary)
+_DIFFERENCES = {f"{q}_{d}": FLOAT for q in ("R_N", "Rx_N", "Ry_N", "Rz_N", "F_{muscle}")
+                for d in ("mean_diff", "rms_diff", "max_abs_diff", "rms_rel_to_peak", "pearson_r")}
+OPENSIM_COMPARISON = Table(f"{MSK}/opensim_comparison.tsv", "trial solved by OpenSim and by the solver: the "
+                           "differences of the load and of one muscle's force, the times", {
+    "trial": STR, "model": STR, "activation_floor": FLOAT, "tendon": STR, "passive_fibre": BOOL, "frames": INT,
+    **_DIFFERENCES, "osim_so_ms_per_frame": FLOAT, "osim_jr_ms_per_frame": FLOAT, "ours_ms_per_frame": FLOAT,
+    "osim_so_cpu_ms_per_frame": FLOAT, "ours_cpu_ms_per_frame": FLOAT, "ours_converged": INT,
+    "speed_ratio_so_over_ours": FLOAT, "cpu_speed_ratio_so_over_ours": FLOAT},
+    optional=[c for c in _DIFFERENCES if c.endswith("pearson_r") and "{" not in c])
+FEASIBILITY = Table(f"{MSK}/feasibility.tsv", "muscle-parameter source, model and trial (or all trials): the active "
+                    "frames the muscles cannot carry without reserve actuators", {
+    "muscle_parameters": STR, "model": STR, "trial": STR, "frames": INT, "infeasible": INT,
+    "max_residual_Nm": FLOAT, "solve_cpu_ms_per_frame": FLOAT, "feasible_without_reserves": BOOL})
+PUBLISHED = Table(f"{MSK}/published_comparison.tsv", "published finding of the chapter beside its regenerated value "
+                  "(the files and columns it read)", {
+    "chapter": STR, "finding": STR, "thesis": STR, "published": STR, "regenerated": STR, "agrees": STR, "note": STR,
+    "thesis_reason": STR, "files": STR, "columns": STR})
+OPENSIM_FRAMES = Table(MSK + "/opensim/{trial}.tsv", "frame of a trial solved by the solver (ours_) and by OpenSim "
+                       "(osim_): the load and one muscle's force and activation", {
+    "time": FLOAT, "x": NUMBER, "shoulder_elv_deg": NUMBER, "arm_elevation_deg": NUMBER, "cor_displacement_mm": FLOAT,
+    **{f"{who}_{c}": FLOAT for c in ("R_N", "Rx_N", "Ry_N", "Rz_N", "F:{muscle}", "a:{muscle}")
+       for who in ("ours", "osim")}, "ours_converged": BOOL})
 CURVE_MODELS = MODEL_NAMES  # the four Hill-type models; Fig. 64-68 show all four, whatever msk.models runs
 MODELS = "|".join(MODEL_NAMES)  # the four Hill-type models (wildcard constraint)
 MODES = ("active", "passive")

@@ -5,32 +5,65 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from rtsa.io import BOOL, BOOL_OR_BLANK, FLOAT, INT, NUMBER, STR, Table
 from rtsa.msk import targets as msk_targets
-from rtsa.surgery.states import fmt, grid_spec, grid_state
+from rtsa.surgery.states import STATE_COLUMNS, fmt, grid_spec, grid_state
 
 
 SURGERY = "results/surgery"
 MODES = ("active", "passive")
-STATES = f"{SURGERY}/states.tsv"
+# the four numbers of a state [mm]: whole on the safe-zone grid, the cohort's means otherwise
+_PARAMETERS = {"cor_medial_mm": NUMBER, "cor_inferior_mm": NUMBER, "prolongation_axial_mm": NUMBER,
+               "prolongation_lateral_mm": NUMBER}
+STATES = Table(f"{SURGERY}/states.tsv", "model state: its parameters, their source and its model edits (JSON)",
+               {c: _PARAMETERS.get(c, STR) for c in STATE_COLUMNS})
 GEOMETRY = SURGERY + "/geometry/{state}/{trial}.parquet"
-LOAD = SURGERY + "/load/{state}/{model}/{trial}_{mode}.tsv"
+LOAD = msk_targets.LOAD.at(SURGERY + "/load/{state}/{model}/{trial}_{mode}.tsv",
+                           "frame of a trial solved with one muscle model and mode in a state of the virtual RTSA")
 GRID = f"{SURGERY}/grid/geometry"
 GRID_ROW = GRID + "/p{prol}/l{lat}/{trial}.parquet"
 GRID_REFERENCE = GRID + "/reference/{trial}.parquet"
-GRID_TRIAL_LOAD = SURGERY + "/grid/load_{gtrial}.tsv"
-GRID_LOAD = f"{SURGERY}/grid_load.tsv"
-SAFE_ZONE = f"{SURGERY}/safe_zone.tsv"
-COMPARISON_SUMMARY = f"{SURGERY}/comparison_summary.tsv"
+GRID_TRIAL_LOAD = Table(SURGERY + "/grid/load_{gtrial}.tsv", "safe-zone grid state (or the anatomical reference) at "
+                        "one angle of one trial, solved in one mode", {
+    "state": STR, "kind": STR, "prolongation_axial_mm": NUMBER, "prolongation_lateral_mm": NUMBER,
+    "cor_medial_mm": NUMBER, "cor_inferior_mm": NUMBER, "parameter_source": STR, "trial": STR, "motion": STR, "model": STR,
+    "mode": STR, "angle_deg": NUMBER, "x": NUMBER, "R_N": FLOAT, "Rx_N": FLOAT, "Ry_N": FLOAT, "Rz_N": FLOAT,
+    "converged": BOOL, "residual_Nm": FLOAT, "reserve_norm_Nm": FLOAT, "reserve_fraction": FLOAT,
+    "reserve_flag": BOOL})
+GRID_LOAD = GRID_TRIAL_LOAD.at(f"{SURGERY}/grid_load.tsv", "safe-zone grid state (or the anatomical reference) at one "
+                               "angle of one of the grid's trials, solved in one mode")
+SAFE_ZONE = Table(f"{SURGERY}/safe_zone.tsv", "motion, angle and mode: the anatomical load and the largest humerus "
+                  "prolongation below it", {
+    "motion": STR, "angle_deg": NUMBER, "mode": STR, "x_used": NUMBER, "anatomical_R_N": FLOAT,
+    "min_grid_R_N": FLOAT, "max_grid_R_N": FLOAT, "largest_prolongation_lat0_mm": NUMBER, "note_lat0": STR,
+    "best_lateral_mm": NUMBER, "largest_prolongation_best_mm": NUMBER, "note_best": STR, "safe_fraction": FLOAT,
+    "not_converged": INT, "reserve_flagged": INT, "cor_medial_mm": NUMBER, "cor_inferior_mm": NUMBER,
+    "parameter_source": STR})
+# before (anatomical) and after (the state) per frame, merged on the grid value x: a frame one
+# side lacks is blank on that side
+_SIDES = {f"{c}_{side}": d for side in ("before", "after")
+          for c, d in (("shoulder_elv_deg", NUMBER), ("arm_elevation_deg", NUMBER), ("cor_displacement_mm", FLOAT),
+                       ("R_N", FLOAT), ("Rx_N", FLOAT), ("Ry_N", FLOAT), ("Rz_N", FLOAT),
+                       ("converged", BOOL_OR_BLANK), ("reserve_flag", BOOL_OR_BLANK))}
+COMPARISON = Table(SURGERY + "/comparison_{state}.tsv", "frame of a comparison trial and mode: the joint load before "
+                   "(anatomical) and after (the state)", {
+    "motion": STR, "trial": STR, "mode": STR, "state": STR, "x": NUMBER, **_SIDES,
+    **{f"{c}_change": FLOAT for c in ("R_N", "Rx_N", "Ry_N", "Rz_N")}, "R_ratio": FLOAT})
+COMPARISON_SUMMARY = Table(f"{SURGERY}/comparison_summary.tsv", "state, motion and mode at the peak, the mean or an "
+                           "angle: the load before and after", {
+    "state": STR, "motion": STR, "trial": STR, "mode": STR, "at": STR, "x": NUMBER, "R_before_N": FLOAT,
+    "R_after_N": FLOAT, "change_N": FLOAT, "change_pct": FLOAT})
 #: jobs the safe-zone grid's geometry is spread over (rows dealt out in order, the reference with the
 #: last): a job layout, not a setting of the analysis. Each grid row takes ~2.5 s of CPU (18 exports
 #: of ~0.13 s), a job's start-up ~1.3 s; two jobs keep two cores busy (docs/performance.md)
 GRID_GEOMETRY_JOBS = 2
-PUBLISHED = f"{SURGERY}/published_comparison.tsv"
+PUBLISHED = msk_targets.PUBLISHED.at(f"{SURGERY}/published_comparison.tsv", "published finding of the virtual-RTSA "
+                                     "chapter beside its regenerated value (the files and columns it read)")
 
 
 def comparison(state: str) -> str:
     """Before/after table of one state (no_rc, rtsa)."""
-    return f"{SURGERY}/comparison_{state}.tsv"
+    return COMPARISON.format(state=state)
 
 
 def msk_models(config) -> list[str]:

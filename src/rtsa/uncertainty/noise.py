@@ -25,9 +25,9 @@ import shapely
 from rtsa.errors import InputDataError
 from rtsa.lines import fit_line
 from rtsa.magnification import read_edge_annotation
+from rtsa.uncertainty import targets
 
-EDGE_NOISE_COLUMNS = ["image_id", "n_readings", "points_per_edge", "diameter_mean_mm", "diameter_ss_mm2",
-                      "diameter_dof", "gain_ss", "within_ss_mm2", "within_dof"]
+EDGE_NOISE_COLUMNS = targets.EDGE_NOISE.columns
 
 
 def diameter_gain(lateral_mm: np.ndarray, medial_mm: np.ndarray, h: float = 1e-3) -> float:

@@ -32,6 +32,7 @@ from scipy import stats as sps
 
 from rtsa.errors import InputDataError
 from rtsa.stats import welch_ttest
+from rtsa.uncertainty import targets
 
 
 # the virtual surgery's column (results/verification/virtual_surgery.tsv, expected value 0) whose
@@ -43,8 +44,8 @@ METHOD_ERROR_SOURCE = {"cor_medial_mm": "medial_shift_mm", "cor_inferior_mm": "i
                        "prolongation_lateral_mm": "prolongation_lateral_mm"}
 METHOD_ERROR_KINDS = ("none", "virtual_surgery", "sensitivity")
 COVERAGE_FACTORS = ("welch_satterthwaite", "normal")
-INTERVAL_SUFFIXES = ("lo", "hi", "sd", "annotation_lo", "annotation_hi", "method_sd", "nu_eff", "k")
-METHOD_ERROR_COLUMNS = ["component", "source", "n", "mean_mm", "rms_mm", "dof"]
+INTERVAL_SUFFIXES = targets.INTERVAL_SUFFIXES
+METHOD_ERROR_COLUMNS = targets.METHOD_ERROR.columns
 
 
 def welch_satterthwaite(u, nu):

@@ -3,17 +3,45 @@
 from __future__ import annotations
 
 from rtsa import source
+from rtsa.geometry import targets as geometry
+from rtsa.io import BOOL, FLOAT, INT, NUMBER, STR, Table
 
 DIR = "results/uncertainty"
-EDGE_NOISE = f"{DIR}/edge_noise.tsv"  # the magnification observers' scatter about their fitted edges
+# the interval columns the cohort table adds per component, in order (rtsa.uncertainty.summary.interval_columns)
+INTERVAL_SUFFIXES = ("lo", "hi", "sd", "annotation_lo", "annotation_hi", "method_sd", "nu_eff", "k")
+# the magnification observers' scatter about their fitted edges
+EDGE_NOISE = Table(f"{DIR}/edge_noise.tsv", "radiograph of the magnification study: its observers' scatter about "
+                   "their fitted implant edges", {
+    "image_id": STR, "n_readings": INT, "points_per_edge": INT, "diameter_mean_mm": FLOAT, "diameter_ss_mm2": FLOAT,
+    "diameter_dof": INT, "gain_ss": FLOAT, "within_ss_mm2": FLOAT, "within_dof": INT})
 # one shoulder's draws and intervals, beside its geometry.json (the geometry stage never reads it:
 # geometry.json does not depend on this on-demand target)
 SHOULDER_JSON = "results/geometry/{shoulder}/uncertainty.json"
-COHORT = f"{DIR}/cohort.tsv"  # results/geometry/cohort.tsv + the interval columns (rtsa.uncertainty.summary.interval_columns)
-METHOD_ERROR = f"{DIR}/method_error.tsv"  # the method-error term per component (uncertainty.method_error)
-SUMMARY = f"{DIR}/summary.tsv"  # per component: interval widths, noise, warm start, cost
-STATISTICS = f"{DIR}/statistics.tsv"  # the cohort's t-tests across the draws
-COVERAGE = f"{DIR}/coverage.tsv"  # demo only: how often the intervals hold the true value
+# results/geometry/cohort.tsv + the interval columns (rtsa.uncertainty.summary.interval_columns)
+COHORT = Table(f"{DIR}/cohort.tsv", "shoulder of the cohort with each component's interval", {
+    **geometry.COHORT.dtypes, "{component}_{interval:" + "|".join(INTERVAL_SUFFIXES) + "}": FLOAT,
+    "draws_usable": INT})
+# the method-error term per component (uncertainty.method_error)
+METHOD_ERROR = Table(f"{DIR}/method_error.tsv", "component: the method-error SD the intervals add, its source and "
+                     "degrees of freedom", {"component": STR, "source": STR, "n": INT, "mean_mm": FLOAT,
+                                            "rms_mm": FLOAT, "dof": NUMBER})
+# per component: interval widths, noise, warm start, cost
+SUMMARY = Table(f"{DIR}/summary.tsv", "component: the intervals' widths over the cohort, the noise, the warm start, "
+                "the cost", {
+    "component": STR, "n_shoulders": INT, "draws_usable_median": NUMBER, "contour_noise_mm": NUMBER,
+    "edge_noise_mm": NUMBER, "median_width_mm": FLOAT, "max_width_mm": FLOAT, "mean_sd_mm": FLOAT,
+    "warm_start_max_diff_mm": FLOAT, "cpu_s_per_draw_median": FLOAT})
+# the cohort's t-tests across the draws
+STATISTICS = Table(f"{DIR}/statistics.tsv", "t-test of the outcome (config cohort.ttests) across the draws", {
+    "name": STR, "groups": STR, "variable": STR, "alpha": FLOAT, "p_default": FLOAT, "significant_default": BOOL,
+    "n_draws": INT, "fraction_significant": NUMBER, "median_p": FLOAT, "p_lo": FLOAT, "p_hi": FLOAT,
+    "difference_lo": FLOAT, "difference_hi": FLOAT})
+# demo only: how often the intervals hold the true value
+COVERAGE = Table(f"{DIR}/coverage.tsv", "demo only: component and kind of interval, how often it holds the true value",
+                 {"component": STR, "interval": STR, "nominal": FLOAT, "n_shoulders": INT, "covered": INT,
+                  "coverage": NUMBER, "ci_low": NUMBER, "ci_high": NUMBER, "nominal_in_ci": BOOL,
+                  "mean_width_mm": FLOAT, "mean_abs_error_mm": FLOAT, "rms_error_mm": FLOAT, "mean_sd_mm": FLOAT,
+                  "method_sd_mm": NUMBER, "nu_eff": FLOAT, "k": FLOAT})
 # measured on the demo (benchmarks/uncertainty/<shoulder>.tsv, docs/uncertainty.md): CPU seconds
 # of one warm-started refit, and of reading the shoulder's CT and radiographs once
 DRAW_S = 0.9

@@ -4,22 +4,63 @@
 from __future__ import annotations
 
 from rtsa import source
-from rtsa.verification.sensitivity import ANALYSES
+from rtsa.io import BOOL, BOOL_OR_BLANK, FLOAT, INT, NUMBER, STR, Table
+from rtsa.verification.centring import COMPONENTS as CENTRING_COMPONENTS
+from rtsa.verification.selection import SELECTION_COLUMNS
+from rtsa.verification.sensitivity import ANALYSES, LONG_COLUMNS
 
 VERIFICATION = "results/verification"
 SENSITIVITY = "results/sensitivity"
-VER_SELECTION = f"{VERIFICATION}/selection.tsv"
+_SELECTION = {c: INT if c.startswith("draw_") else STR for c in SELECTION_COLUMNS}
+VER_SELECTION = Table(f"{VERIFICATION}/selection.tsv", "shoulder drawn for the virtual surgeries, its label (A, B, "
+                      "...) and the draw", _SELECTION)
 VER_SHOULDER = VERIFICATION + "/shoulders/{shoulder}.json"
-VIRTUAL_SURGERY = f"{VERIFICATION}/virtual_surgery.tsv"
-SENS_SELECTION = f"{SENSITIVITY}/selection.tsv"
-SENS_CELLS = SENSITIVITY + "/cells/{analysis}/{shoulder}.tsv"
-SENS_LONG = SENSITIVITY + "/{analysis}.tsv"
-SENS_TABLE = SENSITIVITY + "/{analysis}_table.tsv"
-CACHE_CHECK = f"{SENSITIVITY}/cache_check.tsv"
+# Tab. 2: a row per drawn shoulder (values blank where its fit did not converge; *_raw: as
+# measured), then the mean and SD rows (n: how many entered; converged blank)
+VIRTUAL_SURGERY = Table(f"{VERIFICATION}/virtual_surgery.tsv", "virtual surgery of a drawn shoulder (Tab. 2), or "
+                        "their mean or SD", {
+    "row": STR, "label": STR, "shoulder_id": STR, "patient_id": STR, "inferior_shift_mm": FLOAT,
+    "medial_shift_mm": FLOAT, "d_T_mm": FLOAT, "n": NUMBER, "converged": BOOL_OR_BLANK, "flag": STR,
+    "prolongation_axial_mm": FLOAT, "prolongation_lateral_mm": FLOAT, "magnification_preop_pct": FLOAT,
+    "magnification_postop_pct": FLOAT, "iou_preop": FLOAT, "iou_postop": FLOAT, "iou_clavicle": FLOAT,
+    "view_preop_deg": FLOAT, "view_postop_deg": FLOAT, "inferior_shift_mm_raw": FLOAT,
+    "medial_shift_mm_raw": FLOAT, "d_T_mm_raw": FLOAT, "expected_d_T_mm": NUMBER})
+SENS_SELECTION = VER_SELECTION.at(f"{SENSITIVITY}/selection.tsv", "shoulder drawn for the sensitivity analyses, its "
+                                  "label (A, B, ...) and the draw")
+# a sensitivity analysis's cells: one row per setting value (row grid), the default fit (row
+# default) and the optimised setting (row optimised) of a drawn shoulder; the value and the
+# setting_value are the grid's (whole numbers or not), the flag why a fit did not converge
+_LONG = {"analysis": STR, "label": STR, "shoulder_id": STR, "patient_id": STR, "row": STR, "value": NUMBER,
+         "setting": STR, "setting_value": NUMBER, "is_default": BOOL, "converged": BOOL, "flag": STR,
+         "n_views": INT, "n_nodes": INT, "reused": BOOL}
+SENS_CELLS = Table(SENSITIVITY + "/cells/{analysis}/{shoulder}.tsv", "setting of one sensitivity analysis on one "
+                   "drawn shoulder and its fit", {c: _LONG.get(c, FLOAT) for c in LONG_COLUMNS})
+SENS_LONG = SENS_CELLS.at(SENSITIVITY + "/{analysis}.tsv", "setting of one sensitivity analysis on a drawn shoulder "
+                          "and its fit, every drawn shoulder")
+# Tab. 3-7 as printed: d_T per setting value and patient ("-": no convergence, "*": the default)
+SENS_TABLE = Table(SENSITIVITY + "/{analysis}_table.tsv", "setting value of a sensitivity analysis (Tab. 3-7): d_T "
+                   "per drawn patient as printed", {"row": STR, "value": NUMBER, "setting": STR,
+                                                    "Patient {label}": STR})
+CACHE_CHECK = Table(f"{SENSITIVITY}/cache_check.tsv", "analysis of the first drawn shoulder re-run without the caches: "
+                    "whether its cells are the same", {
+    "analysis": STR, "shoulder_id": STR, "rows": INT, "identical": BOOL, "max_abs_diff_d_T_mm": FLOAT,
+    "seconds_uncached": FLOAT, "seconds_cached": FLOAT})
 # beyond the thesis, demo only (reads the ground truth): the films' centring difference (rtsa.verification.centring)
-CENTRING_SHOULDER = SENSITIVITY + "/centring/{shoulder}.tsv"
-CENTRING_LONG = f"{SENSITIVITY}/centring.tsv"
-CENTRING_TABLE = f"{SENSITIVITY}/centring_table.tsv"
+# a row per film version (orthographic reference, each centring difference) and correction
+# (parallax none, corrected, true_depth); the correction's depth and factors on its rows only
+_CENTRING = {"shoulder_id": STR, "projection": STR, "parallax": STR, "centring_mm": NUMBER, "converged": BOOL,
+             "flag": STR, **{f"{c}_{what}": FLOAT for c in CENTRING_COMPONENTS for what in ("measured", "true", "error")},
+             "clavicle_depth_mm": NUMBER, "clavicle_true_depth_mm": FLOAT, "factor_preop": FLOAT, "factor_postop": FLOAT,
+             "factor_residual_max": FLOAT}
+_CORRECTION = ("clavicle_depth_mm", "clavicle_true_depth_mm", "factor_preop", "factor_postop", "factor_residual_max")
+CENTRING_SHOULDER = Table(SENSITIVITY + "/centring/{shoulder}.tsv", "film version and parallax correction of one drawn "
+                          "demo shoulder: its outputs against the version's ground truth", _CENTRING, optional=_CORRECTION)
+CENTRING_LONG = CENTRING_SHOULDER.at(f"{SENSITIVITY}/centring.tsv", "film version and parallax correction of a drawn demo "
+                                     "shoulder: its outputs against the version's ground truth, every drawn shoulder")
+CENTRING_TABLE = Table(f"{SENSITIVITY}/centring_table.tsv", "film version and correction: the mean error and mean "
+                       "absolute error of each component over the converged shoulders", {
+    "projection": STR, "parallax": STR, "centring_mm": NUMBER, "n_shoulders": INT, "n_converged": INT,
+    **{f"{c}_{what}": FLOAT for c in CENTRING_COMPONENTS for what in ("mean_error", "mean_abs_error")}})
 
 
 def virtual_cut(config) -> dict:
