@@ -175,7 +175,8 @@ SURGEONS = ["S1"] * 10 + ["S2"] * 9 + ["S3"] * 6 + ["S4"] * 5 + ["S5", "S6"]
 
 def make_synthetic_cohort(seed: int = 7, n: int = 32) -> pd.DataFrame:
     """32 shoulders like thesis 5.2: 6 indications (one with a single shoulder), 6 surgeons of whom
-    two operated once, a few eccentric glenospheres; prolongation depends on sex and surgeon."""
+    two operated once, a few eccentric glenospheres; prolongation depends on sex and surgeon. The
+    columns are the geometry stage's cohort table's (rtsa.geometry.targets.COHORT)."""
     rng = np.random.default_rng(seed)
     sex = np.array(["F"] * 22 + ["M"] * 10)[rng.permutation(n)]
     side = rng.choice(["L", "R"], n)
@@ -189,7 +190,7 @@ def make_synthetic_cohort(seed: int = 7, n: int = 32) -> pd.DataFrame:
     lateral = rng.normal(11.8, 4.5, n)
     cor_m, cor_i = rng.normal(19.9, 7.9, n), rng.normal(6.2, 7.4, n)
     ch_m, ch_i = rng.normal(4.2, 7.5, n), rng.normal(17.2, 9.8, n)
-    return pd.DataFrame({
+    cohort = pd.DataFrame({
         "shoulder_id": [f"P{i:02d}_{s}" for i, s in enumerate(side)], "patient_id": [f"P{i:02d}" for i in range(n)],
         "side": side, "sex": sex, "age_years": rng.normal(70, 8, n).round(0), "height_cm": height,
         "weight_kg": weight, "bmi_kg_m2": weight / (height / 100) ** 2, "indication": indication,
@@ -198,6 +199,12 @@ def make_synthetic_cohort(seed: int = 7, n: int = 32) -> pd.DataFrame:
         "prolongation_total_mm": np.hypot(axial, lateral), "change_medial_mm": ch_m, "change_inferior_mm": ch_i,
         "change_total_mm": np.hypot(ch_m, ch_i),
     })
+    # the fits' quality, as the geometry stage's cohort table has it (drawn last: the columns above
+    # stay as they were)
+    mag = rng.normal(12.0, 3.0, n)
+    return cohort.assign(magnification_preop_pct=mag, magnification_postop_pct=mag + rng.normal(0.5, 1.0, n),
+                         clavicle_ratio=rng.normal(1.0, 0.02, n), iou_preop=rng.uniform(0.93, 0.99, n),
+                         iou_postop=rng.uniform(0.93, 0.99, n), iou_clavicle=rng.uniform(0.93, 0.99, n))
 
 
 # ----------------------------------------------------------------- synthetic shoulders (stages 2-3)

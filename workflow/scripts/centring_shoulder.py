@@ -1,7 +1,6 @@
 from rtsa.demo.generate import generate_geometry
-from rtsa.io import write_tsv
 from rtsa.runlog import logged
-from rtsa.verification import drawn_ids, geometry_run, shoulder_rows
+from rtsa.verification import drawn_ids, geometry_run, shoulder_rows, targets
 
 with logged(snakemake.log[0]) as log:
     p = snakemake.params
@@ -13,4 +12,4 @@ with logged(snakemake.log[0]) as log:
                          generate=generate_geometry, model_dir=p.model_dir, model_file=p.model_file,
                          clavicle_depth_mm=float(p.settings["parallax"]["clavicle_depth_mm"]))
     log.info("%s: centring errors\n%s", shoulder, rows.to_string())
-    write_tsv(rows, snakemake.output[0])
+    targets.CENTRING_SHOULDER.write(rows, snakemake.output[0])

@@ -3,7 +3,8 @@ from pathlib import Path
 import pandas as pd
 
 from rtsa.figures import gallery
-from rtsa.io import staged_folder, write_tsv
+from rtsa.geometry import targets
+from rtsa.io import staged_folder
 from rtsa.runlog import logged
 
 folder = Path(snakemake.output.gallery)
@@ -15,5 +16,5 @@ with logged(snakemake.log[0]) as log:
         (tmp / folder.name).mkdir()  # also for a cohort without shoulders
         written = gallery(list(snakemake.input), str(tmp / folder.name / stem.name), snakemake.params.style)
     rows = [(sid, str(folder / Path(f).name)) for sid, files in written.items() for f in files]
-    write_tsv(pd.DataFrame(rows, columns=["shoulder_id", "file"]), snakemake.output.index)
+    targets.FIGURE_INDEX.write(pd.DataFrame(rows, columns=targets.FIGURE_INDEX.columns), snakemake.output.index)
     log.info("%d shoulders, %d figure files in %s", len(written), len(rows), folder)

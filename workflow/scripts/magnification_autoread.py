@@ -1,7 +1,7 @@
 from pathlib import Path
 
-from rtsa.io import staged_folder, write_tsv
-from rtsa.magnification import AutoreadSettings, autoread_study
+from rtsa.io import staged_folder
+from rtsa.magnification import AutoreadSettings, autoread_study, targets
 from rtsa.runlog import logged
 
 p = snakemake.params
@@ -21,4 +21,4 @@ with logged(snakemake.log[0]) as log, staged_folder(annotations.parent, [annotat
     log.info("%d of %d images read, %.3f s per image on average", read.sum(), len(table), table["seconds"].mean())
     for row in table[~read].itertuples():
         log.info("%s refused: %s", row.image_id, row.reason)
-    write_tsv(table, snakemake.output.table)
+    targets.AUTOREAD.write(table, snakemake.output.table)

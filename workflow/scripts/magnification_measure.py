@@ -1,5 +1,4 @@
-from rtsa.io import write_tsv
-from rtsa.magnification import cohort_table, measure_study
+from rtsa.magnification import cohort_table, measure_study, targets
 from rtsa.runlog import logged
 
 p = snakemake.params
@@ -19,6 +18,6 @@ with logged(snakemake.log[0]) as log:
     cohort, exclusions = cohort_table(sheet, per_image, exclusions, p.main_observer, readings=p.readings,
                                       auto_observer=p.auto_observer)
     log.info("%d readings, %d images in the cohort, %d exclusions", len(per_image), len(cohort), len(exclusions))
-    write_tsv(per_image, snakemake.output.per_image)
-    write_tsv(exclusions, snakemake.output.exclusions)
-    write_tsv(cohort, snakemake.output.cohort)
+    targets.PER_IMAGE.write(per_image, snakemake.output.per_image)
+    targets.EXCLUSIONS.write(exclusions, snakemake.output.exclusions)
+    targets.COHORT.write(cohort, snakemake.output.cohort)

@@ -1,7 +1,7 @@
-from rtsa.io import read_tsv
 from rtsa.msk import ModelState, export_state_trial, save_geometry
 from rtsa.runlog import logged
 from rtsa.surgery import register_edits, state_edits
+from rtsa.surgery import targets as surgery_targets
 
 # One job exports one or more (state, trial) pairs (params.jobs, in the order of input.trials and
 # the outputs): msk_geometry one, surgery_geometry every full-trial state of the RTSA stage.
@@ -9,7 +9,7 @@ p = snakemake.params
 register_edits()  # the model edits of the states (the msk stage has none of its own)
 with logged(snakemake.log[0]) as log:
     # the msk stage's states are edit lists in the config; the RTSA stage's come from its states table
-    table = read_tsv(snakemake.input.states) if "states" in snakemake.input.keys() else None
+    table = surgery_targets.STATES.read(snakemake.input.states) if "states" in snakemake.input.keys() else None
     for (name, trial), mot, out in zip(p.jobs, snakemake.input.trials, snakemake.output, strict=True):
         edits = state_edits(table, name, snakemake.input.states) if table is not None else list(p.edits[name])
         state = ModelState(name, edits)

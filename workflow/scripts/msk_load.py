@@ -1,13 +1,13 @@
-from rtsa.io import read_tsv, write_tsv
-from rtsa.msk import load_geometry, solve_load
+from rtsa.msk import load_geometry, solve_load, targets
 from rtsa.runlog import logged
 
 # One job solves every muscle model of params.models on each geometry of input.geometry (one
-# (state, trial) of params.jobs each) and writes the tables params.tables names (the rule's outputs).
+# (state, trial) of params.jobs each) and writes the tables params.tables names (the rule's outputs;
+# a load table's contract, patterned: rtsa.msk.targets.LOAD or the surgery stage's).
 p = snakemake.params
 outputs = set(snakemake.output)
 with logged(snakemake.log[0]) as log:
-    tab9, tab10 = read_tsv(snakemake.input.muscles), read_tsv(snakemake.input.segments)
+    tab9, tab10 = targets.TAB09.read(snakemake.input.muscles), targets.TAB10.read(snakemake.input.segments)
     for (state, trial), path in zip(p.jobs, snakemake.input.geometry, strict=True):
         geo = load_geometry(path)
         for model in p.models:
@@ -17,7 +17,7 @@ with logged(snakemake.log[0]) as log:
                 out = p.tables.format(state=state, model=model, trial=trial, mode=mode)
                 if out not in outputs:
                     raise ValueError(f"{out} is not an output of this job ({sorted(outputs)})")
-                write_tsv(res.table, out)
+                out.write(res.table)
                 t = res.table
                 log.info("%s %s %s %s: %d frames, %d not converged, max residual %.3g N m, %.2f ms/frame (CPU %.2f)",
                          state, trial, model, mode, res.frames, int((~t["converged"]).sum()), t["residual_Nm"].max(),

@@ -1,8 +1,7 @@
 import pandas as pd
 
-from rtsa.io import write_tsv
 from rtsa.runlog import logged
-from rtsa.verification import drawn_ids, geometry_run, sensitivity_cache_check
+from rtsa.verification import drawn_ids, geometry_run, sensitivity_cache_check, targets
 
 with logged(snakemake.log[0]) as log:
     p = snakemake.params
@@ -14,4 +13,4 @@ with logged(snakemake.log[0]) as log:
                                             snakemake.input.defaults[0], cells, sid, analysis,
                                             snakemake.params.grids[analysis], run))
         log.info("%s", rows[-1])
-    write_tsv(pd.DataFrame(rows), snakemake.output[0])
+    targets.CACHE_CHECK.write(pd.DataFrame(rows), snakemake.output[0])

@@ -1,6 +1,5 @@
-from rtsa.io import write_tsv
 from rtsa.runlog import logged
-from rtsa.verification import geometry_run, sensitivity_job
+from rtsa.verification import geometry_run, sensitivity_job, targets
 
 with logged(snakemake.log[0]) as log:
     p = snakemake.params
@@ -8,5 +7,5 @@ with logged(snakemake.log[0]) as log:
     cells = sensitivity_job(snakemake.input.sheet, snakemake.input.selection, snakemake.input.default,
                             snakemake.wildcards.shoulder, dict(p.grids), run, cache=p.cache)
     for analysis, path in zip(p.analyses, snakemake.output):
-        write_tsv(cells[analysis], path)
+        targets.SENS_CELLS.write(cells[analysis], path)
         log.info("%s: %d rows -> %s", analysis, len(cells[analysis]), path)

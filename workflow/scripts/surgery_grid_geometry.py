@@ -1,12 +1,11 @@
-from rtsa.io import read_tsv
 from rtsa.msk import ModelState, Poser, read_mot, save_geometry
 from rtsa.runlog import logged
-from rtsa.surgery import export_at_angles, register_edits, state_edits
+from rtsa.surgery import export_at_angles, register_edits, state_edits, targets
 
 p = snakemake.params
 register_edits()  # the model edits of the grid's states
 with logged(snakemake.log[0]) as log:
-    states = read_tsv(snakemake.input.states)
+    states = targets.STATES.read(snakemake.input.states)
     trial_file = dict(zip(list(p.x_axis), snakemake.input.trials))  # same order as the rule's trials
     motions = {t: read_mot(f) for t, f in trial_file.items() if t in {trial for _, trial in p.jobs}}
     posers = {}

@@ -1,12 +1,11 @@
 import pandas as pd
 
-from rtsa.io import read_tsv, write_tsv
 from rtsa.runlog import logged
-from rtsa.surgery import safe_zone
+from rtsa.surgery import safe_zone, targets
 
 with logged(snakemake.log[0]) as log:
-    grid = pd.concat([read_tsv(f) for f in snakemake.input.loads], ignore_index=True)
-    write_tsv(grid, snakemake.output.grid)
+    grid = pd.concat([targets.GRID_TRIAL_LOAD.read(f) for f in snakemake.input.loads], ignore_index=True)
+    targets.GRID_LOAD.write(grid, snakemake.output.grid)
     table = safe_zone(grid)
-    write_tsv(table, snakemake.output.safe_zone)
+    targets.SAFE_ZONE.write(table, snakemake.output.safe_zone)
     log.info("\n%s", table.to_string())

@@ -240,9 +240,9 @@ def validation_table(cohort: pd.DataFrame, truth: pd.DataFrame) -> pd.DataFrame:
 
 def magnification_range_from_statistics(path) -> tuple[float, float]:
     """Observed (min, max) magnification [%] of the magnification study's statistics.tsv."""
-    from rtsa.io import read_tsv
+    from rtsa.magnification import targets as magnification_targets
 
-    st = read_tsv(path)
+    st = magnification_targets.STATISTICS.read(path)
     row = st[(st["name"] == "magnification") & (st["groups"].astype(str) == "all")]
     if row.empty:
         raise InputDataError(path, "no row name=magnification, groups=all (the study's descriptive statistics)")

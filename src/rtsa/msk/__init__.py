@@ -19,5 +19,5 @@ __all__, __getattr__, __dir__ = public(__name__, {
               "motions_table", "muscle_parameters", "segment_parameters", "solve_load"),
     "opensim_compare": ("comparison_study",),
     "published": ("FINDING_COLUMNS", "Finding", "LoadText", "REASON_FLEXION", "REASON_QUALITATIVE", "agrees", "approx",
-                  "approx_note", "msk_rows", "write_findings"),
+                  "approx_note", "msk_rows"),
 })

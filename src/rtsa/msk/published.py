@@ -17,15 +17,14 @@ the line from the GH centre to the hand's centre of mass), whatever x axis the f
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
+from rtsa.msk import targets
 from rtsa.msk.stage import percent_body_weight
 
-FINDING_COLUMNS = ["chapter", "finding", "thesis", "published", "regenerated", "agrees", "note", "thesis_reason",
-                   "files", "columns"]
+FINDING_COLUMNS = targets.PUBLISHED.columns  # the findings tables' columns (both chapters': their contracts)
 MODEL_NAMES = {"haeufle": "Haeufle", "thelen": "Thelen", "mclean": "McLean", "geyer": "Geyer"}
 
 # The thesis's own explanations of a result, in our words (docs/sources.md, "Published results"):
@@ -70,7 +69,7 @@ class Loads:
     def __init__(self, paths):
         self.tables, self.paths = {}, {}
         for p in paths:
-            t = pd.read_csv(p, sep="\t")
+            t = targets.LOAD.read(p)
             key = (t["state"].iat[0], t["model"].iat[0], t["trial"].iat[0], t["mode"].iat[0])
             self.tables[key], self.paths[key] = t, str(p)
 
@@ -242,10 +241,3 @@ def msk_rows(paths, *, figure_trial: dict, trials: dict, reference_model: str, b
                     "" if ok else "At least one motion's trials differ by more than the threshold.", "",
                     "; ".join(files), "R_N (mean over the raising phase, active)"))
     return pd.DataFrame([asdict(r) for r in rows], columns=FINDING_COLUMNS)
-
-
-def write_findings(rows: pd.DataFrame, path: str | Path) -> None:
-    """Write a chapter's findings table."""
-    from rtsa.io import write_tsv
-
-    write_tsv(rows, path)

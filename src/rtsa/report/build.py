@@ -9,8 +9,8 @@ from pathlib import Path
 
 import yaml
 
-from rtsa.io import write_tsv
 from rtsa.report import provenance as prov
+from rtsa.report import targets
 from rtsa.report.document import ImageCopies, build_page, render, table_html
 
 
@@ -56,7 +56,7 @@ def build_report(spec_path: str | Path, config: Mapping, *, root: str | Path, re
         out = collect_provenance(config, root=root, raw_inputs=raw_inputs, depth=int(config["report"]["raw_inputs_depth"]),
                                  inputs_link=Path(os.path.relpath(inputs_tsv, html_path.parent)).as_posix())
         # the per-file checksums: the reproducibility record (the document shows them per folder)
-        write_tsv(out["inputs_table"], inputs_tsv)
+        targets.RAW_INPUTS.write(out["inputs_table"], inputs_tsv)
         return out
 
     # the figures' embedded copies are made in `workers` processes from the moment build_page

@@ -15,6 +15,7 @@ import pandas as pd
 
 from rtsa.msk import (FINDING_COLUMNS, REASON_FLEXION, REASON_QUALITATIVE, Finding, LoadText, agrees, approx,
                       approx_note)
+from rtsa.surgery import targets
 
 REASON_SHRUG = ("Thesis (discussion): the joint load in shrugging is much lower than in abduction and "
                 "forward flexion.")
@@ -26,10 +27,10 @@ def surgery_rows(*, summary_path, comparison_rtsa_path, safe_zone_path, grid_pat
     grid_load.tsv and the anatomical / RTSA active abduction load tables (Fig. 100)."""
     f = LoadText(body_mass_kg)
     rel, negl = published["approx_rel"], published["negligible_pct"]
-    S = pd.read_csv(summary_path, sep="\t")
-    Z = pd.read_csv(safe_zone_path, sep="\t")
-    G = pd.read_csv(grid_path, sep="\t")
-    C = pd.read_csv(comparison_rtsa_path, sep="\t")
+    S = targets.COMPARISON_SUMMARY.read(summary_path)
+    Z = targets.SAFE_ZONE.read(safe_zone_path)
+    G = targets.GRID_LOAD.read(grid_path)
+    C = targets.COMPARISON.read(comparison_rtsa_path)
     sp, zp, gp, cp = (str(summary_path), str(safe_zone_path), str(grid_path), str(comparison_rtsa_path))
     rows = []
 
@@ -80,7 +81,7 @@ def surgery_rows(*, summary_path, comparison_rtsa_path, safe_zone_path, grid_pat
                     ", ".join(f"{k} x{v:.2f}" for k, v in ratios.items()), agrees(ok),
                     "" if ok else "Not every component's peak doubles.", "", cp,
                     "Rx_N_*, Ry_N_*, Rz_N_* (flexion, active)"))
-    b, a = pd.read_csv(before_path, sep="\t"), pd.read_csv(after_path, sep="\t")
+    b, a = targets.LOAD.read(before_path), targets.LOAD.read(after_path)
     m = b[["x", f"F:{muscle}"]].merge(a[["x", f"F:{muscle}"]], on="x", suffixes=("_before", "_after"))
     ratio = float(m[f"F:{muscle}_after"].mean() / m[f"F:{muscle}_before"].mean())
     ok = approx(ratio, 0.5, rel)

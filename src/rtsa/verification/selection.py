@@ -112,9 +112,9 @@ def sheet_row(sheet_path, shoulder_id: str) -> dict:
 
 
 def selection_label(selection_path, shoulder_id: str) -> str:
-    from rtsa.io import read_tsv
+    from rtsa.verification import targets
 
-    sel = read_tsv(selection_path, dtype=str)
+    sel = targets.VER_SELECTION.read(selection_path)
     hit = sel[sel["shoulder_id"] == shoulder_id]
     if hit.empty:
         raise InputDataError(selection_path, f"shoulder {shoulder_id!r} is not in the draw")

@@ -501,12 +501,11 @@ def _job_setup(sheet_path, selection_path, default_path, shoulder_id: str, run):
 
 def table_job(cell_paths, selection_path, analysis: str, values) -> tuple[pd.DataFrame, pd.DataFrame]:
     """The long table and the printed layout of one analysis from its per-shoulder cells."""
-    from rtsa.io import read_tsv
+    from rtsa.verification import targets
 
-    frames = [read_tsv(p, dtype={"shoulder_id": str, "patient_id": str, "label": str, "flag": str})
-              for p in cell_paths]
+    frames = [targets.SENS_CELLS.read(p) for p in cell_paths]
     frames = [f.assign(flag=f["flag"].fillna("")) for f in frames]
-    selection = read_tsv(selection_path, dtype=str)
+    selection = targets.SENS_SELECTION.read(selection_path)
     long = aggregate(frames, selection, analysis, values)
     return long, display_table(long, analysis)
 
@@ -517,15 +516,14 @@ def cache_check(sheet_path, selection_path, default_path, cells_path, shoulder_i
     file's precision (both written with ``write_tsv``): the speed-up must not change the table."""
     import tempfile
 
-    from rtsa.io import read_tsv, write_tsv
+    from rtsa.verification import targets
 
-    dtypes = {"shoulder_id": str, "patient_id": str, "label": str, "flag": str}
-    cached = read_tsv(cells_path, dtype=dtypes)
+    cached = targets.SENS_CELLS.read(cells_path)
     t0 = time.perf_counter()
     plain = analysis_job(sheet_path, selection_path, default_path, shoulder_id, analysis, values, run, cache=False)
     seconds = time.perf_counter() - t0
     with tempfile.TemporaryDirectory() as tmp:
-        plain = read_tsv(write_tsv(plain, Path(tmp) / "plain.tsv"), dtype=dtypes)
+        plain = targets.SENS_CELLS.read(targets.SENS_CELLS.write(plain, Path(tmp) / "plain.tsv"))
     cols = [c for c in LONG_COLUMNS if c not in ("seconds", "label")]
     a, b = plain[cols].reset_index(drop=True), cached[cols].reset_index(drop=True)
     same = a.shape == b.shape and bool(a.fillna("NA").astype(str).eq(b.fillna("NA").astype(str)).all().all())
