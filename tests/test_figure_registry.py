@@ -75,9 +75,13 @@ def test_inputs_and_parameters_follow_the_config(repo_config):
     assert figs[73].params["bin_mm"] == repo_config["cohort"]["histogram_bin_mm"]
 
 
-def test_render_reads_the_tables_with_their_types_and_calls_the_function(tmp_path, monkeypatch):
+def test_render_reads_the_tables_with_their_contracts_and_calls_the_function(tmp_path, monkeypatch):
+    from rtsa.io import FLOAT, NUMBER, STR, Table
+
     table = tmp_path / "t.tsv"
     pd.DataFrame({"shoulder_id": ["007"], "value": [1.5]}).to_csv(table, sep="\t", index=False)
+    ids = Table("t.tsv", "shoulder", {"shoulder_id": STR, "value": FLOAT})
+    numbers = Table("t.tsv", "shoulder", {"shoulder_id": NUMBER, "value": FLOAT})
     seen = {}
 
     def draw(cohort, tables, stem, style=None, scale=1.0):
@@ -86,11 +90,21 @@ def test_render_reads_the_tables_with_their_types_and_calls_the_function(tmp_pat
 
     monkeypatch.setattr(registry, "_probe_draw", draw, raising=False)
     out = registry.render("rtsa.figures.registry:_probe_draw", {"cohort": str(table), "tables": [str(table)] * 2},
-                          {"scale": 2.0}, {"cohort": {"shoulder_id": "str"}}, "out/fig1", None)
+                          {"scale": 2.0}, {"cohort": ids, "tables": [numbers, ids]}, "out/fig1", None)
     assert out == ["out/fig1.png"] and seen["scale"] == 2.0
-    assert seen["cohort"]["shoulder_id"].iat[0] == "007"  # identifiers stay strings
+    assert seen["cohort"]["shoulder_id"].iat[0] == "007"  # identifiers stay strings (the contract says so)
     assert isinstance(seen["tables"], list) and len(seen["tables"]) == 2
-    assert seen["tables"][0]["shoulder_id"].iat[0] == 7
+    assert seen["tables"][0]["shoulder_id"].iat[0] == 7 and seen["tables"][1]["shoulder_id"].iat[0] == "007"
+
+
+def test_every_input_of_a_figure_is_a_table_contract(figures):
+    from rtsa.io import Table
+
+    for f in figures:
+        for name, tables in f.inputs.items():
+            assert all(isinstance(t, Table) for t in (tables if isinstance(tables, list) else [tables])), (f.stem, name)
+        spec = registry.job_spec(f)
+        assert spec["tables"] == dict(f.inputs)  # the job reads each input with its contract
 
 
 def test_duplicate_numbers_are_refused(repo_config, monkeypatch):

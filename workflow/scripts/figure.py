@@ -15,5 +15,5 @@ with logged(snakemake.log[0]) as log:
         inputs = {name: getattr(snakemake.input, key) for name, key in spec["inputs"].items()}
         inputs = {name: ([v] if isinstance(v, str) else list(v)) if name in spec["lists"] else str(v)
                   for name, v in inputs.items()}
-        written = render(spec["draw"], inputs, spec["kwargs"], spec["dtypes"], stem, p.style)
+        written = render(spec["draw"], inputs, spec["kwargs"], spec["tables"], stem, p.style)
         log.info("wrote %s (%.2f s CPU)", ", ".join(map(str, written)), time.process_time() - t0)

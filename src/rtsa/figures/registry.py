@@ -2,8 +2,8 @@
 
 A :class:`Figure` says what the workflow and the document need to know about one figure: its
 number and file stem, the stage (= the document's chapter) it belongs to, the function that
-draws it, the tables it reads, the keyword arguments it takes from the config, its caption file
-and its report category. Everything else reads this list:
+draws it, the tables it reads (their contracts, :class:`rtsa.io.Table`: read with their dtypes),
+the keyword arguments it takes from the config, its caption file and its report category. Everything else reads this list:
 
 * ``workflow/rules/figures.smk`` makes one rule per stage, ``figures_<stage>`` (:func:`stage_jobs`),
   that draws every figure of the stage in one job (Python and matplotlib start once per stage;
@@ -26,6 +26,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 from rtsa.cohort import targets as cohort
+from rtsa.io import Table
 from rtsa.magnification import targets as magnification
 from rtsa.msk import targets as msk
 from rtsa.surgery import fmt, targets as surgery
@@ -33,12 +34,8 @@ from rtsa.uncertainty import targets as uncertainty
 from rtsa.verification import ANALYSES, targets as verification
 
 CAPTIONS = "workflow/report"
+FIGURES = "results/figures"  # the figures' folder: <stem>.<format> (workflow/rules/common.smk's FIGURES)
 MOTIONS = ("abduction", "flexion", "shrug")
-
-# how a figure's input tables are read (identifiers as strings, not numbers)
-COHORT_DTYPES = {"shoulder_id": "str", "patient_id": "str", "surgeon": "str"}
-MAGNIFICATION_DTYPES = {"image_id": "str", "sex": "str"}
-SENSITIVITY_DTYPES = {"shoulder_id": "str", "patient_id": "str", "label": "str", "flag": "str"}
 
 
 @dataclass(frozen=True)
@@ -47,10 +44,9 @@ class Figure:
     name: str  # the stem without its "fig<number>_" prefix
     stage: str  # magnification | verification | cohort | msk | surgery | uncertainty (= the document's chapter id)
     draw: str  # "module:function"; called as function(**tables, **params, stem=..., style=...)
-    inputs: Mapping[str, str | list[str]]  # argument name -> table (a list of files: a list of tables)
+    inputs: Mapping[str, Table | list[Table]]  # argument name -> table's contract (a list: a list of tables)
     category: str  # category in `snakemake --report`
     params: Mapping = field(default_factory=dict)  # further keyword arguments (from the config)
-    dtypes: Mapping[str, Mapping] = field(default_factory=dict)  # argument name -> read_tsv dtype
     enabled: bool = True  # in `all` / `figures` with this config (the rule exists either way)
 
     @property
@@ -61,10 +57,14 @@ class Figure:
     def caption(self) -> str:
         return f"{CAPTIONS}/fig{self.number}.rst"
 
+    def file(self, fmt: str = "png") -> str:
+        """The figure's file of one format (relative to the working directory)."""
+        return f"{FIGURES}/{self.stem}.{fmt}"
+
 
 def _magnification(config) -> list[Figure]:
     common = {"cohort": magnification.COHORT, "statistics": magnification.STATISTICS}
-    kw = dict(stage="magnification", category="5.1 Magnification", dtypes={"cohort": MAGNIFICATION_DTYPES})
+    kw = dict(stage="magnification", category="5.1 Magnification")
     return [
         Figure(71, "magnification_histogram", draw="rtsa.figures.magnification:fig71_histogram", inputs=common, **kw),
         Figure(72, "magnification_regression", draw="rtsa.figures.magnification:fig72_regression",
@@ -74,8 +74,7 @@ def _magnification(config) -> list[Figure]:
                inputs={"per_image": magnification.PER_IMAGE, "agreement": magnification.AGREEMENT_AUTO},
                params={"main_observer": config["magnification"]["main_observer"],
                        "auto_observer": config["magnification"]["auto_observer"]},
-               stage="magnification", category="5.1 Magnification",
-               dtypes={"per_image": {"image_id": "str", "observer": "str"}}),
+               stage="magnification", category="5.1 Magnification"),
     ]
 
 
@@ -85,7 +84,7 @@ def _sensitivity(config) -> list[Figure]:
     number = {a: (51 + i if i < 5 else 109) for i, a in enumerate(ANALYSES)}
     return [Figure(number[a], f"sensitivity_{a}", stage="verification", draw="rtsa.figures.sensitivity:sensitivity_figure",
                    inputs={"long": verification.SENS_LONG.format(analysis=a)}, params={"analysis": a},
-                   dtypes={"long": SENSITIVITY_DTYPES}, category="4.2 Verification and sensitivity",
+                   category="4.2 Verification and sensitivity",
                    enabled=a in run)
             for a in ANALYSES]
 
@@ -93,7 +92,7 @@ def _sensitivity(config) -> list[Figure]:
 def _cohort(config) -> list[Figure]:
     c = config["cohort"]
     common = {"cohort": cohort.INPUT, "statistics": cohort.STATISTICS}
-    kw = dict(stage="cohort", category="5.2 Geometry", dtypes={"cohort": COHORT_DTYPES})
+    kw = dict(stage="cohort", category="5.2 Geometry")
     mod = "rtsa.figures.cohort"
     bins = {"bin_mm": c["histogram_bin_mm"]}
     return [
@@ -174,13 +173,13 @@ def _uncertainty(config) -> list[Figure]:
     u = config["uncertainty"]
     return [Figure(110, "uncertainty_intervals", stage="uncertainty", draw="rtsa.figures.uncertainty:fig110_intervals",
                    inputs={"cohort": uncertainty.COHORT}, params={"components": list(u["components"]), "level": u["level"]},
-                   dtypes={"cohort": COHORT_DTYPES}, category="Uncertainty", enabled=uncertainty.in_document(config))]
+                   category="Uncertainty", enabled=uncertainty.in_document(config))]
 
 
 def _centring(config) -> list[Figure]:
     # beyond the thesis, demo only: the errors against the films' centring difference (target `centring`)
     return [Figure(111, "sensitivity_centring", stage="centring", draw="rtsa.figures.centring:fig111_centring",
-                   inputs={"long": verification.CENTRING_LONG}, dtypes={"long": {"shoulder_id": str}},
+                   inputs={"long": verification.CENTRING_LONG},
                    category="4.2 Verification and sensitivity", enabled=verification.centring_in_document(config))]
 
 
@@ -221,20 +220,22 @@ def job_input_name(figure: Figure, name: str) -> str:
 def job_spec(figure: Figure) -> dict:
     """What the stage job's script needs to draw one figure (plain values, for ``params``)."""
     return {"stem": figure.stem, "draw": figure.draw, "kwargs": dict(figure.params),
-            "dtypes": {k: dict(v) for k, v in figure.dtypes.items()},
+            "tables": dict(figure.inputs),
             "inputs": {name: job_input_name(figure, name) for name in figure.inputs},
             "lists": [k for k, v in figure.inputs.items() if isinstance(v, list)]}
 
 
-def render(draw: str, inputs: Mapping[str, str | list[str]], params: Mapping, dtypes: Mapping, stem: str,
+def render(draw: str, inputs: Mapping[str, str | list[str]], params: Mapping, tables: Mapping, stem: str,
            style: Mapping | None):
-    """Read the input tables and call the drawing function; returns the files written."""
-    from rtsa.io import read_tsv
+    """Read the input tables (``inputs``: argument name -> file or files) with their contracts
+    (``tables``: argument name -> :class:`rtsa.io.Table`, or a list of them) and call the drawing
+    function; returns the files written."""
 
-    def read(name, path):
-        return read_tsv(path, dtype=dtypes.get(name))
+    def read(name, path, i=None):
+        table = tables[name] if i is None else tables[name][i]
+        return table.read(path)
 
-    tables = {name: [read(name, p) for p in paths] if isinstance(paths, (list, tuple)) else read(name, paths)
-              for name, paths in inputs.items()}
+    frames = {name: [read(name, p, i) for i, p in enumerate(paths)] if isinstance(paths, (list, tuple))
+              else read(name, paths) for name, paths in inputs.items()}
     module, function = draw.split(":")
-    return getattr(importlib.import_module(module), function)(**tables, **params, stem=stem, style=style)
+    return getattr(importlib.import_module(module), function)(**frames, **params, stem=stem, style=style)
