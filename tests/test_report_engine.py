@@ -8,32 +8,70 @@ import importlib.util
 import pandas as pd
 import pytest
 
+from pathlib import Path
+
+from rtsa.io import FLOAT, STR, Table
+from rtsa.msk import targets as MSK
 from rtsa.report.build import collect_provenance
 from rtsa.report.document import ReportError, build_html, render_text, Context
+from rtsa.report.tables import contracts
+from rtsa.verification import targets as VER
 from conftest import ROOT
+
+# a made-up stage's table beside every stage's: the spec names it x.STATS
+STATS = Table("made_up/x/stats.tsv", "test of a made-up stage", {"name": STR, "estimate": FLOAT, "sentence": STR})
+TABLES = {**contracts(), "x.STATS": STATS}
 
 
 def _ctx(tmp_path, config):
-    return Context(config=config, root=tmp_path, report_dir=tmp_path / "captions", schema_dir=ROOT / "config" / "schema")
+    return Context(config=config, root=tmp_path, report_dir=tmp_path / "captions", schema_dir=ROOT / "config" / "schema",
+                   tables=TABLES)
 
 
 def _results(tmp_path):
-    (tmp_path / "results" / "x").mkdir(parents=True)
-    pd.DataFrame({"name": ["t", "u"], "estimate": [1.23456, 2.0], "sentence": ["Sentence one.", "Sentence two."]}).to_csv(
-        tmp_path / "results" / "x" / "stats.tsv", sep="\t", index=False)
+    STATS.under(tmp_path).write(pd.DataFrame({"name": ["t", "u"], "estimate": [1.23456, 2.0],
+                                              "sentence": ["Sentence one.", "Sentence two."]}))
 
 
 def test_template_reads_config_and_results(tmp_path):
     _results(tmp_path)
     ctx = _ctx(tmp_path, {"a": {"b": 36.6}})
-    text = render_text('D = {{ cfg("a.b") }} mm, e = {{ value("results/x/stats.tsv", "estimate", digits=2, name="t") }}', ctx)
+    text = render_text('D = {{ cfg("a.b") }} mm, e = {{ value("x.STATS", "estimate", digits=2, name="t") }}', ctx)
     assert text == "D = 36.6 mm, e = 1.23"
     with pytest.raises(ReportError, match="no key"):
         render_text('{{ cfg("a.c") }}', ctx)
     with pytest.raises(Exception):  # StrictUndefined: an unknown placeholder is an error, never blank
         render_text("{{ nothing_here }}", ctx)
     with pytest.raises(ReportError, match="2 rows match"):
-        render_text('{{ value("results/x/stats.tsv", "estimate") }}', ctx)
+        render_text('{{ value("x.STATS", "estimate") }}', ctx)
+    assert render_text('{{ n_rows("x.STATS") }} rows in {{ path("x.STATS") }}', ctx) == f"2 rows in {STATS}"
+
+
+def test_a_table_is_named_by_its_contract_and_an_unknown_name_is_an_error(tmp_path):
+    _results(tmp_path)
+    ctx = _ctx(tmp_path, {})
+    assert ctx.contract("verification.SENS_TABLE(analysis=rotation)") == VER.SENS_TABLE.format(analysis="rotation")
+    for name, why in (("x.NOTHING", "unknown table 'x.NOTHING'"), (str(STATS), "unknown table"),
+                      ("verification.SENS_TABLE", "takes the wildcards")):
+        with pytest.raises(ReportError, match=why):
+            render_text(f'{{{{ value("{name}", "estimate", name="t") }}}}', ctx)
+    spec = {"title": "T", "chapters": [{"id": "one", "title": "One", "requires": ["x.MISSPELT"]}]}
+    with pytest.raises(ReportError, match="x.MISSPELT"):
+        build_html(spec, {}, root=tmp_path, report_dir=tmp_path, schema_dir=ROOT / "config" / "schema", provenance={},
+                   tables=TABLES)
+
+
+def test_the_document_reads_a_table_with_its_contract(tmp_path):
+    """Identifiers stay text (007, not 7); a table whose columns are not its contract's is refused, naming it."""
+    ids = Table("made_up/x/ids.tsv", "shoulder", {"shoulder_id": STR, "estimate": FLOAT})
+    ids.under(tmp_path).write(pd.DataFrame({"shoulder_id": ["007"], "estimate": [1.0]}))
+    ctx = Context(config={}, root=tmp_path, report_dir=tmp_path, schema_dir=ROOT / "config" / "schema",
+                  tables={"x.IDS": ids, "x.STATS": STATS})
+    assert ctx.value("x.IDS", "shoulder_id") == "007" and ctx.n_rows("x.IDS", shoulder_id="007") == 1
+    STATS.under(tmp_path).check(pd.DataFrame(columns=STATS.columns))
+    pd.DataFrame({"name": ["t"], "estimate": [1.0]}).to_csv(tmp_path / STATS, sep="\t", index=False)
+    with pytest.raises(Exception, match=r"stats\.tsv.*missing \['sentence'\]"):
+        ctx.table("x.STATS")
 
 
 def test_missing_chapter_is_a_statement_and_the_rest_builds(tmp_path):
@@ -42,33 +80,34 @@ def test_missing_chapter_is_a_statement_and_the_rest_builds(tmp_path):
     spec = {
         "title": "T",
         "chapters": [
-            {"id": "one", "title": "One", "requires": ["results/x/stats.tsv"], "method": "Method text.",
-             "sentences": [{"file": "results/x/stats.tsv"}]},
-            {"id": "two", "title": "Two", "requires": ["results/msk/load.tsv"],
+            {"id": "one", "title": "One", "requires": ["x.STATS"], "method": "Method text.",
+             "sentences": [{"file": "x.STATS"}]},
+            {"id": "two", "title": "Two", "requires": ["msk.SUMMARY"],
              "missing": "no musculoskeletal model configured", "figures": ["fig82_load"]},
         ],
     }
-    prov = collect_provenance({"a": 1}, root=tmp_path, raw_inputs=[tmp_path / "results" / "x"], depth=2)
+    prov = collect_provenance({"a": 1}, root=tmp_path, raw_inputs=[(tmp_path / STATS).parent], depth=2)
     page = build_html(spec, {"a": 1}, root=tmp_path, report_dir=tmp_path / "captions",
-                      schema_dir=ROOT / "config" / "schema", provenance=prov)
+                      schema_dir=ROOT / "config" / "schema", provenance=prov, tables=TABLES)
     assert "Sentence one." in page and "Sentence two." in page
     assert "This part was not built: no musculoskeletal model configured" in page
-    assert "results/msk/load.tsv" in page
+    assert f"Missing: {MSK.SUMMARY}." in page  # the missing table's file
     assert prov["n_inputs"] == 1 and prov["n_input_folders"] == 1
-    assert "results/x" in prov["inputs_html"] and "stats.tsv" in set(prov["inputs_table"]["file"].str.rsplit("/", n=1).str[-1])
+    assert Path(STATS).parent.as_posix() in prov["inputs_html"] and "stats.tsv" in set(prov["inputs_table"]["file"].str.rsplit("/", n=1).str[-1])
 
 
 def test_left_over_results_of_another_configuration_are_not_reported(tmp_path):
-    # results/x/stats.tsv exists on disk but this configuration's workflow did not register it
+    # the x.STATS table exists on disk but this configuration's workflow did not register it
     _results(tmp_path)
     (tmp_path / "captions").mkdir()
-    spec = {"title": "T", "chapters": [{"id": "one", "title": "One", "requires": ["results/x/stats.tsv"],
-                                        "missing": "stage switched off", "sentences": [{"file": "results/x/stats.tsv"}]}]}
+    spec = {"title": "T", "chapters": [{"id": "one", "title": "One", "requires": ["x.STATS"],
+                                        "missing": "stage switched off", "sentences": [{"file": "x.STATS"}]}]}
     prov = collect_provenance({"a": 1}, root=tmp_path, raw_inputs=[], depth=2)
-    kw = dict(root=tmp_path, report_dir=tmp_path / "captions", schema_dir=ROOT / "config" / "schema", provenance=prov)
-    page = build_html(spec, {"a": 1}, registered=["results/other.tsv"], **kw)
+    kw = dict(root=tmp_path, report_dir=tmp_path / "captions", schema_dir=ROOT / "config" / "schema", provenance=prov,
+              tables=TABLES)
+    page = build_html(spec, {"a": 1}, registered=[MSK.SUMMARY], **kw)
     assert "This part was not built: stage switched off" in page and "Sentence one." not in page
-    page = build_html(spec, {"a": 1}, registered=["results/x/stats.tsv"], **kw)
+    page = build_html(spec, {"a": 1}, registered=[STATS], **kw)
     assert "This part was not built" not in page and "Sentence one." in page
 
 
@@ -171,11 +210,12 @@ def test_render_writes_the_pdf_and_the_same_html(tmp_path):
         ax.plot([0, 1], [0, i])
         fig.savefig(figs / f"fig9{i}_extra.png", dpi=300)  # wider than the embedded copy: downscaled
         plt.close(fig)
-    pd.DataFrame({"shoulder_id": ["G01", "G02"], "note": ["a long sentence of text " * 4, "short"]}).to_csv(
-        tmp_path / "t.tsv", sep="\t", index=False)
+    notes = Table("t.tsv", "shoulder's note", {"shoulder_id": STR, "note": STR})
+    notes.under(tmp_path).write(pd.DataFrame({"shoulder_id": ["G01", "G02"], "note": ["a long sentence of text " * 4, "short"]}))
     kw = dict(root=tmp_path, report_dir=tmp_path / "captions", schema_dir=ROOT / "config" / "schema",
-              provenance=collect_provenance({}, root=tmp_path, raw_inputs=[tmp_path / "t.tsv"], depth=2))
-    spec = {"title": "T", "chapters": [{"id": "c", "title": "C", "tables": [{"title": "Tab", "file": "t.tsv"}]}]}
+              provenance=collect_provenance({}, root=tmp_path, raw_inputs=[tmp_path / notes], depth=2),
+              tables={"x.NOTES": notes})
+    spec = {"title": "T", "chapters": [{"id": "c", "title": "C", "tables": [{"title": "Tab", "file": "x.NOTES"}]}]}
     expected = build_html(spec, {}, **kw)
     page, embeds = build_page(spec, {}, **kw)
     assert len(embeds) == 3 and page.count("rtsa-embed:") == 3

@@ -1,9 +1,14 @@
-# Structure of results/report/dissertation.html. Texts are Jinja templates rendered with
+# Structure of the dissertation (rtsa.report.targets.HTML). A results table is named by its
+# contract, <stage>.<NAME> (rtsa.<stage>.targets.NAME, e.g. magnification.ICC; a patterned one
+# with its wildcards: verification.SENS_TABLE(analysis=rotation)), never by its path: in
+# `requires`, `tables`, `flows`, `sentences`, a gallery's `index` and the texts. Texts are Jinja
+# templates rendered with
 #   cfg("a.b")                       a value of the effective config
-#   value(file, column, **match)     one cell of a results table (digits=N to format)
-#   n_rows(file, **match)            the number of matching rows of a results table
+#   value(table, column, **match)    one cell of a results table (digits=N to format)
+#   n_rows(table, **match)           the number of matching rows of a results table
+#   path(table)                      the table's file (to cite it)
 # and then read as reStructuredText. No literal result belongs here: every number comes
-# from the config or from a results file. A chapter whose `requires` files are missing is
+# from the config or from a results table. A chapter whose `requires` tables are missing is
 # replaced by a statement of what is missing (`missing`). A chapter's figures are those of the
 # figure registry (rtsa.figures.registry) whose stage is the chapter's id.
 title: "Clinical biomechanics of reverse total shoulder arthroplasty: radiographic magnification, musculoskeletal geometry and glenohumeral joint load"
@@ -13,10 +18,10 @@ chapters:
     title: Radiographic magnification in the shoulder joint region
     thesis: "4.1, 5.1"
     requires:
-      - results/magnification/statistics.tsv
-      - results/magnification/icc.tsv
-      - results/magnification/exclusions.tsv
-      - results/magnification/cohort.tsv
+      - magnification.STATISTICS
+      - magnification.ICC
+      - magnification.EXCLUSIONS
+      - magnification.COHORT
     missing: "the magnification study has not been run"
     method: |
       The diameter of the cylindrical humeral body of the implant (true diameter
@@ -27,8 +32,8 @@ chapters:
       M = (measured / true - 1) x 100 %. Edges more than {{ cfg("magnification.max_edge_angle_deg") }} deg
       from parallel, or with fewer than {{ cfg("magnification.min_points_per_edge") }} points, were
       excluded. Inter-observer agreement is the ICC(2,1) over the
-      {{ value("results/magnification/icc.tsv", "n_targets", name="icc_2_1") }} radiographs read by
-      {{ value("results/magnification/icc.tsv", "n_raters", name="icc_2_1") }} observers. The cohort
+      {{ value("magnification.ICC", "n_targets", name="icc_2_1") }} radiographs read by
+      {{ value("magnification.ICC", "n_raters", name="icc_2_1") }} observers. The cohort
       analysis uses the main observer's readings; tests at alpha = {{ cfg("magnification.alpha") }}.
     parameters:
       - magnification.true_diameter_mm
@@ -43,29 +48,29 @@ chapters:
       - magnification.readings
       - magnification.auto_observer
     flows:
-      - cohort: results/magnification/cohort.tsv
-        exclusions: results/magnification/exclusions.tsv
+      - cohort: magnification.COHORT
+        exclusions: magnification.EXCLUSIONS
         id: image_id
         whole_item_column: observer
         unit_in: radiographs
         unit_out: patients
     sentences:
-      - file: results/magnification/icc.tsv
-      - file: results/magnification/statistics.tsv
+      - file: magnification.ICC
+      - file: magnification.STATISTICS
         name: [magnification, shapiro_wilk, welch_t_sex, ols_weight_height, pearson_weight, pearson_height]
     tables:
       - title: "Inter-observer agreement, ICC(2,1)"
-        file: results/magnification/icc.tsv
+        file: magnification.ICC
         columns: [icc, ci_low, ci_high, F, df1, df2, p, n_targets, n_raters, main_observer_included]
       - title: Statistics of the radiographic magnification
-        file: results/magnification/statistics.tsv
+        file: magnification.STATISTICS
         columns: [name, groups, n, estimate, sd, min, max, statistic, df1, p, ci_low, ci_high]
       - title: "Automatic reading of the implant's edges: agreement with the observers [percentage points] (beyond the thesis)"
-        file: results/magnification/agreement_auto.tsv
+        file: magnification.AGREEMENT_AUTO
         optional: true
         columns: [name, raters, n_targets, icc, ci_low, ci_high, bias, loa_low, loa_high]
       - title: "Validation on the demo cohort: measured minus true magnification [percentage points]"
-        file: results/magnification/validation.tsv
+        file: magnification.VALIDATION
         optional: true
         where: {row: summary}
         columns: [observer, n, mean_error_pct, sd_error_pct, mae_pct, max_abs_error_pct]
@@ -74,8 +79,8 @@ chapters:
     title: Changes in musculoskeletal geometry after RTSA
     thesis: "4.2, 5.2"
     requires:
-      - results/geometry/cohort.tsv
-      - results/geometry/exclusions.tsv
+      - geometry.COHORT
+      - geometry.EXCLUSIONS
     missing: "the per-patient geometry stage has not been run"
     method: |
       Per shoulder, the preoperative CT was segmented and meshed, a sphere fitted to the humeral
@@ -84,28 +89,29 @@ chapters:
       of rotation, the clavicle registration and the shoulder complex give the COR shift d_COR,
       the humerus prolongation d_H and the total change d_T.
     flows:
-      - cohort: results/geometry/cohort.tsv
-        exclusions: results/geometry/exclusions.tsv
+      - cohort: geometry.COHORT
+        exclusions: geometry.EXCLUSIONS
         id: shoulder_id
         unit_in: shoulders
         unit_out: shoulders analysed
         count_out_column: patient_id
         unit_out_groups: patients
     tables:
-      - title: "Validation on the demo cohort: measured minus true [mm] (all columns in results/geometry/validation.tsv)"
-        file: results/geometry/validation.tsv
+      - title: "Validation on the demo cohort: measured minus true [mm] (all columns in {{ path('geometry.VALIDATION') }})"
+        file: geometry.VALIDATION
         optional: true
         columns: [shoulder_id, cor_medial_mm_error, cor_inferior_mm_error, prolongation_axial_mm_error, prolongation_lateral_mm_error, prolongation_total_mm_error, change_medial_mm_error, change_inferior_mm_error, change_total_mm_error]
         rename: {cor_medial_mm_error: cor_medial, cor_inferior_mm_error: cor_inferior, prolongation_axial_mm_error: prolongation_axial, prolongation_lateral_mm_error: prolongation_lateral, prolongation_total_mm_error: prolongation_total, change_medial_mm_error: change_medial, change_inferior_mm_error: change_inferior, change_total_mm_error: change_total}
     galleries:
-      - glob: "results/geometry/shoulder_complex/*.png"   # the gallery job's folder, <shoulder>.png
+      - index: geometry.FIGURE_INDEX   # the gallery job's files, <shoulder>.<format>: its PNGs
+        images: file
         label: stem
 
   - id: verification
     title: Verification and sensitivity of the geometry method
     thesis: "4.2.11, 4.2.12"
     requires:
-      - results/verification/virtual_surgery.tsv
+      - verification.VIRTUAL_SURGERY
     missing: "the verification needs the per-patient geometry stage"
     method: |
       Virtual surgeries: for shoulders drawn with a seed, the "postoperative" radiograph is made
@@ -115,22 +121,22 @@ chapters:
       that does not converge is shown as a dash.
     tables:
       - title: "Tab. 2 Virtual surgeries: inferior and medial shift and total change d_T [mm]"
-        file: results/verification/virtual_surgery.tsv
+        file: verification.VIRTUAL_SURGERY
         columns: [label, shoulder_id, inferior_shift_mm, medial_shift_mm, d_T_mm, n, converged, prolongation_axial_mm, prolongation_lateral_mm, view_preop_deg, view_postop_deg]
       - title: "Tab. 3 Sensitivity to the rotation increment"
-        file: results/sensitivity/rotation_table.tsv
+        file: verification.SENS_TABLE(analysis=rotation)
         optional: true
       - title: "Tab. 4 Sensitivity to a fixed humerus magnification"
-        file: results/sensitivity/magnification_table.tsv
+        file: verification.SENS_TABLE(analysis=magnification)
         optional: true
       - title: "Tab. 5 Sensitivity to the preoperative-postoperative magnification ratio"
-        file: results/sensitivity/ratio_table.tsv
+        file: verification.SENS_TABLE(analysis=ratio)
         optional: true
       - title: "Tab. 6 Sensitivity to the sphere-fit area"
-        file: results/sensitivity/sphere_area_table.tsv
+        file: verification.SENS_TABLE(analysis=sphere_area)
         optional: true
       - title: "Tab. 7 Sensitivity to the mesh node count"
-        file: results/sensitivity/nodes_table.tsv
+        file: verification.SENS_TABLE(analysis=nodes)
         optional: true
 
   - id: centring
@@ -138,7 +144,7 @@ chapters:
     thesis: "beyond the thesis (the limitation stated in 4.2.12)"
     when: sensitivity.centring_in_document
     requires:
-      - results/sensitivity/centring_table.tsv
+      - verification.CENTRING_TABLE
     missing: "the centring analysis runs on the demo only (it reads the demo's ground truth): target `centring`"
     method: |
       The thesis names as a limitation that the glenohumeral joint is not always directly under the
@@ -156,17 +162,17 @@ chapters:
       - geometry.parallax.clavicle_depth_mm
     tables:
       - title: "Mean error and mean absolute error of the COR shift and prolongation against the centring difference [mm]"
-        file: results/sensitivity/centring_table.tsv
+        file: verification.CENTRING_TABLE
 
   - id: cohort
     title: Cohort statistics of the geometry change
     thesis: "4.7, 5.2"
     requires:
-      - results/cohort/statistics.tsv
-      - results/cohort/tukey_indication.tsv
-      - results/cohort/tukey_surgeon.tsv
-      - results/cohort/correlations.tsv
-    missing: "the cohort statistics need results/geometry/cohort.tsv from the geometry stage"
+      - cohort.STATISTICS
+      - cohort.TUKEY_INDICATION
+      - cohort.TUKEY_SURGEON
+      - cohort.CORRELATIONS
+    missing: "the cohort statistics need {{ path('geometry.COHORT') }} from the geometry stage"
     method: |
       The outcome of the group comparisons is ``{{ cfg("cohort.outcome") }}``. Welch two-sample
       t-tests with Cohen's d (method ``{{ cfg("cohort.cohens_d") }}``; size words after
@@ -181,25 +187,25 @@ chapters:
       - cohort.anova
       - cohort.pearson
     sentences:
-      - file: results/cohort/statistics.tsv
+      - file: cohort.STATISTICS
     tables:
       - title: Statistics of the geometry change
-        file: results/cohort/statistics.tsv
+        file: cohort.STATISTICS
         columns: [name, groups, statistic, df1, df2, p, estimate, ci_low, ci_high, effect_size, es_ci_low, es_ci_high]
       - title: "Tukey HSD: prolongation by indication"
-        file: results/cohort/tukey_indication.tsv
+        file: cohort.TUKEY_INDICATION
       - title: "Tukey HSD: prolongation by surgeon"
-        file: results/cohort/tukey_surgeon.tsv
+        file: cohort.TUKEY_SURGEON
 
   - id: msk
     title: Glenohumeral joint load in the anatomical shoulder
     thesis: "4.3-4.5, 5.3-5.4"
     requires:
-      - results/msk/load_summary.tsv
-      - results/msk/tab08_motions.tsv
-      - results/msk/tab09_muscles.tsv
-      - results/msk/tab10_segments.tsv
-      - results/msk/published_comparison.tsv
+      - msk.SUMMARY
+      - msk.TAB08
+      - msk.TAB09
+      - msk.TAB10
+      - msk.PUBLISHED
     missing: >-
       no musculoskeletal model was configured or found (config data.msk.model_dir =
       '{{ cfg("data.msk.model_dir") }}'; the model and trials are the SimTK project
@@ -222,35 +228,35 @@ chapters:
       {{ cfg("msk.body_mass_kg") }} kg, the subject of the model and trials.
     tables:
       - title: "Tab. 8 Motions"
-        file: results/msk/tab08_motions.tsv
+        file: msk.TAB08
         columns: [trial, motion, description, x_axis, frames, x_min, x_max, arm_elevation_max_deg, cor_displacement_max_mm, duration_raising_s]
       - title: "Tab. 9 Muscle parameters"
-        file: results/msk/tab09_muscles.tsv
+        file: msk.TAB09
         columns: [muscle, label, group, f_max_N, l_opt_m, l_slack_m, pennation_deg, vdh_bundles, excluded_rtsa, parameter_source]
       - title: "Tab. 10 Segment masses"
-        file: results/msk/tab10_segments.tsv
+        file: msk.TAB10
       - title: "Joint load per trial, model and mode (convergence, reserve use, residual, solver time)"
-        file: results/msk/load_summary.tsv
+        file: msk.SUMMARY
         columns: [model, trial, mode, frames, converged, reserve_flagged, max_reserve_Nm, max_reserve_fraction, peak_R_N, peak_R_pct_bw, x_at_peak, mean_R_N, solve_cpu_ms_per_frame]
-      - title: "Published finding | regenerated value | agrees? (thesis 5.3-5.4 and discussion; the results files each row read are in results/msk/published_comparison.tsv)"
-        file: results/msk/published_comparison.tsv
+      - title: "Published finding | regenerated value | agrees? (thesis 5.3-5.4 and discussion; the results files each row read are in {{ path('msk.PUBLISHED') }})"
+        file: msk.PUBLISHED
         columns: [finding, thesis, published, regenerated, agrees, note, thesis_reason]
       - title: "Muscle-parameter settings: active frames the muscles cannot carry without reserve actuators"
-        file: results/msk/feasibility.tsv
+        file: msk.FEASIBILITY
         where: {trial: [all]}
         optional: true
       - title: "Against OpenSim's StaticOptimization and JointReaction"
-        file: results/msk/opensim_comparison.tsv
+        file: msk.OPENSIM_COMPARISON
         optional: true
 
   - id: surgery
     title: Virtual RTSA and the safe zone of humerus prolongation
     thesis: "4.6, 5.5-5.6"
     requires:
-      - results/surgery/states.tsv
-      - results/surgery/comparison_summary.tsv
-      - results/surgery/safe_zone.tsv
-      - results/surgery/published_comparison.tsv
+      - surgery.STATES
+      - surgery.COMPARISON_SUMMARY
+      - surgery.SAFE_ZONE
+      - surgery.PUBLISHED
     missing: "the virtual RTSA needs the joint-load stage (a musculoskeletal model)"
     method: |
       Model states are copies of the OpenSim model edited by code: without subscapularis,
@@ -260,17 +266,17 @@ chapters:
       The safe zone is the set of humerus prolongations and lateralisations whose joint load stays
       below the anatomical load at the same angle.
     tables:
-      - title: "Model states and the source of their parameters (the safe-zone grid states and every state's edits in results/surgery/states.tsv)"
-        file: results/surgery/states.tsv
+      - title: "Model states and the source of their parameters (the safe-zone grid states and every state's edits in {{ path('surgery.STATES') }})"
+        file: surgery.STATES
         where: {kind: [no_rc, rtsa, fig107, grid_reference]}
         columns: [state, kind, cor_medial_mm, cor_inferior_mm, prolongation_axial_mm, prolongation_lateral_mm, removed_muscles, parameter_source]
       - title: "Joint load before and after (peak and mean over the motion)"
-        file: results/surgery/comparison_summary.tsv
+        file: surgery.COMPARISON_SUMMARY
       - title: "Safe zone: largest prolongation below the anatomical load [mm]"
-        file: results/surgery/safe_zone.tsv
+        file: surgery.SAFE_ZONE
         columns: [motion, angle_deg, mode, anatomical_R_N, largest_prolongation_lat0_mm, best_lateral_mm, largest_prolongation_best_mm, not_converged, reserve_flagged, parameter_source]
-      - title: "Published finding | regenerated value | agrees? (thesis 5.5-5.6 and conclusions; the results files each row read are in results/surgery/published_comparison.tsv)"
-        file: results/surgery/published_comparison.tsv
+      - title: "Published finding | regenerated value | agrees? (thesis 5.5-5.6 and conclusions; the results files each row read are in {{ path('surgery.PUBLISHED') }})"
+        file: surgery.PUBLISHED
         columns: [finding, thesis, published, regenerated, agrees, note, thesis_reason]
 
   - id: uncertainty
@@ -278,16 +284,16 @@ chapters:
     thesis: "beyond the thesis"
     when: uncertainty.in_document
     requires:
-      - results/uncertainty/cohort.tsv
-      - results/uncertainty/summary.tsv
-      - results/uncertainty/statistics.tsv
+      - uncertainty.COHORT
+      - uncertainty.SUMMARY
+      - uncertainty.STATISTICS
     missing: "the uncertainty target needs the geometry stage and the magnification study's annotations"
     method: |
       The annotation noise is propagated into each shoulder's geometry change by Monte Carlo:
       {{ cfg("uncertainty.draws") }} draws per shoulder, each moving every traced humerus and
       clavicle outline point along its normal (SD {{ cfg("uncertainty.contour_noise_mm") }} mm, true
       size) and every implant-edge click perpendicular to its edge (SD
-      {{ value("results/uncertainty/summary.tsv", "edge_noise_mm", digits=3, component=cfg("cohort.outcome")) }} mm:
+      {{ value("uncertainty.SUMMARY", "edge_noise_mm", digits=3, component=cfg("cohort.outcome")) }} mm:
       the magnification study's observers' scatter about the edges unless configured), then refitting
       the shoulder warm-started from its own solution (magnification window
       +-{{ cfg("uncertainty.magnification_window_steps") }} steps, its grid shifted per draw:
@@ -301,10 +307,10 @@ chapters:
       - uncertainty.level
       - uncertainty.components
     tables:
-      - title: "Intervals per component (each shoulder's in results/uncertainty/cohort.tsv)"
-        file: results/uncertainty/summary.tsv
+      - title: "Intervals per component (each shoulder's in {{ path('uncertainty.COHORT') }})"
+        file: uncertainty.SUMMARY
       - title: "The cohort's t-tests of the outcome across the draws"
-        file: results/uncertainty/statistics.tsv
+        file: uncertainty.STATISTICS
       - title: "Demo: coverage of the intervals (fraction of shoulders whose interval holds the true value)"
-        file: results/uncertainty/coverage.tsv
+        file: uncertainty.COVERAGE
         optional: true

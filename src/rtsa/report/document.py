@@ -1,11 +1,13 @@
 """Build the dissertation HTML from a chapter specification, the config and the results.
 
-The specification (``workflow/report/dissertation.yaml``) lists per chapter the files it
+The specification (``workflow/report/dissertation.yaml``) lists per chapter the tables it
 needs, a methods text template, the config parameters to show, the exclusion flow, the
-result sentences, tables and figures. Templates reach numbers only through ``cfg(key)``
-(the effective config) and ``value(file, column, **match)`` (a results file), so a
-template holds no literal result. A chapter whose required files are missing is replaced
-by a statement of what is missing; the rest of the document still builds.
+result sentences, tables and figures. A table is named by its contract (``magnification.ICC``:
+:mod:`rtsa.report.tables`), never by a path, and read with the contract's dtypes. Templates
+reach numbers only through ``cfg(key)`` (the effective config) and ``value(table, column,
+**match)`` (a results table), so a template holds no literal result. A chapter whose required
+tables are missing is replaced by a statement of what is missing; the rest of the document
+still builds.
 """
 
 from __future__ import annotations
@@ -23,6 +25,9 @@ import jinja2
 import pandas as pd
 import yaml
 from docutils.core import publish_parts
+
+from rtsa.io import Table
+from rtsa.report.tables import UnknownTableError, resolve
 
 FIG_NUMBER = re.compile(r"^fig(\d+)_")
 TEMPLATES = Path(__file__).with_name("templates")
@@ -68,8 +73,8 @@ def schema_description(schema_dir: str | Path, dotted: str) -> str:
     return ""
 
 
-def _read(path: Path) -> pd.DataFrame:
-    return pd.read_csv(path, sep="\t", keep_default_na=False, na_values=[""])
+# the document's cells as written: only an empty cell is missing ("NA" in a text column is text)
+READ_NA = {"keep_default_na": False, "na_values": [""]}
 
 
 def fmt(x, digits: int = 2) -> str:
@@ -99,30 +104,50 @@ class Context:
     registered: set | None = None
     embeds: list = field(default_factory=list)  # (PNG path, embedded width) per <img>, filled in by render
     copies: "ImageCopies | None" = None  # given: the embedded copies are started as the images are met
+    # table name -> contract (rtsa.report.tables.contracts(): every stage's; None = that registry)
+    tables: Mapping | None = None
 
     def path(self, rel: str) -> Path:
         return self.root / rel
 
-    def table(self, rel: str) -> pd.DataFrame:
-        p = self.path(rel)
-        if not p.is_file():
-            raise ReportError(f"results file {rel} is missing")
-        self.used_files.add(rel)
-        return _read(p)
+    def contract(self, name: str) -> Table:
+        """The table a name of the specification names (``magnification.ICC``); an unknown name
+        is a ReportError naming it."""
+        try:
+            return resolve(name, self.tables)
+        except UnknownTableError as exc:
+            raise ReportError(str(exc)) from None
 
-    def value(self, rel: str, column: str, digits: int | None = None, **match):
-        df = self.table(rel)
+    def table_path(self, name: str) -> str:
+        """The path of a named table (relative to the working directory), for a text that cites it."""
+        return str(self.contract(name))
+
+    def exists(self, name: str) -> bool:
+        return self.path(self.contract(name)).is_file()
+
+    def table(self, name: str) -> pd.DataFrame:
+        t = self.contract(name)
+        p = self.path(t)
+        if not p.is_file():
+            raise ReportError(f"results file {t} is missing")
+        self.used_files.add(str(t))
+        return t.read(p, **READ_NA)
+
+    def value(self, table: str, column: str, /, digits: int | None = None, **match):
+        """One cell of a named table: the row ``match`` selects (column = value; ``name=`` is a
+        column too)."""
+        df = self.table(table)
         for key, want in match.items():
             df = df[df[key].astype(str) == str(want)]
         if len(df) != 1:
-            raise ReportError(f"{rel}: {len(df)} rows match {match}, expected one")
+            raise ReportError(f"{self.contract(table)}: {len(df)} rows match {match}, expected one")
         v = df[column].iloc[0]
         if digits is not None:
             return fmt(float(v), digits)
         return v.item() if hasattr(v, "item") else v
 
-    def n_rows(self, rel: str, **match) -> int:
-        df = self.table(rel)
+    def n_rows(self, table: str, /, **match) -> int:
+        df = self.table(table)
         for key, want in match.items():
             df = df[df[key].astype(str) == str(want)]
         return int(len(df))
@@ -133,12 +158,13 @@ def _env() -> jinja2.Environment:
 
 
 def render_text(template: str, ctx: Context) -> str:
-    """Render a template string with cfg()/value()/n_rows() and the config as `config`."""
+    """Render a template string with cfg()/value()/n_rows()/path() and the config as `config`."""
     t = _env().from_string(template)
     out = t.render(
         cfg=lambda k: cfg_value(ctx.config, k),
         value=ctx.value,
         n_rows=ctx.n_rows,
+        path=ctx.table_path,
         fmt=fmt,
         config=ctx.config,
         snakemake=SimpleNamespace(config=ctx.config),
@@ -497,8 +523,9 @@ def flow_block(ctx: Context, spec: Mapping) -> dict:
 def chapter_block(ctx: Context, chapter: Mapping, figures_dir: str) -> dict:
     out = {"id": chapter["id"], "title": chapter["title"], "thesis": chapter.get("thesis", ""), "missing": None,
            "method": "", "parameters": [], "flows": [], "sentences": [], "tables": [], "figures": [], "gallery": []}
-    missing = [rel for rel in chapter.get("requires", [])
-               if not ctx.path(rel).exists() or (ctx.registered is not None and rel not in ctx.registered)]
+    required = [ctx.contract(name) for name in chapter.get("requires", [])]
+    missing = [str(t) for t in required
+               if not ctx.path(t).exists() or (ctx.registered is not None and str(t) not in ctx.registered)]
     if missing:
         why = render_text(chapter.get("missing", "the stage's outputs"), ctx)
         out["missing"] = f"This part was not built: {why}. Missing: " + ", ".join(missing) + "."
@@ -525,7 +552,7 @@ def chapter_block(ctx: Context, chapter: Mapping, figures_dir: str) -> dict:
     out["sentences"] = sentences
     tables = []
     for t in chapter.get("tables", []):
-        if not ctx.path(t["file"]).is_file() and t.get("optional"):
+        if t.get("optional") and not ctx.exists(t["file"]):
             continue
         df = ctx.table(t["file"])
         for key, want in (t.get("where") or {}).items():
@@ -535,7 +562,7 @@ def chapter_block(ctx: Context, chapter: Mapping, figures_dir: str) -> dict:
     out["figures"] = [figure_block(ctx, stem, figures_dir) for stem in chapter.get("figures", [])]
     gallery = []
     for g in chapter.get("galleries", []):
-        for p in sorted(ctx.root.glob(g["glob"])):
+        for p in _gallery_files(ctx, g):
             ctx.used_files.add(p.relative_to(ctx.root).as_posix())
             # the label: the file's stem (`label: stem`, a gallery folder of <id>.png files) or one
             # folder of its path (`label_part`, default the folder holding the file)
@@ -543,6 +570,17 @@ def chapter_block(ctx: Context, chapter: Mapping, figures_dir: str) -> dict:
             gallery.append({"label": label, "img": _img(ctx, p, label, "thumb")})
     out["gallery"] = gallery
     return out
+
+
+def _gallery_files(ctx: Context, spec: Mapping) -> list[Path]:
+    """A gallery's PNGs, by path: the files its ``index`` table lists in the column ``images``
+    (none while the table is missing), or those matching ``glob`` below the working directory."""
+    if "index" not in spec:
+        return sorted(ctx.root.glob(spec["glob"]))
+    if not ctx.exists(spec["index"]):
+        return []
+    files = ctx.table(spec["index"])[spec.get("images", "file")].dropna().astype(str)
+    return sorted(ctx.path(f) for f in files if f.lower().endswith(".png") and ctx.path(f).is_file())
 
 
 def build_html(spec: Mapping, config: Mapping, *, workers: int = 1, **kw) -> str:
@@ -559,17 +597,19 @@ def build_html(spec: Mapping, config: Mapping, *, workers: int = 1, **kw) -> str
 def build_page(spec: Mapping, config: Mapping, *, root: str | Path, report_dir: str | Path,
                schema_dir: str | Path, provenance, figures_dir: str = "results/figures",
                expected_figures=None, registered=None, chapter_figures=None,
-               copies: ImageCopies | None = None) -> tuple[str, list]:
+               copies: ImageCopies | None = None, tables: Mapping | None = None) -> tuple[str, list]:
     """The document, its images as placeholders, and the images' (PNG, width) list
     (:func:`render` fills them in). A chapter's figures are
     ``chapter_figures[chapter id]`` (the figure registry's stems of that stage), else the
     chapter's own ``figures`` list of the spec. ``provenance``: a mapping, or a function that
     returns it (called once the chapters are built, so its work overlaps the image copies');
-    ``copies``: an empty :class:`ImageCopies`, fed the page's images as they are met."""
+    ``copies``: an empty :class:`ImageCopies`, fed the page's images as they are met; ``tables``:
+    the table names of the spec (name -> :class:`rtsa.io.Table`, default every stage's,
+    :func:`rtsa.report.tables.contracts`)."""
     if copies is not None and copies.items:
         raise ValueError("build_page: the ImageCopies given already hold images")
     ctx = Context(config=config, root=Path(root), report_dir=Path(report_dir), schema_dir=Path(schema_dir),
-                  copies=copies,
+                  copies=copies, tables=tables,
                   expected_figures=None if expected_figures is None else set(expected_figures),
                   registered=None if registered is None else {Path(r).as_posix() for r in registered})
     chapter_figures = dict(chapter_figures or {})
