@@ -1,6 +1,7 @@
 """Shared fixtures and helpers: the project root, the repository config (the single source of every
 setting) and objects built from it, a copy of the workflow in
-a temporary folder for end-to-end runs (so tests never touch the checkout's results/), and the
+a temporary folder for end-to-end runs (so tests never touch the checkout's results/), the results
+tables by their contracts (:func:`table`) and the figures' files (:func:`figure_file`), and the
 synthetic data that several test files build (a cohort table, small synthetic shoulders).
 
 Test modules import the helpers with ``from conftest import ...``, never from one another."""
@@ -155,6 +156,31 @@ def run_snakemake(workdir: Path, *args: str, check: bool = True, quiet: bool = T
     if check and proc.returncode != 0:
         raise AssertionError(f"snakemake {' '.join(args)} failed ({proc.returncode}):\n{proc.stdout}\n{proc.stderr}")
     return proc
+
+
+def table(name: str, root: Path | None = None):
+    """A results table's contract (:class:`rtsa.io.Table`) by its name, as the document names it
+    (``"msk.SUMMARY"``, ``"verification.SENS_TABLE(analysis=rotation)"``: rtsa.report.tables),
+    below ``root`` (a workflow copy) when given: ``table("msk.SUMMARY", wd).read()``."""
+    from rtsa.report.tables import resolve
+
+    t = resolve(name)
+    return t if root is None else t.under(root)
+
+
+def round_trip(table, frame: pd.DataFrame, folder: Path) -> pd.DataFrame:
+    """``frame`` written through ``table``'s contract into ``folder`` (its wildcards filled in)
+    and read back with it: a producer's table checked against its declaration (the columns and
+    their order at writing, the dtypes at reading)."""
+    t = table.format(**{w: "x" for w in table.wildcards}).under(folder)
+    return t.read(t.write(frame))
+
+
+def figure_file(stem: str, fmt: str = "png") -> str:
+    """A figure's file as the workflow writes it (rtsa.figures.registry.FIGURES/<stem>.<fmt>)."""
+    from rtsa.figures.registry import FIGURES
+
+    return f"{FIGURES}/{stem}.{fmt}"
 
 
 @pytest.fixture()

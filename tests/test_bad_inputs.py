@@ -20,6 +20,7 @@ import yaml
 
 from conftest import (ROOT, SNAKEMAKE, copy_workflow, measure_study_kw, msk_trial,
                       project_config, run_snakemake, synthetic_mesh)
+from conftest import table as contract
 from rtsa.errors import InputDataError
 
 PLAUS = project_config()["plausibility"]
@@ -588,8 +589,8 @@ def test_missing_opensim_data_stop_only_targets_that_need_them(workflow_copy):
     config = project_config()
     config["data"]["msk"]["model_dir"] = "/nonexistent/msk"
     wd = workflow_copy(config, "no_msk")
-    run_snakemake(wd, "-n", "results/magnification/statistics.tsv")
-    proc = run_snakemake(wd, "-n", "results/msk/tab09_muscles.tsv", check=False)
+    run_snakemake(wd, "-n", contract("magnification.STATISTICS"))
+    proc = run_snakemake(wd, "-n", contract("msk.TAB09"), check=False)
     out = proc.stdout + proc.stderr
     assert proc.returncode != 0 and "/nonexistent/msk/TSM_subject_noWeight.osim is missing" in out
 

@@ -9,7 +9,7 @@ from types import SimpleNamespace
 import numpy as np
 import pandas as pd
 import pytest
-from conftest import MSK_DIR, MSK_MODEL, PUBLISHED_MAGNIFICATION_RANGE_PCT, project_config
+from conftest import MSK_DIR, MSK_MODEL, PUBLISHED_MAGNIFICATION_RANGE_PCT, project_config, round_trip
 
 from rtsa.demo import films
 from rtsa.demo.generate import generate_geometry
@@ -123,3 +123,7 @@ def test_one_demo_shoulder_at_two_centrings(tmp_path):
     t = centring.growth_table(df)
     assert list(t.parallax) == ["none", "corrected", "true_depth"] and (t.n_shoulders == 1).all()
     assert not list(tmp_path.iterdir())  # the regenerated films are removed
+    from rtsa.verification import targets
+
+    round_trip(targets.CENTRING_SHOULDER, df, tmp_path / "tables")  # the tables' contracts
+    round_trip(targets.CENTRING_TABLE, centring.summary_table(df), tmp_path / "tables")

@@ -1,5 +1,5 @@
 """Cohort statistics (rtsa.cohort.statistics) on a synthetic cohort table with the contract's columns
-(the real results/geometry/cohort.tsv is the geometry stage's output)."""
+(the real one, rtsa.geometry.targets.COHORT, is the geometry stage's output)."""
 
 from __future__ import annotations
 
@@ -8,9 +8,10 @@ import copy
 import numpy as np
 import pytest
 
-from conftest import make_synthetic_cohort
+from conftest import make_synthetic_cohort, round_trip
 from rtsa.cohort.statistics import STAT_COLUMNS, cohort_statistics
 from rtsa.errors import InputDataError
+from rtsa.geometry import targets as geometry_targets
 from rtsa.stats.groups import welch_comparison
 
 
@@ -30,7 +31,13 @@ def _row(stats, name):
     return r.iloc[0]
 
 
-def test_statistics_table_layout(tables, cfg):
+def test_statistics_table_layout(tables, cfg, tmp_path):
+    from rtsa.cohort import targets
+
+    for key, table in (("statistics", targets.STATISTICS), ("tukey_indication", targets.TUKEY_INDICATION),
+                       ("tukey_surgeon", targets.TUKEY_SURGEON), ("correlations", targets.CORRELATIONS),
+                       ("fit_lines", targets.FIT_LINES)):
+        round_trip(table, tables[key], tmp_path)  # the tables are their contracts'
     st = tables["statistics"]
     assert list(st.columns[:13]) == ["name", "groups", "statistic", "df1", "df2", "p", "estimate", "ci_low",
                                      "ci_high", "effect_size", "es_ci_low", "es_ci_high", "sentence"]
@@ -148,7 +155,7 @@ def test_single_group_t_test_is_a_row_not_a_crash(cfg):
 def test_bad_input_names_file_and_problem(cfg):
     cohort = make_synthetic_cohort().drop(columns=["surgeon"])
     with pytest.raises(InputDataError, match=r"cohort\.tsv: .*surgeon"):
-        cohort_statistics(cohort, cfg, path="results/geometry/cohort.tsv")
+        cohort_statistics(cohort, cfg, path=geometry_targets.COHORT)
     cohort = make_synthetic_cohort()
     cohort["age_years"] = cohort["age_years"].astype(object)
     cohort.loc[3, "age_years"] = "seventy"

@@ -1,11 +1,11 @@
-"""End to end: the cohort rules on a synthetic results/geometry/cohort.tsv in a copy of the workflow."""
+"""End to end: the cohort rules on a synthetic cohort table (the geometry stage's) in a copy of the workflow."""
 
 from __future__ import annotations
 
 import pytest
-from conftest import make_synthetic_cohort, run_snakemake
+from conftest import figure_file, make_synthetic_cohort, run_snakemake
 
-from rtsa.io.tables import read_tsv, write_tsv
+from rtsa.cohort import targets as COHORT
 
 FIGS = ["fig73_cor_shift_histogram", "fig78_prolongation_by_indication", "fig81_correlation_matrix"]
 
@@ -14,13 +14,13 @@ FIGS = ["fig73_cor_shift_histogram", "fig78_prolongation_by_indication", "fig81_
 def test_cohort_rules_run_on_a_cohort_table(workflow_copy, repo_config):
     repo_config["figures"]["dpi"] = 72
     wd = workflow_copy(repo_config)
-    write_tsv(make_synthetic_cohort(), wd / "results/geometry/cohort.tsv")
-    targets = ["results/cohort/statistics.tsv"] + [f"results/figures/{s}.png" for s in FIGS]
+    COHORT.INPUT.under(wd).write(make_synthetic_cohort())
+    targets = [COHORT.STATISTICS] + [figure_file(s) for s in FIGS]
     run_snakemake(wd, *targets)
-    st = read_tsv(wd / "results/cohort/statistics.tsv")
+    st = COHORT.STATISTICS.under(wd).read()
     assert st.loc[st.name == "anova_surgeon", "df2"].item() == 26
-    for name in ("tukey_indication", "tukey_surgeon", "correlations"):
-        assert len(read_tsv(wd / f"results/cohort/{name}.tsv")) > 0
+    for table in (COHORT.TUKEY_INDICATION, COHORT.TUKEY_SURGEON, COHORT.CORRELATIONS):
+        assert len(table.under(wd).read()) > 0
     assert (wd / "logs/cohort/statistics.log").read_text().count("Welch Two Sample t-test") == 3
     assert (wd / "benchmarks/cohort/statistics.tsv").exists()
     # with the cohort table present, `all` includes the stage's outputs
@@ -30,8 +30,8 @@ def test_cohort_rules_run_on_a_cohort_table(workflow_copy, repo_config):
 
 @pytest.mark.workflow
 def test_all_plans_the_cohort_stage_because_the_geometry_stage_makes_its_table(workflow_copy):
-    # cohort.smk registers its outputs in `all` only when some rule produces
-    # results/geometry/cohort.tsv (or the file exists); geometry_cohort is that rule.
+    # cohort.smk registers its outputs in `all` only when some rule produces the geometry stage's
+    # cohort table (or the file exists); geometry_cohort is that rule.
     wd = workflow_copy()
     dry = run_snakemake(wd, "-n", "all").stdout
     assert "geometry_cohort" in dry

@@ -10,10 +10,11 @@ import pandas as pd
 import pytest
 
 from conftest import copy_workflow, load_config, run_snakemake
+from rtsa import source
+from rtsa.geometry import targets as GEO
 
 pytestmark = pytest.mark.workflow
 
-GEO = "results/geometry"
 IDS = ["G02", "G05"]
 
 
@@ -26,7 +27,7 @@ def small_run(tmp_path_factory):
                            magnification_step_pct=1.0)
     cfg["figures"]["formats"] = ["png"]
     wd = copy_workflow(tmp_path_factory.mktemp("geometry") / "wf", cfg)
-    run_snakemake(wd, f"{GEO}/cohort.tsv", f"{GEO}/validation.tsv", f"{GEO}/shoulder_complex_figures.tsv")
+    run_snakemake(wd, GEO.COHORT, GEO.VALIDATION, GEO.FIGURE_INDEX)
     return wd
 
 
@@ -36,36 +37,32 @@ def dry_run(wd, *args):
 
 
 def test_outputs(small_run):
-    cohort = pd.read_csv(small_run / GEO / "cohort.tsv", sep="\t")
-    contract = ["shoulder_id", "patient_id", "side", "sex", "age_years", "height_cm", "weight_kg", "bmi_kg_m2",
-                "indication", "surgeon", "glenosphere", "cor_medial_mm", "cor_inferior_mm", "prolongation_axial_mm",
-                "prolongation_lateral_mm", "prolongation_total_mm", "change_medial_mm", "change_inferior_mm",
-                "change_total_mm"]
-    assert list(cohort.columns[: len(contract)]) == contract
+    cohort = GEO.COHORT.under(small_run).read()
+    assert list(cohort.columns) == GEO.COHORT.columns  # its contract (read() checks it too)
     assert sorted(cohort.shoulder_id) == IDS
     for s in IDS:
-        res = json.loads((small_run / GEO / s / "geometry.json").read_text())
+        res = json.loads((small_run / GEO.SHOULDER_JSON.format(shoulder=s)).read_text())
         assert res["shoulder_id"] == s and res["n_views"] == 36
-        assert (small_run / GEO / s / "humerus.stl").stat().st_size > 10_000
-        assert (small_run / GEO / "shoulder_complex" / f"{s}.png").stat().st_size > 10_000
+        assert (small_run / GEO.SHOULDER_STL.format(shoulder=s)).stat().st_size > 10_000
+        assert (small_run / GEO.SHOULDER_FIGURE.format(shoulder=s)).with_suffix(".png").stat().st_size > 10_000
         assert (small_run / "benchmarks/geometry" / f"{s}.tsv").exists()
-    val = pd.read_csv(small_run / GEO / "validation.tsv", sep="\t")
+    val = GEO.VALIDATION.under(small_run).read()
     mae = val.set_index("shoulder_id").loc["summary_mean_abs"]
     assert mae["cor_medial_mm_error"] < 1.5 and mae["prolongation_axial_mm_error"] < 3.0
-    excl = pd.read_csv(small_run / GEO / "exclusions.tsv", sep="\t")
-    assert list(excl.columns) == ["shoulder_id", "patient_id", "stage", "reason"]
+    excl = GEO.EXCLUSIONS.under(small_run).read()
+    assert list(excl.columns) == GEO.EXCLUSIONS.columns
 
 
 def test_rerun_one_patient(small_run):
-    assert "Nothing to be done" in dry_run(small_run, f"{GEO}/cohort.tsv")
-    seg = small_run / "results/demo/geometry/shoulders/G05/postop.csv"
+    assert "Nothing to be done" in dry_run(small_run, GEO.COHORT)
+    seg = small_run / source.DEMO_GEOMETRY_SHOULDERS / "G05" / "postop.csv"
     df = pd.read_csv(seg)
     df.loc[3, "X"] += 0.5  # the operator moved one click
     df.to_csv(seg, index=False)
-    out = dry_run(small_run, f"{GEO}/cohort.tsv")
+    out = dry_run(small_run, GEO.COHORT)
     assert set(re.findall(r"shoulder=(\w+)", out)) == {"G05"}
     assert re.search(r"geometry_shoulder\s+1\b", out) and re.search(r"geometry_cohort\s+1\b", out)
     assert "demo_geometry" not in out
     # --forcerun takes any number of values: put the target before it (or after "--")
-    forced = dry_run(small_run, f"{GEO}/G02/geometry.json", "--forcerun", "geometry_shoulder")
+    forced = dry_run(small_run, GEO.SHOULDER_JSON.format(shoulder="G02"), "--forcerun", "geometry_shoulder")
     assert set(re.findall(r"shoulder=(\w+)", forced)) == {"G02"}

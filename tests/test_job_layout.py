@@ -54,8 +54,9 @@ def test_load_job_tables_and_models(repo_config):
     cfg["surgery"]["model"] = "geyer"
     assert msk_targets.load_models(cfg, extra=surgery_targets.msk_models(cfg)) == ["mclean", "geyer"]
     tables = msk_targets.job_load_tables(msk_targets.LOAD, [("{state}", "{trial}")], ["mclean", "geyer"])
-    assert tables == [f"results/msk/load/{{state}}/{m}/{{trial}}_{md}.tsv" for m in ("mclean", "geyer")
-                      for md in ("active", "passive")]
+    assert tables == [msk_targets.LOAD.format(state="{state}", model=m, trial="{trial}", mode=md)
+                      for m in ("mclean", "geyer") for md in ("active", "passive")]
+    assert all(t.columns == msk_targets.LOAD.columns for t in tables)  # each keeps the load tables' contract
 
 
 @pytest.fixture(scope="module")

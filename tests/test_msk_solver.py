@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from conftest import MSK_MODEL as MODEL, ROOT, load_config, msk_trial, solver_options
+from conftest import MSK_MODEL as MODEL, ROOT, load_config, msk_trial, round_trip, solver_options
 from rtsa.msk import muscles as mu, solver as so
 from rtsa.msk.io import Geometry
 
@@ -138,6 +138,10 @@ def test_real_geometry_equilibrium_holds(name, tmp_path):
                      CFG["equilibrium_coordinates"], CFG["arm_bodies"])
     act, pas = res["active"].table, res["passive"].table
     assert len(act) == len(pas) == 4
+    from rtsa.msk import targets
+
+    for table, frame in ((targets.LOAD, act), (targets.LOAD, pas), (targets.TAB09, tab9), (targets.TAB10, tab10)):
+        round_trip(table, frame, tmp_path / "tables")  # the tables' contracts
     # independent check of the equilibrium on converged frames, from the exported arrays
     E = [geo.coordinates.index(c) for c in CFG["equilibrium_coordinates"]]
     mass = tab10.set_index("body")["mass_kg"].reindex(geo.bodies).to_numpy()

@@ -4,14 +4,12 @@ from __future__ import annotations
 
 import copy
 
-import pandas as pd
 import pytest
 
-from conftest import copy_workflow, run_snakemake
+from conftest import copy_workflow, figure_file, run_snakemake
+from rtsa.msk import targets as MSK
 
 pytestmark = pytest.mark.workflow
-
-MSK = "results/msk"
 
 
 def _config(repo_config):
@@ -25,22 +23,20 @@ def _config(repo_config):
 
 def test_stage_runs_and_reports_every_frame(repo_config, tmp_path):
     wd = copy_workflow(tmp_path / "wf", _config(repo_config))
-    targets = [f"{MSK}/load_summary.tsv", f"{MSK}/tab08_motions.tsv",
-               "results/figures/fig82_msk_load_models_abduction.png",
-               "results/figures/fig87_msk_muscle_forces_shrug.pdf",
-               "results/figures/fig65_msk_thelen_force_length.pdf"]
+    targets = [MSK.SUMMARY, MSK.TAB08, figure_file("fig82_msk_load_models_abduction"),
+               figure_file("fig87_msk_muscle_forces_shrug", "pdf"), figure_file("fig65_msk_thelen_force_length", "pdf")]
     run_snakemake(wd, *targets)
-    summary = pd.read_csv(wd / MSK / "load_summary.tsv", sep="\t")
+    summary = MSK.SUMMARY.under(wd).read()
     assert len(summary) == 3 * 2 * 2 and (summary["frames"] == 6).all()
     assert (summary["converged"] + summary["not_converged"] == summary["frames"]).all()
-    t = pd.read_csv(wd / MSK / "load/anatomical/thelen/abd01_active.tsv", sep="\t")
+    t = MSK.LOAD.format(state="anatomical", model="thelen", trial="abd01", mode="active").under(wd).read()
     assert {"R_N", "Rx_N", "Ry_N", "Rz_N", "converged", "residual_Nm", "a:DeltoideusScapula_M"} <= set(t.columns)
     for rel in ("logs/msk/geometry/anatomical/abd01.log", "benchmarks/msk/load/anatomical/shrug01.tsv"):
         assert (wd / rel).stat().st_size > 0, rel
     # one load job per trial solved both models
     log = (wd / "logs/msk/load/anatomical/abd01.log").read_text()
     assert "abd01 thelen active" in log and "abd01 mclean passive" in log
-    motions = pd.read_csv(wd / MSK / "tab08_motions.tsv", sep="\t")
+    motions = MSK.TAB08.under(wd).read()
     assert list(motions["x_axis"]) == ["arm_elevation", "arm_elevation", "cor_displacement"]
 
 

@@ -10,6 +10,7 @@ import pandas as pd
 import pytest
 
 from rtsa.report import provenance as prov
+from rtsa.report import targets as report_targets
 
 
 def _series(root, shoulder, n):
@@ -76,6 +77,7 @@ def test_depth_sets_the_rows_and_single_files_go_under_their_folder(tmp_path):
     model.parent.mkdir()
     model.write_text("<OpenSimDocument/>")
     files = prov.raw_input_checksums([tmp_path / "raw", model], root=tmp_path, depth=0)
+    assert list(files.columns) == report_targets.RAW_INPUTS.columns  # the table beside the document
     summary = prov.summarise_by_folder(files)
     assert list(summary["folder"]) == ["model", "raw"]
     assert summary.set_index("folder").loc["raw", "files"] == 2 * (3 + 1)

@@ -15,10 +15,14 @@ import pytest
 import yaml
 
 from conftest import ROOT, SNAKEMAKE, copy_workflow, run_snakemake, write_config
+from rtsa.figures.registry import FIGURES
+from rtsa.geometry import targets as GEO
+from rtsa.report import targets as REPORT
 
 pytestmark = [pytest.mark.workflow]
 
-HTML = "results/report/dissertation.html"
+HTML = REPORT.HTML
+ARCHIVE = f"{REPORT.DIR}/workflow.zip"  # snakemake --report (docs/report.md)
 
 
 def small_config() -> dict:
@@ -66,14 +70,14 @@ def _dry_jobs(wd, cfg) -> set[str]:
 
 def test_document_builds_complete(built):
     page = (built / HTML).read_text()
-    assert (built / "results/report/dissertation.pdf").stat().st_size > 10_000
+    assert (built / REPORT.PDF).stat().st_size > 10_000
     assert "{{" not in page and "{%" not in page
     assert "This part was not built" not in page  # every chapter had its inputs
     assert "is not made in this configuration" not in page or "Fig. 5" in page  # only unconfigured analyses
     for chapter in ("magnification", "geometry", "verification", "cohort", "msk", "surgery", "provenance"):
         assert f'id="{chapter}"' in page
     figures = set(re.findall(r'<figure id="([^"]+)"', page))
-    made = {p.stem for p in (built / "results/figures").glob("*.png")}
+    made = {p.stem for p in (built / FIGURES).glob("*.png")}
     assert made and made <= figures  # every figure the workflow made is in the document
     assert "Fig. 71" in page and "Fig. 82" in page and "Fig. 101" in page
     # exclusion flows: 14 radiographs -> 4 excluded -> 10 patients
@@ -83,22 +87,22 @@ def test_document_builds_complete(built):
     assert "config SHA-256" in page and "pingouin" in page and 'href="raw_inputs.tsv"' in page
     assert re.search(r"[0-9a-f]{64}", page)
     # the document lists the raw inputs per folder, the TSV beside it every file
-    raw = (built / "results/report/raw_inputs.tsv").read_text()
+    raw = (built / REPORT.RAW_INPUTS).read_text()
     assert "TSM_subject_noWeight.osim" in raw and "slice_" in raw and "slice_" not in page
 
 
 def test_snakemake_report_archive(built):
     import zipfile
 
-    proc = subprocess.run([SNAKEMAKE, "--report", "results/report/workflow.zip"], cwd=built,
+    proc = subprocess.run([SNAKEMAKE, "--report", ARCHIVE], cwd=built,
                           capture_output=True, text=True)
     assert proc.returncode == 0, proc.stdout + proc.stderr
-    with zipfile.ZipFile(built / "results/report/workflow.zip") as z:
+    with zipfile.ZipFile(built / ARCHIVE) as z:
         names = z.namelist()
     assert any(n.endswith("fig71_magnification_histogram.png") for n in names)
     assert any(n.endswith("safe_zone.tsv") for n in names)
     # the gallery folder's files, one entry each (report(directory(...), patterns=...))
-    gallery = {p.name for p in (built / "results/geometry/shoulder_complex").glob("*.png")}
+    gallery = {p.name for p in (built / GEO.GALLERY).glob("*.png")}
     assert gallery and gallery <= {n.rsplit("/", 1)[-1] for n in names}
 
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 import pytest
-from conftest import cheap_settings, sensitivity_case
+from conftest import cheap_settings, round_trip, sensitivity_case
 
 from rtsa.figures.sensitivity import sensitivity_figure
 from rtsa.geometry.fitting import magnification_values
@@ -54,10 +54,13 @@ def test_default_marks_follow_the_thesis():
     assert marked_value("ratio", [100, 102, 103], base, opt) == 102
 
 
-def test_cells_vary_one_setting_and_reuse_the_default(case):
+def test_cells_vary_one_setting_and_reuse_the_default(case, tmp_path):
+    from rtsa.verification import targets
+
     inputs, base, default, truth = case
     t = run_analysis(inputs, "rotation", [6, 12], base, default_result=default, label="A", cache=True)
     assert list(t.columns) == LONG_COLUMNS
+    round_trip(targets.SENS_CELLS, t, tmp_path)  # the cells' contract
     assert list(t.n_views) == [6, 12]
     assert list(t.reused) == [False, True]  # 12 views is the default (30 deg)
     assert list(t.is_default) == [False, True]
@@ -120,8 +123,11 @@ def test_aggregate_orders_by_draw_and_grid_and_checks_completeness():
 
 
 def test_printed_table_shows_dash_for_non_convergence_and_marks_the_default():
+    from rtsa.verification import targets
+
     t = display_table(_long(), "sphere_area")
     assert list(t.columns) == ["row", "value", "setting", "Patient A", "Patient B"]
+    targets.SENS_TABLE.check(t)
     assert list(t["Patient A"]) == ["17.00", "17.50*", "-"]
     assert list(t["Patient B"]) == ["18.00", "18.50*", "-"]
     assert list(t.setting) == ["20 mm", "25 mm", "30 mm"]

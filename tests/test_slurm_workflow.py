@@ -24,25 +24,17 @@ from pathlib import Path
 import pytest
 import yaml
 
-from conftest import ROOT, SNAKEMAKE, copy_workflow
+from conftest import ROOT, SNAKEMAKE, copy_workflow, figure_file, table
 
 SLURM_DIR = Path(os.environ.get("RTSA_SLURM_DIR", "/var/tmp/rtsa-slurm"))
 PARTITIONS = SLURM_DIR / "partitions.yaml"  # written by tools/slurm/start.sh
 JOBCOMP = SLURM_DIR / "jobcomp.log"
 TIMEOUT_S = 3600  # a guard against a hang only (a slow or busy machine takes longer)
 
-TARGETS = [
-    "results/magnification/icc.tsv",
-    "results/magnification/statistics.tsv",
-    "results/magnification/validation.tsv",
-    "results/geometry/cohort.tsv",
-    "results/geometry/validation.tsv",
-    "results/geometry/shoulder_complex_figures.tsv",
-    "results/msk/tab08_motions.tsv",
-    "results/msk/load_summary.tsv",
-    "results/figures/fig71_magnification_histogram.png",
-    "results/figures/fig72_magnification_regression.png",
-]
+TARGETS = ([table(name) for name in ("magnification.ICC", "magnification.STATISTICS", "magnification.VALIDATION",
+                                     "geometry.COHORT", "geometry.VALIDATION", "geometry.FIGURE_INDEX", "msk.TAB08",
+                                     "msk.SUMMARY")]
+           + [figure_file("fig71_magnification_histogram"), figure_file("fig72_magnification_regression")])
 # wall-clock columns (how long the solver took per frame, the edge reader per image, a sensitivity
 # cell or the search check), different in any two runs
 TIMING_COLUMNS = {"solve_ms", "solve_cpu_ms", "solve_ms_per_frame", "solve_cpu_ms_per_frame", "seconds", "cpu_s"}

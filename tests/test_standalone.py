@@ -13,6 +13,9 @@ import pytest
 import yaml
 
 from conftest import ROOT, SNAKEMAKE, load_config
+from rtsa.geometry import targets as geometry_targets
+from rtsa.magnification import targets as magnification_targets
+from rtsa.msk import targets as msk_targets
 
 
 def _tracked_files() -> list[str]:
@@ -76,8 +79,7 @@ def test_a_copy_in_an_empty_folder_plans_and_runs(tmp_path):
     cfg["msk"].update(trials={"abd01": "abduction", "flx01": "flexion", "shrug01": "shrug"}, models=["thelen"],
                       max_frames=3)
     (repo / "config" / "config.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
-    targets = ["results/magnification/statistics.tsv", "results/geometry/cohort.tsv",
-               "results/msk/load_summary.tsv"]
+    targets = [magnification_targets.STATISTICS, geometry_targets.COHORT, msk_targets.SUMMARY]
     snakemake(*targets, "--quiet", "rules")
     for target in targets:
         assert (repo / target).stat().st_size > 0, target

@@ -9,10 +9,12 @@ import pandas as pd
 import pytest
 import yaml
 
-from conftest import project_config
+from conftest import project_config, round_trip
+from rtsa.cohort import targets as cohort_targets
 from rtsa.errors import InputDataError
 from rtsa.figures import registry as figure_registry
 from rtsa.surgery import loads as sl, states as ss
+from rtsa.surgery import targets as surgery_targets
 
 TOLERANCE = project_config()["surgery"]["safe_zone"]["angle_tolerance_deg"]
 FIXED = {"cor_medial_mm": 19.9, "cor_inferior_mm": 6.2, "prolongation_axial_mm": 15.2,
@@ -21,7 +23,7 @@ FIXED = {"cor_medial_mm": 19.9, "cor_inferior_mm": 6.2, "prolongation_axial_mm":
 
 def _cfg(**over):
     cfg = {
-        "parameters": {"source": "auto", "statistics": "results/cohort/statistics.tsv", "fixed": dict(FIXED)},
+        "parameters": {"source": "auto", "statistics": str(cohort_targets.STATISTICS), "fixed": dict(FIXED)},
         "removed_muscles": ["Subscapularis_S", "Supraspinatus_A", "BIC_long"],
         "cor_carry_wraps": [],
         "model": "thelen",
@@ -107,6 +109,7 @@ def test_states_table_round_trips_through_tsv(tmp_path):
     from rtsa.io.tables import read_tsv, write_tsv
 
     table = ss.states_table(ss.define_states(_cfg(), FIXED, "x"))
+    round_trip(surgery_targets.STATES, table, tmp_path / "tables")  # its contract
     write_tsv(table, tmp_path / "states.tsv")
     back = read_tsv(tmp_path / "states.tsv")
     assert ss.state_edits(back, "grid_p20_l-10") == json.loads(table.set_index("state").loc["grid_p20_l-10", "edits"])

@@ -11,10 +11,12 @@ import pandas as pd
 import pytest
 from scipy import stats as sps
 
-from conftest import copy_workflow, geometry_run_kw, geometry_settings, load_config, project_config
+from conftest import (copy_workflow, figure_file, geometry_run_kw, geometry_settings, load_config, project_config,
+                      round_trip)
+from rtsa.geometry import targets as geometry_targets
 from rtsa.geometry.implant import intersect, midline
 from rtsa.magnification.annotations import write_edge_annotation
-from rtsa.uncertainty import summary
+from rtsa.uncertainty import summary, targets
 from rtsa.uncertainty.noise import (edge_scatter, outline_normals, perturb_contour, perturb_edge,
                                     pooled_edge_sd, within_edge_sd)
 from rtsa.geometry import shoulder as method
@@ -94,6 +96,7 @@ def test_edge_scatter_recovers_the_click_noise(tmp_path, n_points, same_position
                          "diameter_mm": edge_diameter(lat_r * spacing, med_r * spacing)[0]})
     per_image = pd.DataFrame(rows)
     table = edge_scatter(per_image, tmp_path, exclude_observers=["auto"])
+    round_trip(targets.EDGE_NOISE, table, tmp_path / "tables")  # its contract
     assert len(table) == 60 and (table["n_readings"] == 6).all() and (table["points_per_edge"] == n_points).all()
     assert pooled_edge_sd(table) == pytest.approx(sd_px * spacing, rel=0.12)
     gain = table["gain_ss"].mean()
@@ -228,6 +231,7 @@ def test_per_draw_t_tests_reproduce_welch_on_each_draw():
     draws = summary.draw_cohorts(cohort, results, COMPONENTS)
     assert len(draws) == 30 and draws[3]["prolongation_axial_mm"].isna().all()  # draw 3 never converged
     cfg = project_config()["cohort"]
+    targets.STATISTICS.check(summary.draw_statistics(cohort, draws, cfg))  # its contract
     table = summary.draw_statistics(cohort, draws, cfg).set_index("name")
     ps = []
     for d, df in draws.items():
@@ -311,11 +315,12 @@ def _virtual_surgery(values: dict, converged):
     return pd.DataFrame(rows)
 
 
-def test_method_error_is_the_rms_of_the_converged_virtual_surgeries():
+def test_method_error_is_the_rms_of_the_converged_virtual_surgeries(tmp_path):
     src = summary.METHOD_ERROR_SOURCE
     comps = list(src)
     vals = {src[c]: [0.3 * (k + 1), -0.5 * (k + 1), 0.2 * (k + 1), 7.0] for k, c in enumerate(comps)}
     vs = _virtual_surgery(vals, [True, True, True, False])  # the last did not converge: left out
+    round_trip(targets.METHOD_ERROR, summary.method_error_table(vs, comps, "virtual_surgery"), tmp_path)  # its contract
     table = summary.method_error_table(vs, comps, "virtual_surgery").set_index("component")
     for k, c in enumerate(comps):
         v = np.array(vals[src[c]][:3])
@@ -365,6 +370,7 @@ def test_monte_carlo_intervals_cover_a_known_truth_at_their_nominal_rate():
     df = pd.DataFrame(rows).assign(draws_usable=n_draws)
     truth = pd.DataFrame({"shoulder_id": df["shoulder_id"], "x": df["true_x"], "y": df["true_y"]})
     cov = summary.coverage_table(df, truth, ["x", "y"], 0.95, coverage_factor_kind="welch_satterthwaite")
+    targets.COVERAGE.check(cov)  # its contract
     for r in cov.itertuples():
         assert abs(r.coverage - 0.95) <= 0.04, cov
         assert r.ci_low <= r.coverage <= r.ci_high and r.n_shoulders == n_cases
@@ -536,13 +542,13 @@ def test_uncertainty_is_on_demand_unless_in_document(in_document, tmp_path):
     cfg = load_config()
     cfg["uncertainty"]["in_document"] = in_document
     got = _rule_inputs(cfg, tmp_path / "wf")
-    mine = set(targets.outputs(cfg)) | {"results/figures/fig110_uncertainty_intervals.png"}
+    mine = set(targets.outputs(cfg)) | {figure_file("fig110_uncertainty_intervals")}
     assert mine <= set(got["uncertainty"])  # the target collects everything either way
     assert {"uncertainty_shoulder", "uncertainty_cohort", "uncertainty_edge_noise", "uncertainty_validation",
             "figures_uncertainty"} <= set(got["_rules"])
     (out,) = got["_per_shoulder"]  # one job per shoulder
     # beside the shoulder's geometry.json, which the geometry stage writes without it
-    assert out.startswith("results/geometry/{shoulder") and out.endswith("}/uncertainty.json")
+    assert out.startswith(f"{geometry_targets.DIR}/{{shoulder") and out.endswith("}/uncertainty.json")
     assert targets.METHOD_ERROR in got["uncertainty"]
     assert got["_log"] and got["_benchmark"].startswith("benchmarks/uncertainty/")
     assert (mine <= set(got["all"])) is in_document and (mine & set(got["all"]) == set()) is not in_document

@@ -15,14 +15,13 @@ from __future__ import annotations
 import pytest
 
 from conftest import copy_workflow, load_config, run_snakemake
-from rtsa.io.tables import read_tsv
+from rtsa.geometry import targets as GEO
 from rtsa.uncertainty import summary
+from rtsa.uncertainty import targets as UNC
 
 pytestmark = [pytest.mark.workflow, pytest.mark.validation]
 
 DRAWS = 5
-COVERAGE = "results/uncertainty/coverage.tsv"
-COHORT = "results/uncertainty/cohort.tsv"
 
 
 @pytest.fixture(scope="module")
@@ -31,7 +30,7 @@ def demo_run(tmp_path_factory):
     assert cfg["demo"]["geometry"]["only_shoulders"] == [] and cfg["demo"]["geometry"]["anatomy"] == "opensim"
     cfg["uncertainty"]["draws"] = DRAWS
     wd = copy_workflow(tmp_path_factory.mktemp("uncertainty") / "wf", cfg)
-    run_snakemake(wd, COVERAGE, COHORT)
+    run_snakemake(wd, UNC.COVERAGE, UNC.COHORT)
     return wd, cfg
 
 
@@ -42,10 +41,10 @@ def test_reported_intervals_cover_the_demo_truth_within_the_binomial_tolerance(d
     wd, cfg = demo_run
     unc = cfg["uncertainty"]
     assert unc["coverage_factor"] == "welch_satterthwaite" and unc["method_error"] == "virtual_surgery"
-    cov = read_tsv(wd / COVERAGE)
-    cohort = read_tsv(wd / COHORT, dtype={"shoulder_id": str})
+    cov = UNC.COVERAGE.under(wd).read()
+    cohort = UNC.COHORT.under(wd).read()
     n = len(cohort)
-    assert n == len(read_tsv(wd / "results/geometry/cohort.tsv"))
+    assert n == len(GEO.COHORT.under(wd).read())
     reported = cov[cov["interval"] == "normal_with_method"].set_index("component")
     assert sorted(reported.index) == sorted(unc["components"])
     for c, row in reported.iterrows():
@@ -61,8 +60,8 @@ def test_the_coverage_factor_accounts_for_the_few_draws(demo_run):
     from scipy import stats as sps
 
     wd, cfg = demo_run
-    cohort = read_tsv(wd / COHORT, dtype={"shoulder_id": str})
-    method = read_tsv(wd / "results/uncertainty/method_error.tsv").set_index("component")
+    cohort = UNC.COHORT.under(wd).read()
+    method = UNC.METHOD_ERROR.under(wd).read().set_index("component")
     assert cohort["draws_usable"].between(2, DRAWS).all() and cohort["draws_usable"].median() == DRAWS
     level = cfg["uncertainty"]["level"]
     for c in cfg["uncertainty"]["components"]:

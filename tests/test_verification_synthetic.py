@@ -14,6 +14,7 @@ from conftest import (
     geometry_config,
     geometry_run_kw,
     load_config,
+    round_trip,
     synthetic_case,
     synthetic_mesh,
     write_case_files,
@@ -112,10 +113,12 @@ def test_the_same_shoulder_with_a_real_displacement_is_not_a_zero(mesh):
 
 def test_shoulder_job_reads_the_sheet_files_and_round_trips_json(tmp_path):
     sheet = write_case_files(tmp_path / "data", 2)
-    from rtsa.verification.selection import select_job
     from rtsa.io.tables import write_tsv
+    from rtsa.verification import targets
+    from rtsa.verification.selection import select_job
 
     sel = select_job(sheet, 1, 7)
+    round_trip(targets.VER_SELECTION, sel, tmp_path)  # the draw's contract
     write_tsv(sel, tmp_path / "selection.tsv")
     sid = sel.shoulder_id[0]
     run = geometry_run(geometry_config(**CHEAP_CFG), root=sheet.parent,
@@ -127,6 +130,7 @@ def test_shoulder_job_reads_the_sheet_files_and_round_trips_json(tmp_path):
     assert back["result"]["settings"]["virtual_surgery"] is True
     assert 0.0 <= back["record"]["d_T_mm"] < 10.0
     t = virtual_surgery_table([back["record"]])
+    round_trip(targets.VIRTUAL_SURGERY, t, tmp_path)  # Tab. 2's contract
     assert t.loc[0, "d_T_mm_raw"] == pytest.approx(back["record"]["d_T_mm"])
     mean = t[t.row == "mean"].iloc[0]["d_T_mm"]
     assert mean == pytest.approx(back["record"]["d_T_mm"]) if back["record"]["converged"] else np.isnan(mean)

@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-import pandas as pd
 import pytest
 
-from conftest import run_snakemake
+from conftest import figure_file, run_snakemake
+from rtsa.magnification import targets as MAG
 
 pytestmark = pytest.mark.workflow
-
-MAG = "results/magnification"
+FIGURES = [figure_file("fig71_magnification_histogram", "pdf"), figure_file("fig72_magnification_regression")]
 
 
 @pytest.fixture(scope="module")
@@ -24,45 +23,42 @@ def small_run(tmp_path_factory, request):
     cfg = copy.deepcopy(cfg)
     cfg["demo"]["magnification"].update(n_images=14, n_independent_images=5, n_independent_observers=3)
     wd = copy_workflow(tmp_path_factory.mktemp("magnification") / "wf", cfg)
-    targets = [f"{MAG}/{name}.tsv" for name in ("statistics", "icc", "validation", "exclusions")]
-    targets += ["results/figures/fig71_magnification_histogram.pdf", "results/figures/fig72_magnification_regression.png"]
+    targets = [MAG.STATISTICS, MAG.ICC, MAG.VALIDATION, MAG.EXCLUSIONS, *FIGURES]
     run_snakemake(wd, *targets)
     return wd
 
 
 def test_outputs_and_logs_exist(small_run):
-    for rel in ("logs/magnification/measure.log", "benchmarks/magnification/measure.tsv",
-                "results/figures/fig71_magnification_histogram.pdf",
-                "results/figures/fig72_magnification_regression.png"):
+    for rel in ("logs/magnification/measure.log", "benchmarks/magnification/measure.tsv", *FIGURES):
         assert (small_run / rel).stat().st_size > 0, rel
 
 
 def test_exclusions_are_recorded_with_reasons(small_run):
-    excl = pd.read_csv(small_run / MAG / "exclusions.tsv", sep="\t", keep_default_na=False)
+    excl = MAG.EXCLUSIONS.under(small_run).read(keep_default_na=False)
     whole = excl[excl.observer == ""]
     assert len(whole) == 4  # 3 rotation flags + 1 file without pixel spacing
     assert whole.reason.str.contains("flagged in the sheet").sum() == 3
     assert whole.reason.str.contains("missing DICOM tag").sum() == 1
-    cohort = pd.read_csv(small_run / MAG / "cohort.tsv", sep="\t")
+    cohort = MAG.COHORT.under(small_run).read()
     assert len(cohort) == 10
 
 
 def test_measured_magnification_recovers_the_truth(small_run):
-    val = pd.read_csv(small_run / MAG / "validation.tsv", sep="\t")
+    val = MAG.VALIDATION.under(small_run).read()
     summary = val[val.row != "reading"]
     assert (summary.mae_pct < 0.3).all()
     assert (summary.max_abs_error_pct < 1.0).all()
 
 
 def test_icc_and_statistics_tables(small_run):
-    icc = pd.read_csv(small_run / MAG / "icc.tsv", sep="\t")
+    icc = MAG.ICC.under(small_run).read()
     assert icc.n_targets.iloc[0] == 5 and icc.n_raters.iloc[0] == 3
     assert icc.icc.iloc[0] > 0.9
-    stats = pd.read_csv(small_run / MAG / "statistics.tsv", sep="\t")
+    stats = MAG.STATISTICS.under(small_run).read()
     assert {"welch_t_sex", "shapiro_wilk", "pearson_weight"} <= set(stats.name)
     assert stats.sentence.notna().all()
 
 
 def test_second_run_has_nothing_to_do(small_run):
-    proc = run_snakemake(small_run, "-n", f"{MAG}/statistics.tsv")
+    proc = run_snakemake(small_run, "-n", MAG.STATISTICS)
     assert "Nothing to be done" in proc.stdout + proc.stderr
