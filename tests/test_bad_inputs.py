@@ -553,7 +553,7 @@ CONFIG_ERRORS = {
     "negative_step": (lambda c: c["geometry"].update(magnification_step_pct=-0.5), "geometry.magnification_step_pct"),
     "bad_enum": (lambda c: c["magnification"].update(spacing_tag="SpacingOfPixels"), "is not one of"),
     "outcome_not_a_column": (lambda c: c["cohort"].update(outcome="prolongation_axal_mm"),
-                             "cohort.outcome: 'prolongation_axal_mm' is not a column of results/geometry/cohort.tsv"),
+                             f"cohort.outcome: 'prolongation_axal_mm' is not a column of {contract('geometry.COHORT')}"),
     "ttest_column_not_a_column": (lambda c: c["cohort"]["ttests"]["sex"].update(column="gender"),
                                   "cohort.ttests.sex.column: 'gender'"),
     "range_of_one_value": (lambda c: c["geometry"].update(magnification_range_pct=[10.0]),

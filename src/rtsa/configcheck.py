@@ -106,6 +106,8 @@ MIN_MAX = [("demo.magnification", "age_min_years", "age_max_years"),
 
 def cohort_column_problems(cfg: dict, columns) -> list[str]:
     """Columns named by config ``cohort`` that the geometry stage's cohort table does not have."""
+    from rtsa.geometry import targets
+
     columns = set(columns)
     refs = [("cohort.outcome", [cfg["outcome"]])]
     refs += [(f"cohort.{k}", list(cfg[k])) for k in ("descriptive", "pearson", "correlation_matrix")]
@@ -115,7 +117,7 @@ def cohort_column_problems(cfg: dict, columns) -> list[str]:
     for key, names in refs:
         bad = [c for c in names if c not in columns]
         if bad:
-            out.append(f"config {key}: {', '.join(map(repr, bad))} is not a column of results/geometry/cohort.tsv "
+            out.append(f"config {key}: {', '.join(map(repr, bad))} is not a column of {targets.COHORT} "
                        f"(columns: {', '.join(sorted(columns))})")
     return out
 
