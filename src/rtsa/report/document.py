@@ -26,7 +26,7 @@ import pandas as pd
 import yaml
 from docutils.core import publish_parts
 
-from rtsa.figures.registry import FIGURES
+from rtsa.figures import registry as figure_registry
 from rtsa.io import Table
 from rtsa.report.tables import UnknownTableError, resolve
 
@@ -596,7 +596,7 @@ def build_html(spec: Mapping, config: Mapping, *, workers: int = 1, **kw) -> str
 
 
 def build_page(spec: Mapping, config: Mapping, *, root: str | Path, report_dir: str | Path,
-               schema_dir: str | Path, provenance, figures_dir: str = FIGURES,
+               schema_dir: str | Path, provenance, figures_dir: str = figure_registry.FIGURES,
                expected_figures=None, registered=None, chapter_figures=None,
                copies: ImageCopies | None = None, tables: Mapping | None = None) -> tuple[str, list]:
     """The document, its images as placeholders, and the images' (PNG, width) list
