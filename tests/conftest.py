@@ -176,6 +176,24 @@ def round_trip(table, frame: pd.DataFrame, folder: Path) -> pd.DataFrame:
     return t.read(t.write(frame))
 
 
+def as_table(table, frame: pd.DataFrame) -> pd.DataFrame:
+    """``frame`` (a test's few columns) made a table of ``table``'s contract: the columns it lacks
+    added, blank (text, numbers), 0 (whole numbers) or False, and all in the contract's order."""
+    fill = {"int64": 0, "number": 0, "bool": False}
+    have = {c: table.declared(c) for c in frame.columns}
+    unknown = [c for c, d in have.items() if d is None]
+    if unknown:
+        raise ValueError(f"{table}: the contract has no column {unknown}")
+    out = {}
+    for column, dtype in table.dtypes.items():
+        mine = [c for c, d in have.items() if d == column]
+        if mine:
+            out.update({c: frame[c].to_numpy() for c in mine})
+        elif "{" not in column and column not in table.optional:
+            out[column] = fill.get(dtype, np.nan)
+    return pd.DataFrame(out, index=frame.index)
+
+
 def figure_file(stem: str, fmt: str = "png") -> str:
     """A figure's file as the workflow writes it (rtsa.figures.registry.FIGURES/<stem>.<fmt>)."""
     from rtsa.figures.registry import FIGURES

@@ -5,7 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from conftest import as_table
 from rtsa.msk import published as pu
+from rtsa.msk import targets
 
 TRIALS = {"abd01": "abduction", "abd02": "abduction", "flx01": "flexion", "shrug01": "shrug"}
 FIG = {"abduction": "abd01", "flexion": "flx01", "shrug": "shrug01"}
@@ -19,8 +21,7 @@ def _load(path, model, trial, scale=1.0, mode="active"):
     R = BASE[TRIALS[trial]] * SCALE[model] * scale * np.sin(np.radians(e)) ** 2 + 1.0
     t = pd.DataFrame({"state": "anatomical", "model": model, "mode": mode, "trial": trial, "x": e,
                       "arm_elevation_deg": e, "R_N": R, "a:DeltoideusScapula_M": 0.3, "a:TeresMinor": 0.1})
-    t.to_csv(path, sep="\t", index=False)
-    return str(path)
+    return str(targets.LOAD.write(as_table(targets.LOAD, t), path))  # a load table (its contract)
 
 
 def _msk_paths(tmp_path, thelen_abd01_scale=1.0):

@@ -6,7 +6,14 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from conftest import as_table
+from rtsa.surgery import targets
 from rtsa.surgery.published import surgery_rows
+
+
+def _write(table, frame, path):
+    """A test's few columns written as a table of the stage (the other columns blank)."""
+    table.write(as_table(table, frame), path)
 
 FIG = {"abduction": "abd01", "flexion": "flx01", "shrug": "shrug01"}
 PUB = {"approx_rel": 0.25, "negligible_pct": 10.0, "trials_spread_rel": 0.25, "angle_tolerance_deg": 2.0}
@@ -23,11 +30,11 @@ def test_surgery_rows_read_the_summary_safe_zone_grid_and_load_tables(tmp_path):
                 ra = rb * (1 + c / 100) if at == "mean" else (rb * (1 + c / 100) if motion != "shrug" else 1500.0)
                 summ.append({"state": state, "motion": motion, "trial": FIG[motion], "mode": "active", "at": at,
                              "R_before_N": rb, "R_after_N": ra, "change_pct": 100 * (ra - rb) / rb})
-    pd.DataFrame(summ).to_csv(tmp_path / "summary.tsv", sep="\t", index=False)
+    _write(targets.COMPARISON_SUMMARY, pd.DataFrame(summ), tmp_path / "summary.tsv")
     comp = pd.DataFrame({"motion": "flexion", "mode": "active", "x": [1.0, 2.0],
                          **{f"{k}_N_before": [10.0, 20.0] for k in ("Rx", "Ry", "Rz")},
                          **{f"{k}_N_after": [30.0, 50.0] for k in ("Rx", "Ry", "Rz")}})
-    comp.to_csv(tmp_path / "comp.tsv", sep="\t", index=False)
+    _write(targets.COMPARISON, comp, tmp_path / "comp.tsv")
     zone = []
     for motion, vals in (("abduction", [(30, 25.0, 10.0), (60, 35.0, 0.0), (90, 24.0, -5.0)]),
                          ("flexion", [(30, 30.0, 0.0), (60, 11.0, 5.0), (90, float("nan"), float("nan"))])):
@@ -37,13 +44,13 @@ def test_surgery_rows_read_the_summary_safe_zone_grid_and_load_tables(tmp_path):
                          "safe_fraction": 0.0 if np.isnan(p) else 0.5,
                          "max_grid_R_N": {30: 2000.0, 60: 900.0, 90: 1000.0}[angle],
                          "anatomical_R_N": (800.0 if motion == "abduction" else 900.0 + angle)})
-    pd.DataFrame(zone).to_csv(tmp_path / "zone.tsv", sep="\t", index=False)
+    _write(targets.SAFE_ZONE, pd.DataFrame(zone), tmp_path / "zone.tsv")
     grid = pd.DataFrame({"kind": ["grid", "grid_reference"], "mode": "active", "motion": "abduction",
                          "angle_deg": 30.0, "prolongation_axial_mm": [40.0, 0.0], "prolongation_lateral_mm": 0.0,
                          "R_N": [3200.0, 800.0]})
-    grid.to_csv(tmp_path / "grid.tsv", sep="\t", index=False)
+    _write(targets.GRID_LOAD, grid, tmp_path / "grid.tsv")
     for name, f in (("before", 200.0), ("after", 90.0)):
-        pd.DataFrame({"x": [1.0, 2.0], "F:DeltoideusScapula_M": f}).to_csv(tmp_path / f"{name}.tsv", sep="\t", index=False)
+        _write(targets.LOAD, pd.DataFrame({"x": [1.0, 2.0], "F:DeltoideusScapula_M": f}), tmp_path / f"{name}.tsv")
     rows = surgery_rows(summary_path=tmp_path / "summary.tsv", comparison_rtsa_path=tmp_path / "comp.tsv",
                         safe_zone_path=tmp_path / "zone.tsv", grid_path=tmp_path / "grid.tsv",
                         before_path=tmp_path / "before.tsv", after_path=tmp_path / "after.tsv",

@@ -129,13 +129,13 @@ class Table(str):
         return f"{self}: one row per {self.description}; columns {cols}"
 
     # ------------------------------------------------------------------------ the check
-    def _match(self, name: str) -> str | None:
-        """The declared column ``name`` is (itself, or the placeholder column it is one of)."""
+    def declared(self, name: str) -> str | None:
+        """The declared column ``name`` is (itself, or the placeholder column it is one of; None)."""
         if name in self._patterns:
             return name
-        for declared, rx in self._patterns.items():
+        for column, rx in self._patterns.items():
             if rx is not None and rx.fullmatch(name) and name not in self._patterns:
-                return declared
+                return column
         return None
 
     def problems(self, columns) -> list[str]:
@@ -144,7 +144,7 @@ class Table(str):
         out = []
         missing = [c for c, _ in self._columns
                    if self._patterns[c] is None and c not in self.optional and c not in columns]
-        unexpected = [c for c in columns if self._match(c) is None]
+        unexpected = [c for c in columns if self.declared(c) is None]
         repeated = sorted({c for c in columns if columns.count(c) > 1})
         if missing:
             out.append(f"missing {missing}")
@@ -154,7 +154,7 @@ class Table(str):
             out.append(f"repeated {repeated}")
         if not out and self.ordered:
             rank = {c: i for i, c in enumerate(self.columns)}
-            order = [rank[self._match(c)] for c in columns]
+            order = [rank[self.declared(c)] for c in columns]
             if order != sorted(order):
                 out.append(f"in another order than {self.columns}: {columns}")
         return out
@@ -171,7 +171,7 @@ class Table(str):
 
     def dtypes_of(self, columns) -> dict[str, str]:
         """Column -> declared dtype for a table of ``columns`` (placeholder columns resolved)."""
-        return {str(c): self.dtypes[m] for c in columns if (m := self._match(str(c))) is not None}
+        return {str(c): self.dtypes[m] for c in columns if (m := self.declared(str(c))) is not None}
 
     # --------------------------------------------------------------------- write and read
     def write(self, df: pd.DataFrame, path=None, float_format: str = "%.6g") -> Path:
@@ -199,15 +199,15 @@ class Table(str):
         if problems:
             raise InputDataError(source, f"not a table of the contract {self} (one row per {self.description}): "
                                          f"{'; '.join(problems)}")
-        declared = self.dtypes_of(header)
+        dtypes = self.dtypes_of(header)
         try:
-            df = read_tsv(source, dtype={c: _READ_AS[d] for c, d in declared.items() if d in _READ_AS}, **kwargs)
+            df = read_tsv(source, dtype={c: _READ_AS[d] for c, d in dtypes.items() if d in _READ_AS}, **kwargs)
         except (ValueError, TypeError) as exc:
             if isinstance(exc, InputDataError):
                 raise
             raise InputDataError(source, f"a column is not of its declared dtype ({self.describe_dtypes(header)}): "
                                          f"{exc}") from exc
-        for c, d in declared.items():
+        for c, d in dtypes.items():
             kind = df[c].dtype
             fine = (pd.api.types.is_numeric_dtype(kind) and not pd.api.types.is_bool_dtype(kind) if d == NUMBER
                     else _bool_or_blank(df[c]) if d == BOOL_OR_BLANK else True)
