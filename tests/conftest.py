@@ -1,6 +1,7 @@
 """Shared fixtures and helpers: the project root, the repository config (the single source of every
 setting) and objects built from it, a copy of the workflow in
-a temporary folder for end-to-end runs (so tests never touch the checkout's results/), and the
+a temporary folder for end-to-end runs (so tests never touch the checkout's results/), the results
+tables by their contracts (:func:`table`) and the figures' files (:func:`figure_file`), and the
 synthetic data that several test files build (a cohort table, small synthetic shoulders).
 
 Test modules import the helpers with ``from conftest import ...``, never from one another."""
@@ -157,6 +158,49 @@ def run_snakemake(workdir: Path, *args: str, check: bool = True, quiet: bool = T
     return proc
 
 
+def table(name: str, root: Path | None = None):
+    """A results table's contract (:class:`rtsa.io.Table`) by its name, as the document names it
+    (``"msk.SUMMARY"``, ``"verification.SENS_TABLE(analysis=rotation)"``: rtsa.report.tables),
+    below ``root`` (a workflow copy) when given: ``table("msk.SUMMARY", wd).read()``."""
+    from rtsa.report.tables import resolve
+
+    t = resolve(name)
+    return t if root is None else t.under(root)
+
+
+def round_trip(table, frame: pd.DataFrame, folder: Path) -> pd.DataFrame:
+    """``frame`` written through ``table``'s contract into ``folder`` (its wildcards filled in)
+    and read back with it: a producer's table checked against its declaration (the columns and
+    their order at writing, the dtypes at reading)."""
+    t = table.format(**{w: "x" for w in table.wildcards}).under(folder)
+    return t.read(t.write(frame))
+
+
+def as_table(table, frame: pd.DataFrame) -> pd.DataFrame:
+    """``frame`` (a test's few columns) made a table of ``table``'s contract: the columns it lacks
+    added, blank (text, numbers), 0 (whole numbers) or False, and all in the contract's order."""
+    fill = {"int64": 0, "number": 0, "bool": False}
+    have = {c: table.declared(c) for c in frame.columns}
+    unknown = [c for c, d in have.items() if d is None]
+    if unknown:
+        raise ValueError(f"{table}: the contract has no column {unknown}")
+    out = {}
+    for column, dtype in table.dtypes.items():
+        mine = [c for c, d in have.items() if d == column]
+        if mine:
+            out.update({c: frame[c].to_numpy() for c in mine})
+        elif "{" not in column and column not in table.optional:
+            out[column] = fill.get(dtype, np.nan)
+    return pd.DataFrame(out, index=frame.index)
+
+
+def figure_file(stem: str, fmt: str = "png") -> str:
+    """A figure's file as the workflow writes it (rtsa.figures.registry.FIGURES/<stem>.<fmt>)."""
+    from rtsa.figures.registry import FIGURES
+
+    return f"{FIGURES}/{stem}.{fmt}"
+
+
 @pytest.fixture()
 def workflow_copy(tmp_path):
     """Factory: ``workflow_copy(config)`` returns a folder holding a runnable copy of the workflow."""
@@ -175,7 +219,8 @@ SURGEONS = ["S1"] * 10 + ["S2"] * 9 + ["S3"] * 6 + ["S4"] * 5 + ["S5", "S6"]
 
 def make_synthetic_cohort(seed: int = 7, n: int = 32) -> pd.DataFrame:
     """32 shoulders like thesis 5.2: 6 indications (one with a single shoulder), 6 surgeons of whom
-    two operated once, a few eccentric glenospheres; prolongation depends on sex and surgeon."""
+    two operated once, a few eccentric glenospheres; prolongation depends on sex and surgeon. The
+    columns are the geometry stage's cohort table's (rtsa.geometry.targets.COHORT)."""
     rng = np.random.default_rng(seed)
     sex = np.array(["F"] * 22 + ["M"] * 10)[rng.permutation(n)]
     side = rng.choice(["L", "R"], n)
@@ -189,7 +234,7 @@ def make_synthetic_cohort(seed: int = 7, n: int = 32) -> pd.DataFrame:
     lateral = rng.normal(11.8, 4.5, n)
     cor_m, cor_i = rng.normal(19.9, 7.9, n), rng.normal(6.2, 7.4, n)
     ch_m, ch_i = rng.normal(4.2, 7.5, n), rng.normal(17.2, 9.8, n)
-    return pd.DataFrame({
+    cohort = pd.DataFrame({
         "shoulder_id": [f"P{i:02d}_{s}" for i, s in enumerate(side)], "patient_id": [f"P{i:02d}" for i in range(n)],
         "side": side, "sex": sex, "age_years": rng.normal(70, 8, n).round(0), "height_cm": height,
         "weight_kg": weight, "bmi_kg_m2": weight / (height / 100) ** 2, "indication": indication,
@@ -198,6 +243,12 @@ def make_synthetic_cohort(seed: int = 7, n: int = 32) -> pd.DataFrame:
         "prolongation_total_mm": np.hypot(axial, lateral), "change_medial_mm": ch_m, "change_inferior_mm": ch_i,
         "change_total_mm": np.hypot(ch_m, ch_i),
     })
+    # the fits' quality, as the geometry stage's cohort table has it (drawn last: the columns above
+    # stay as they were)
+    mag = rng.normal(12.0, 3.0, n)
+    return cohort.assign(magnification_preop_pct=mag, magnification_postop_pct=mag + rng.normal(0.5, 1.0, n),
+                         clavicle_ratio=rng.normal(1.0, 0.02, n), iou_preop=rng.uniform(0.93, 0.99, n),
+                         iou_postop=rng.uniform(0.93, 0.99, n), iou_clavicle=rng.uniform(0.93, 0.99, n))
 
 
 # ----------------------------------------------------------------- synthetic shoulders (stages 2-3)
