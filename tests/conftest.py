@@ -74,17 +74,22 @@ def geometry_settings(**override):
     return settings_from_config(project_config()["geometry"], **override)
 
 
-def geometry_config(**override) -> dict:
-    """config/config.yaml's ``geometry`` section with ``override`` (e.g. for ``geometry_run``)."""
-    return {**project_config()["geometry"], **override}
+def geometry_run(root=".", **override):
+    """The ``GeometryRun`` of config/config.yaml as the workflow builds it
+    (``rtsa.geometry.targets.geometry_run``), its ``geometry`` section with ``override``, the
+    sheet's files relative to ``root``."""
+    from dataclasses import replace
+
+    from rtsa.geometry import targets
+
+    cfg = project_config()
+    cfg["geometry"].update(override)
+    return replace(targets.geometry_run(cfg), root=str(root))
 
 
 def geometry_run_kw() -> dict:
-    """``run_shoulder``'s reader arguments as the geometry rule passes them from the config."""
-    cfg = project_config()
-    return {"threshold_hu": cfg["geometry"]["bone_threshold_hu"],
-            "radiograph_kw": {k: cfg["magnification"][k] for k in ("spacing_tag", "spacing_fallback",
-                                                                     "device_correction")}}
+    """``run_shoulder``'s reader arguments as every geometry job passes them from the config."""
+    return geometry_run().run_kw()
 
 
 def measure_study_kw() -> dict:

@@ -14,17 +14,12 @@ from pathlib import Path
 import pytest
 import snakemake.utils
 
+import rtsa.configcheck
 from conftest import ROOT, copy_workflow, load_config
 
 SRC = ROOT / "src" / "rtsa"
 TESTS = ROOT / "tests"
 SCHEMA_DIR = ROOT / "config" / "schema"
-# The sections the Snakefile validates with config/schema/<section>.schema.yaml (top level),
-# demo_<section>.schema.yaml (demo.<section>) and data_<section>.schema.yaml (data.<section>);
-# config.schema.yaml validates the whole file.
-SCHEMA_SECTIONS = ("plausibility", "geometry", "cohort", "verification", "sensitivity", "msk", "surgery", "report",
-                   "uncertainty")
-SCHEMA_PARENTS = {"": (), "demo_": ("demo",), "data_": ("data",)}
 # Target rules that only collect the outputs of other rules: no job runs for them, so they have
 # no log and no benchmark. Any other rule without shell/script/run must be listed here.
 COLLECTORS = {"all", "figures", "uncertainty", "centring"}
@@ -342,35 +337,33 @@ def test_the_structure_checks_catch_a_rule_without_log(parsed_broken):
 # ------------------------------------------------------------------------------ the config schemas
 
 
-def _section_of(schema: Path) -> tuple[str, ...] | None:
-    """The config keys a schema file validates, by the Snakefile's naming; None for no section."""
-    name = schema.name.removesuffix(".schema.yaml")
-    if name == "config":
-        return ()
-    for prefix, parents in SCHEMA_PARENTS.items():
-        section = name.removeprefix(prefix)
-        if name.startswith(prefix) and section in SCHEMA_SECTIONS:
-            return (*parents, section)
-    return None
-
-
+# The config keys each schema file validates, as rtsa.configcheck finds them from the file names
+# (config.schema.yaml the whole config, <section>, demo_<section>, data_<section>.schema.yaml).
 SCHEMA_FILES = sorted(SCHEMA_DIR.glob("*.schema.yaml"))
+SCHEMA_KEYS = {path.name: keys for path, keys in rtsa.configcheck.schema_sections(SCHEMA_DIR)}
 
 
 def test_every_schema_file_is_validated_by_the_workflow(parsed):
-    assert SCHEMA_FILES
+    assert SCHEMA_FILES and set(SCHEMA_KEYS) == {p.name for p in SCHEMA_FILES}
     assert {p.relative_to(ROOT).as_posix() for p in SCHEMA_FILES} - parsed.schemas == set()
 
 
 @pytest.mark.parametrize("schema", SCHEMA_FILES, ids=lambda p: p.name)
 def test_repository_config_is_valid_against_the_schema(schema):
-    keys = _section_of(schema)
-    assert keys is not None, f"{schema.name} is named after no section the Snakefile validates"
+    keys = SCHEMA_KEYS[schema.name]
     data = load_config()
     for key in keys:
         assert key in data, f"config.yaml has no {'.'.join(keys)} for {schema.name}"
         data = data[key]
     snakemake.utils.validate(copy.deepcopy(data), str(schema))
+
+
+def test_schema_files_are_found_by_their_names(tmp_path):
+    for name in ("config", "geometry", "demo_geometry", "data_msk"):
+        (tmp_path / f"{name}.schema.yaml").write_text("{}")
+    assert rtsa.configcheck.schema_sections(tmp_path) == [
+        (tmp_path / "config.schema.yaml", ()), (tmp_path / "data_msk.schema.yaml", ("data", "msk")),
+        (tmp_path / "demo_geometry.schema.yaml", ("demo", "geometry")), (tmp_path / "geometry.schema.yaml", ("geometry",))]
 
 
 # ------------------------------------------------------------------ each package's public face

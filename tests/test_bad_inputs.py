@@ -531,16 +531,12 @@ def test_bad_kinematics_file_is_an_error_naming_it(tmp_path, text, words):
 
 # ------------------------------------------------------------------------------ configuration
 def _config_error(change) -> str:
-    from rtsa.configcheck import ConfigError, cross_check, validate_node
+    from rtsa.configcheck import ConfigError, check_config
 
     config = project_config()
     change(config)
-    schemas = ROOT / "config" / "schema"
     with pytest.raises(ConfigError) as err:
-        validate_node(config, schemas / "config.schema.yaml")
-        for section in ("plausibility", "geometry", "cohort", "msk", "surgery"):
-            validate_node(config[section], schemas / f"{section}.schema.yaml", section)
-        cross_check(config)
+        check_config(config, ROOT / "config" / "schema")
     return str(err.value)
 
 
@@ -564,6 +560,11 @@ CONFIG_ERRORS = {
                                     "plausibility.height_cm"),
     "grid_stop_below_start": (lambda c: c["surgery"]["safe_zone"]["prolongation_mm"].update(start=10.0, stop=-10.0),
                               "stop -10.0 is below start 10.0"),
+    # a stage's own check (rtsa.<stage>.targets.config_problems), collected by rtsa.configcheck
+    "figure_trial_not_a_trial": (lambda c: c["msk"]["figure_trial"].update(abduction="abd09"),
+                                 "config msk.figure_trial.abduction: abd09 is not one of msk.trials"),
+    "safe_zone_trial_of_another_motion": (lambda c: c["surgery"]["safe_zone"]["trials"].update(abduction="flx01"),
+                                          "config surgery.safe_zone.trials.abduction: flx01 is a flexion trial"),
 }
 
 

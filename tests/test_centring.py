@@ -9,12 +9,11 @@ from types import SimpleNamespace
 import numpy as np
 import pandas as pd
 import pytest
-from conftest import MSK_DIR, MSK_MODEL, PUBLISHED_MAGNIFICATION_RANGE_PCT, project_config
+from conftest import MSK_DIR, MSK_MODEL, PUBLISHED_MAGNIFICATION_RANGE_PCT, geometry_run, project_config
 
 from rtsa.demo import films
 from rtsa.demo.generate import generate_geometry
 from rtsa.verification import centring
-from rtsa.verification.selection import geometry_run
 
 
 def _cfg(**override):
@@ -96,9 +95,7 @@ def test_summary_and_growth_with_the_correction():
 
 def test_one_demo_shoulder_at_two_centrings(tmp_path):
     cfg = project_config()
-    m = cfg["magnification"]
-    geo = dict(cfg["geometry"], magnification_range_pct=list(PUBLISHED_MAGNIFICATION_RANGE_PCT))
-    run = geometry_run(geo, None, radiograph_kw={k: m[k] for k in ("spacing_tag", "spacing_fallback", "device_correction")})
+    run = geometry_run(magnification_range_pct=list(PUBLISHED_MAGNIFICATION_RANGE_PCT))
     df = centring.shoulder_rows(cfg["demo"]["geometry"], cfg["demo"]["seed"], "G02", [0.0, 60.0], [1.0, 0.0], run,
                                 generate=generate_geometry, model_dir=str(MSK_DIR), model_file=MSK_MODEL.name, workdir=tmp_path,
                                 clavicle_depth_mm=20.0)

@@ -4,7 +4,6 @@ is a missing key - config/config.yaml is the single source of every value (no sc
 from __future__ import annotations
 
 import copy
-import re
 
 import pytest
 import yaml
@@ -12,6 +11,7 @@ from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
 from conftest import ROOT, project_config, run_snakemake
+from rtsa.configcheck import schema_sections
 
 SCHEMA = str(ROOT / "config" / "schema" / "config.schema.yaml")
 
@@ -57,26 +57,20 @@ def test_workflow_refuses_bad_config_and_missing_data_path(workflow_copy, repo_c
 SCHEMA_DIR = ROOT / "config" / "schema"
 
 
-def _snakefile_sections() -> list[str]:
-    """The sections the Snakefile validates with their own schema (its ``for _section in (...)``)."""
-    m = re.search(r"for _section in \(([^)]*)\)", (ROOT / "Snakefile").read_text())
-    return re.findall(r'"(\w+)"', m.group(1))
+def _schema_nodes(config: dict):
+    """(schema file, the config node it validates, dotted name) for every schema the workflow
+    applies (rtsa.configcheck.schema_sections: config.schema.yaml the whole config, then
+    <section>, demo_<section> and data_<section>.schema.yaml)."""
+    for path, keys in schema_sections(SCHEMA_DIR):
+        node = config
+        for key in keys:
+            node = node[key]
+        yield path, node, ".".join(keys)
 
 
 def _section_schemas(config: dict):
-    """(schema file, the config node it validates, dotted name) for every section schema the
-    Snakefile applies: <section>, demo_<section> and data_<section>.schema.yaml."""
-    for section in _snakefile_sections():
-        for prefix, parent, dotted in (("", config, ""), ("demo_", config["demo"], "demo."),
-                                       ("data_", config["data"], "data.")):
-            path = SCHEMA_DIR / f"{prefix}{section}.schema.yaml"
-            if path.exists():
-                yield path, parent[section], dotted + section
-
-
-def _schema_nodes(config: dict):
-    yield SCHEMA_DIR / "config.schema.yaml", config, ""
-    yield from _section_schemas(config)
+    """The section schemas of :func:`_schema_nodes` (all but config.schema.yaml)."""
+    return [(path, node, dotted) for path, node, dotted in _schema_nodes(config) if dotted]
 
 
 def _resolve(node: dict, root: dict) -> dict:
@@ -120,9 +114,10 @@ def _defaults(node, where=""):
             yield from _defaults(sub, f"{where}[{i}]")
 
 
-def test_every_schema_file_is_applied_by_the_snakefile():
-    applied = {p.name for p, _, _ in _schema_nodes(project_config())}
-    assert applied == {p.name for p in SCHEMA_DIR.glob("*.schema.yaml")}
+def test_every_schema_file_names_a_part_of_config_yaml():
+    # (that the workflow applies every one: tests/test_architecture.py)
+    applied = {p.name: dotted for p, _, dotted in _schema_nodes(project_config())}  # a KeyError names none
+    assert set(applied) == {p.name for p in SCHEMA_DIR.glob("*.schema.yaml")} and "geometry" in applied.values()
 
 
 def test_no_schema_sets_a_default():

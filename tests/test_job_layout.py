@@ -11,6 +11,7 @@ from collections import Counter
 import pytest
 
 from conftest import copy_workflow
+from rtsa import resources as RES
 from rtsa.msk import targets as msk_targets
 from rtsa.surgery import targets as surgery_targets
 from rtsa.surgery.states import fmt, grid_spec, grid_state
@@ -97,7 +98,7 @@ def test_rules_write_every_file_of_the_item_layout(workflow):
     assert len(_outputs(rules["surgery_load"])) == 2 * len(jobs)
     # the grid: its geometry jobs write, once each, every file the grid loads read
     grid = [r for name, r in rules.items() if name.startswith("surgery_grid_geometry_")]
-    assert len(grid) == surgery_targets.GRID_GEOMETRY_JOBS
+    assert len(grid) == RES.GRID_GEOMETRY_JOBS
     written = Counter(f for r in grid for f in _outputs(r))
     assert set(written.values()) == {1}
     read = {_plain(f) for f in rules["surgery_grid_load"].input if "{gtrial" in str(f)}

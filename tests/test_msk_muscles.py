@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from conftest import load_config, project_config
-from rtsa.msk import equilibrium, muscles as mu
+from rtsa.msk import MODELS, equilibrium, muscles as mu
 
 CONST = load_config()["msk"]["muscle_models"]
 # middle deltoid of Tab. 9 and a second, different muscle (vectorised over the last axis)
@@ -26,7 +26,7 @@ def tendon(strain):
     return (1.0 + np.asarray(strain, float))[..., None] * P.l_slack * np.ones(2)
 
 
-@pytest.mark.parametrize("name", mu.MODEL_NAMES)
+@pytest.mark.parametrize("name", MODELS)
 def test_ce_gives_fmax_at_optimal_length(name):
     f, df = model(name).ce(at(1.0))
     assert np.allclose(f, P.f_max)
@@ -81,7 +81,7 @@ def test_haeufle_points():
     assert np.allclose(m.see(tendon(u1 + c["dU_see_l"]))[0], 2 * df0)       # +dF0 over dU_l
 
 
-@pytest.mark.parametrize("name", mu.MODEL_NAMES)
+@pytest.mark.parametrize("name", MODELS)
 def test_derivatives_match_finite_differences(name):
     m = model(name)
     h = 1e-7
@@ -92,7 +92,7 @@ def test_derivatives_match_finite_differences(name):
         assert np.allclose(df, num, rtol=1e-4, atol=1e-3 * P.f_max.max()), fn.__name__
 
 
-@pytest.mark.parametrize("name", mu.MODEL_NAMES)
+@pytest.mark.parametrize("name", MODELS)
 def test_tendon_equilibrium_and_its_activation_gradient(name):
     m = model(name)
     rng = np.random.default_rng(1)
@@ -128,16 +128,16 @@ def test_curves_table_for_the_figures():
     tab9 = pd.DataFrame({"muscle": ["DeltoideusScapula_M"], "f_max_N": [2597.8], "l_opt_m": [0.0748],
                          "l_slack_m": [0.064], "pennation_deg": [5.0]})
     curves = project_config()["msk"]["curves"]
-    c = force_length_curves(tab9, "DeltoideusScapula_M", list(mu.MODEL_NAMES), CONST, curves["l_ce_range"],
+    c = force_length_curves(tab9, "DeltoideusScapula_M", list(MODELS), CONST, curves["l_ce_range"],
                             curves["strain_max"], points=41)
     assert set(c["element"]) == {"CE", "PEE", "total", "SEE"} and len(c) == 4 * 4 * 41
-    for name in mu.MODEL_NAMES:
+    for name in MODELS:
         d = c[(c.model == name) & (c.element != "SEE")].pivot(index="x", columns="element", values="force_N")
         assert np.allclose(d["total"], d["CE"] + d["PEE"])
         assert d["CE"].max() == pytest.approx(2597.8, rel=1e-3)
 
 
-@pytest.mark.parametrize("name", mu.MODEL_NAMES)
+@pytest.mark.parametrize("name", MODELS)
 def test_tendon_length_inverts_the_tendon_force(name):
     m = model(name)
     forces = np.linspace(0.0, 1.5, 31)[:, None] * P.f_max

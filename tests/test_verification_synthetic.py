@@ -11,7 +11,7 @@ import pytest
 
 from conftest import (
     cheap_settings,
-    geometry_config,
+    geometry_run,
     geometry_run_kw,
     load_config,
     synthetic_case,
@@ -20,7 +20,7 @@ from conftest import (
 )
 from rtsa.geometry.shoulder import measure_shoulder
 from rtsa.io.tables import read_json, write_json
-from rtsa.verification.selection import choose_shoulders, geometry_run, patient_labels
+from rtsa.verification.selection import choose_shoulders, patient_labels
 from rtsa.verification.virtual_surgery import (
     cut_config,
     shoulder_job,
@@ -118,8 +118,7 @@ def test_shoulder_job_reads_the_sheet_files_and_round_trips_json(tmp_path):
     sel = select_job(sheet, 1, 7)
     write_tsv(sel, tmp_path / "selection.tsv")
     sid = sel.shoulder_id[0]
-    run = geometry_run(geometry_config(**CHEAP_CFG), root=sheet.parent,
-                       radiograph_kw=geometry_run_kw()["radiograph_kw"])
+    run = geometry_run(sheet.parent, **CHEAP_CFG)
     out = shoulder_job(sheet, tmp_path / "selection.tsv", sid, run, CUT)
     write_json(out, tmp_path / "s.json")
     back = read_json(tmp_path / "s.json")

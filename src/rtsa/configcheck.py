@@ -1,17 +1,27 @@
-"""The configuration checked at workflow start, with concise messages (docs/reliability.md).
+"""The configuration checked at workflow start, in one place, with concise messages
+(docs/reliability.md). The Snakefile calls :func:`check_config` once, before any rule is read:
 
-* :func:`validate_node` - one config node against its JSON schema; every violation as one line
-  naming the key, the value and what is allowed (the schema's description), not the schema dump
-  that ``snakemake.utils.validate`` prints;
-* :func:`cross_check` - what a schema cannot say: the cohort table columns the cohort analyses
-  name, the length and order of ranges ([low, high] with low < high), grids that reach their stop.
+* the schemas: every file of config/schema/ validates its part of the config, found by its name
+  (:func:`schema_sections`: ``config.schema.yaml`` the whole config, ``<section>.schema.yaml``
+  the section, ``demo_<section>`` / ``data_<section>.schema.yaml`` ``demo.<section>`` /
+  ``data.<section>``); :func:`validate_node` reports every violation as one line naming the key,
+  the value and what is allowed (the schema's description), not the schema dump that
+  ``snakemake.utils.validate`` prints;
+* the cross-checks (:func:`cross_problems`): what a schema cannot say - the cohort table columns
+  the cohort analyses name, the length and order of ranges ([low, high] with low < high), grids
+  that reach their stop;
+* each stage's own checks: the ``config_problems(config)`` of every stage's targets module that
+  has one (:func:`stage_problems`; e.g. trials the msk and surgery sections name).
 
-Both raise :class:`ConfigError`; the Snakefile turns it into a WorkflowError before any job runs,
+All raise :class:`ConfigError`; the Snakefile turns it into a WorkflowError before any job runs,
 so a wrong setting is never reported later as bad data.
 """
 
 from __future__ import annotations
 
+import importlib
+import importlib.util
+import pkgutil
 from pathlib import Path
 
 import yaml
@@ -52,6 +62,26 @@ def schema_problems(node, schema: dict, where: str = "") -> list[str]:
         if len(line) > 300:
             line = line[:297] + "..."
         out.append(line + (f" ({allowed})" if allowed else ""))
+    return out
+
+
+#: schema file name prefix -> the config section its sections are below
+SCHEMA_PARENTS = {"demo_": "demo", "data_": "data"}
+SCHEMA_SUFFIX = ".schema.yaml"
+
+
+def schema_sections(schema_dir: str | Path) -> list[tuple[Path, tuple[str, ...]]]:
+    """Every schema file of ``schema_dir`` with the config keys of the node it validates, by the
+    file's name (module doc): ``()`` for config.schema.yaml (first), ``("geometry",)`` for
+    geometry.schema.yaml, ``("demo", "geometry")`` for demo_geometry.schema.yaml; then by name."""
+    out = []
+    for path in sorted(Path(schema_dir).glob(f"*{SCHEMA_SUFFIX}")):
+        name = path.name.removesuffix(SCHEMA_SUFFIX)
+        if name == "config":
+            out.insert(0, (path, ()))
+            continue
+        parent = next((p for prefix, p in SCHEMA_PARENTS.items() if name.startswith(prefix)), None)
+        out.append((path, (parent, name.split("_", 1)[1]) if parent else (name,)))
     return out
 
 
@@ -120,8 +150,8 @@ def cohort_column_problems(cfg: dict, columns) -> list[str]:
     return out
 
 
-def cross_check(config: dict) -> None:
-    """Config cross-checks a schema cannot express; ConfigError lists every problem."""
+def cross_problems(config: dict) -> list[str]:
+    """What a schema cannot express (module doc), one line per problem (empty = fine)."""
     from rtsa.geometry import COHORT_COLUMNS
 
     out: list[str] = []
@@ -136,5 +166,34 @@ def cross_check(config: dict) -> None:
         if g["stop"] < g["start"]:
             out.append(f"config {key}: stop {g['stop']!r} is below start {g['start']!r}")
     out += cohort_column_problems(config["cohort"], COHORT_COLUMNS)
+    return out
+
+
+def stage_targets() -> list:
+    """The targets module of every stage package of rtsa that has one (rtsa.<stage>.targets), by name."""
+    import rtsa
+
+    names = sorted(m.name for m in pkgutil.iter_modules(rtsa.__path__) if m.ispkg)
+    return [importlib.import_module(f"rtsa.{n}.targets") for n in names
+            if importlib.util.find_spec(f"rtsa.{n}.targets") is not None]
+
+
+def stage_problems(config: dict) -> list[str]:
+    """The problems every stage finds with its part of the config: the ``config_problems(config)``
+    of each targets module that defines one (a stage that does not run finds none)."""
+    return [line for targets in stage_targets() if hasattr(targets, "config_problems")
+            for line in targets.config_problems(config)]
+
+
+def check_config(config: dict, schema_dir: str | Path) -> None:
+    """The whole check at start (module doc): the schemas of ``schema_dir`` (an absent section is
+    validated as empty, so that its schema names the keys it lacks), then the cross-checks and
+    every stage's problems; the first failing schema, or every other problem, as a ConfigError."""
+    for path, keys in schema_sections(schema_dir):
+        node = config
+        for key in keys:
+            node = node.setdefault(key, {})
+        validate_node(node, path, ".".join(keys))
+    out = cross_problems(config) + stage_problems(config)
     if out:
         raise ConfigError("invalid configuration:\n" + "\n".join(out))

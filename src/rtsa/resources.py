@@ -1,10 +1,15 @@
 """Compute resources of the workflow's jobs, for a scheduler (SLURM) to pack them.
 
-Every rule declares ``threads``, ``resources: mem_mb`` (MB) and ``runtime`` (minutes); the
-fixed values are written in the rule files, those of the jobs that run the geometry method on
-one shoulder's CT series scale with the size of that series and are computed here. All come
-from measurement (docs/cluster.md): ``max_rss`` and wall time ``s`` of the benchmark files of a
-demo run, with headroom:
+Every rule declares ``threads``, ``resources: mem_mb`` (MB) and ``runtime`` (minutes), and,
+where the scheduler needs them, ``priority`` and ``group``; the rule files take every value from
+here: the fixed ones as named tiers (:data:`MEM_SMALL_MB` ..., :data:`RUNTIME_SHORT_MIN` ...), those
+of the jobs that run the geometry method on one shoulder's CT series as functions of the job
+(:func:`geometry_mem`, :func:`geometry_runtime`: they scale with the size of that series), the
+priorities (:data:`PRIORITY_CRITICAL_PATH` ...), the groups (:data:`GROUP_SHOULDER` ...) and the
+job layouts (how many jobs a stage's items are spread over: :data:`SENSITIVITY_JOBS_PER_SHOULDER`,
+:data:`GRID_GEOMETRY_JOBS`, :func:`sensitivity_parts`). All come from measurement
+(docs/cluster.md): ``max_rss`` and wall time ``s`` of the benchmark files of a demo run, with
+headroom:
 
 * memory: ``1.5 x max_rss + 450 MB``, up to a multiple of 256 MB. The 450 MB are the two
   Snakemake processes that a SLURM job runs around the rule's own process (the executor's job
@@ -131,3 +136,146 @@ def geometry_runtime_min(ct, demo_s: float) -> int:
 def sensitivity_cells_s(analysis: str, n_values: int) -> float:
     """Measured time of one shoulder's cells of ``analysis`` scaled to a grid of ``n_values``."""
     return SENSITIVITY_CELLS_S_PER_VALUE[analysis] * n_values
+
+
+# --------------------------------------------------------------------------- tiers of the fixed-size jobs
+# A rule whose job does not grow with its input asks for one of these (the least tier above
+# mem_mb(max_rss) / runtime_min(s) of its measured job, docs/cluster.md).
+#: table jobs that read and write a few small tables
+MEM_SMALL_MB = 768
+#: table jobs with the statistics or the OpenSim model loaded, the msk jobs, the draws
+MEM_MEDIUM_MB = 1024
+#: jobs holding images: the automatic reading, the geometry demo, the figure jobs
+MEM_LARGE_MB = 1536
+#: the document, the centring analysis's regenerated shoulders, OpenSim's own solver
+MEM_XLARGE_MB = 2048
+#: most jobs: the least wall time asked for
+RUNTIME_SHORT_MIN = MIN_RUNTIME_MIN
+#: the automatic reading of full-size images, the document
+RUNTIME_MEDIUM_MIN = 5
+#: the muscle models' feasibility study (on demand)
+RUNTIME_FEASIBILITY_MIN = 6
+#: OpenSim's StaticOptimization and JointReaction (on demand)
+RUNTIME_OPENSIM_MIN = 60
+
+
+# --------------------------------------------------------------------------- priorities
+# The scheduler starts the ready job of the highest priority first (docs/performance.md). The RTSA
+# stage waits for the cohort means (surgery_states reads the cohort statistics), so every job on
+# the path from the shoulders to it and the RTSA stage's own long jobs go first; the sensitivity
+# cells, the longest jobs of a run, next, before the figure and table jobs, so that the short jobs
+# fill the cores at the end; of the figure jobs the longest (the gallery, the stage jobs of many
+# figures) first, so that the short ones fill the other core instead of one of them running last.
+#: on the path to the cohort means and the RTSA stage
+PRIORITY_CRITICAL_PATH = 10
+#: the longest jobs off that path (the sensitivity cells)
+PRIORITY_LONG_JOBS = 5
+#: the longest figure jobs
+PRIORITY_LONG_FIGURES = 1
+#: every other job (Snakemake's default)
+PRIORITY_DEFAULT = 0
+#: a figures_<stage> job of at least this many figures is one of the longest figure jobs
+FIGURE_JOB_FIRST = 10
+
+
+def figure_job_priority(n_figures: int) -> int:
+    """The priority of a stage's figure job that draws ``n_figures`` figures."""
+    return PRIORITY_LONG_FIGURES if n_figures >= FIGURE_JOB_FIRST else PRIORITY_DEFAULT
+
+
+# --------------------------------------------------------------------------- groups (SLURM)
+# Small jobs of one kind run together in one cluster job (profiles/slurm/config.yaml gives each
+# group its components; docs/cluster.md). A job behind a checkpoint is never grouped (Snakemake 9:
+# a grouped job whose input waits on a checkpoint is not registered with its group when the
+# checkpoint re-plans the DAG).
+#: the per-shoulder geometry jobs
+GROUP_SHOULDER = "shoulder"
+#: the muscle-path exports and joint-load solves of the msk and surgery stages
+GROUP_MSK = "msk"
+#: the safe-zone grid's geometry jobs
+GROUP_GRID = "grid"
+#: the figure jobs of the stages
+GROUP_FIGURES = "figures"
+
+
+# --------------------------------------------------------------------------- job layouts
+#: jobs each drawn shoulder's sensitivity analyses are spread over (:func:`sensitivity_parts`): a
+#: job layout, not a setting of the analyses (docs/performance.md)
+SENSITIVITY_JOBS_PER_SHOULDER = 2
+#: jobs the safe-zone grid's geometry is spread over (rows dealt out in order, the reference with
+#: the last; rtsa.surgery.targets.grid_geometry_parts): a job layout, not a setting of the
+#: analysis. Each grid row takes ~2.5 s of CPU (18 exports of ~0.13 s), a job's start-up ~1.3 s;
+#: two jobs keep two cores busy (docs/performance.md)
+GRID_GEOMETRY_JOBS = 2
+
+
+def sensitivity_parts(analyses, grids, n: int) -> list[list[str]]:
+    """``analyses`` in at most ``n`` non-empty parts of about equal measured time (the longest
+    first onto the least loaded part, :func:`sensitivity_cells_s` of each analysis's grid in
+    ``grids``), each part in the order of ``analyses``."""
+    analyses = list(analyses)
+    load = [[0.0, []] for _ in range(max(1, min(n, len(analyses))))]
+    cost = {a: sensitivity_cells_s(a, len(grids[a])) for a in analyses}
+    for a in sorted(analyses, key=lambda a: -cost[a]):
+        part = min(load, key=lambda p: p[0])
+        part[0] += cost[a]
+        part[1].append(a)
+    return [[a for a in analyses if a in p[1]] for p in load if p[1]] or [[]]
+
+
+# --------------------------------------------------------------------------- resources of one shoulder's job
+# The jobs that run the geometry method on one shoulder (rtsa.geometry) ask for memory and wall
+# time by the size of its CT series; Snakemake calls these functions with the job's wildcards and
+# input once they are known (before the checked sheet exists, the demo's size is assumed).
+def ct_input(wildcards, input) -> str:
+    """The CT series among a job's inputs (``ct``; "" while the checked sheet that names it is not
+    written: a plan made before the geometry_sheet checkpoint)."""
+    return input.get("ct", "")
+
+
+def sheet_ct(wildcards, input) -> str:
+    """The CT series of the job's ``{shoulder}`` in its checked-sheet input (``sheet``)."""
+    return ct_of(input.sheet, wildcards.shoulder)
+
+
+def largest_sheet_ct(wildcards, input) -> str:
+    """The largest CT series of the job's checked-sheet input (``sheet``)."""
+    return largest_ct(input.sheet)
+
+
+def geometry_mem(ct):
+    """The ``mem_mb`` of a geometry job whose CT series ``ct(wildcards, input)`` gives
+    (:func:`ct_input`, :func:`sheet_ct`, :func:`largest_sheet_ct`)."""
+    def mem_mb(wildcards, input):
+        return geometry_mem_mb(ct(wildcards, input))
+    return mem_mb
+
+
+def geometry_runtime(ct, seconds: float):
+    """The ``runtime`` of a geometry job measured at ``seconds`` on the demo, on the CT series
+    ``ct(wildcards, input)`` gives."""
+    def runtime(wildcards, input):
+        return geometry_runtime_min(ct(wildcards, input), seconds)
+    return runtime
+
+
+def figures_runtime(wildcards, input) -> int:
+    """The ``runtime`` of a job that draws one figure per input file (the per-shoulder gallery)."""
+    return runtime_min(FIGURE_S * len(input))
+
+
+def centring_shoulder_runtime_min(n_grid: int) -> int:
+    """The wall time of one shoulder's centring analysis: its films regenerated and measured for
+    the default and each of the ``n_grid`` centring differences, the point-source versions also
+    with the corrected refit."""
+    return runtime_min(CENTRING_VERSION_S * (1 + 2 * n_grid))
+
+
+def sensitivity_cells_runtime(analyses, grids):
+    """The ``runtime`` of a sensitivity cells job of ``analyses`` (a list, or None: the job's
+    ``{analysis}``) with the values of ``grids``, on its shoulder's CT series."""
+    def runtime(wildcards, input):
+        names = analyses if analyses is not None else [wildcards.analysis]
+        seconds = sum(sensitivity_cells_s(a, len(grids[a])) for a in names)
+        return geometry_runtime_min(sheet_ct(wildcards, input), seconds)
+    return runtime

@@ -18,11 +18,11 @@ rule cohort_statistics:
     params:
         cfg=config["cohort"],
     localrule: True
-    priority: 10  # the RTSA stage (surgery_states) reads these statistics (docs/performance.md)
+    priority: RES.PRIORITY_CRITICAL_PATH  # the RTSA stage (surgery_states) reads these statistics
     threads: 1
     resources:
-        mem_mb=1024,
-        runtime=2,
+        mem_mb=RES.MEM_MEDIUM_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
     log:
         "logs/cohort/statistics.log",
     benchmark:

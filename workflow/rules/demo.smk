@@ -18,8 +18,8 @@ rule demo_magnification:
     localrule: True
     threads: 1
     resources:
-        mem_mb=768,
-        runtime=2,
+        mem_mb=RES.MEM_SMALL_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
     log:
         "logs/demo/magnification.log",
     benchmark:
@@ -43,8 +43,8 @@ rule demo_geometry:
         model_file=config["data"]["msk"]["model_file"],
     threads: 1
     resources:
-        mem_mb=1536,
-        runtime=2,
+        mem_mb=RES.MEM_LARGE_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
     log:
         "logs/demo/geometry.log",
     benchmark:

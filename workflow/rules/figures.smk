@@ -6,7 +6,6 @@
 # figure jobs and the document, nothing else.
 
 FIGURE_LIST = figure_registry.figures(config)
-FIGURE_JOB_FIRST = 10  # figures in a stage job from which it is scheduled before the others
 
 
 for _stage, _figs in figure_registry.stage_jobs(FIGURE_LIST).items():
@@ -15,21 +14,21 @@ for _stage, _figs in figure_registry.stage_jobs(FIGURE_LIST).items():
         name:
             f"figures_{_stage}"
         input:
-            **{figure_registry.job_input_name(f, k): v for f in _figs for k, v in f.inputs.items()},
+            **figure_registry.job_inputs(_figs),
         output:
-            **{f.stem: report(fig(f.stem), caption=f"../../{f.caption}", category=f.category) for f in _figs},
+            **{f.stem: report(figure_registry.files(config, f.stem), caption=f"../../{f.caption}", category=f.category)
+               for f in _figs},
         params:
-            figures=[figure_registry.job_spec(f) for f in _figs],
+            figures=figure_registry.job_specs(_figs),
             style=config["figures"],
         # on a cluster, one job can run several stages' figure jobs (--group-components figures=N)
         group:
-            "figures"
-        # the two jobs of many figures (msk, surgery: about 15 s of CPU each) start first, so that
-        # the short ones and the gallery fill the other core instead of one of them running last
-        priority: 1 if len(_figs) >= FIGURE_JOB_FIRST else 0
+            RES.GROUP_FIGURES
+        # the jobs of many figures (msk, surgery: about 15 s of CPU each) start first
+        priority: RES.figure_job_priority(len(_figs))
         threads: 1
         resources:
-            mem_mb=1536,
+            mem_mb=RES.MEM_LARGE_MB,
             runtime=RES.runtime_min(RES.FIGURE_S * len(_figs)),
         log:
             f"logs/figures/{_stage}.log",
@@ -39,4 +38,4 @@ for _stage, _figs in figure_registry.stage_jobs(FIGURE_LIST).items():
             "../scripts/figure.py"
 
 
-register(figures=[f.stem for f in FIGURE_LIST if f.enabled])
+register(figures=figure_registry.enabled_stems(FIGURE_LIST))

@@ -1,13 +1,13 @@
 # Stage 2: per-shoulder geometry from CT and radiographs (thesis 4.2.3-4.2.10, 5.2; docs/geometry.md).
 # One job per shoulder (results/geometry/{shoulder}/), so editing one shoulder's segmentation
 # re-runs that shoulder and the cohort tables only.
+# Every job that runs the method passes the one GEOMETRY_RUN (common.smk): settings, CT threshold,
+# DICOM spacing, the magnification statistics when the config leaves the scan range empty.
 GEO = geometry_targets
 try:
     GEO_SHEET_IN = geometry_targets.sheet_input(config)
 except FileNotFoundError as exc:
     raise WorkflowError(str(exc))
-# how every job that runs the method runs it (stage 3 uses the same): settings, CT threshold, DICOM spacing
-GEO_RUN = geometry_targets.run_params(config)
 
 
 wildcard_constraints:
@@ -25,8 +25,8 @@ checkpoint geometry_sheet:
     localrule: True
     threads: 1
     resources:
-        mem_mb=768,
-        runtime=2,
+        mem_mb=RES.MEM_SMALL_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
     log:
         "logs/geometry/sheet.log",
     benchmark:
@@ -37,19 +37,19 @@ checkpoint geometry_sheet:
 
 rule geometry_shoulder:
     input:
-        unpack(_shoulder_inputs),
+        unpack(shoulder_inputs),
     output:
         json=GEO.SHOULDER_JSON,
         stl=GEO.SHOULDER_STL,
     params:
-        row=_shoulder_row,
-        **GEO_RUN,
-    group: "shoulder"
-    priority: 10  # on the path to the cohort means and the RTSA stage (docs/performance.md)
+        row=shoulder_row,
+        **GEOMETRY_RUN.params(),
+    group: RES.GROUP_SHOULDER
+    priority: RES.PRIORITY_CRITICAL_PATH
     threads: 1
     resources:
-        mem_mb=lambda wc, input: RES.geometry_mem_mb(_ct(input)),
-        runtime=lambda wc, input: RES.geometry_runtime_min(_ct(input), RES.GEOMETRY_SHOULDER_S),
+        mem_mb=RES.geometry_mem(RES.ct_input),
+        runtime=RES.geometry_runtime(RES.ct_input, RES.GEOMETRY_SHOULDER_S),
     log:
         "logs/geometry/{shoulder}.log",
     benchmark:
@@ -61,16 +61,16 @@ rule geometry_shoulder:
 rule geometry_search_check:
     """The first included shoulder with the pruned and with the exhaustive search."""
     input:
-        unpack(_shoulder_inputs),
+        unpack(shoulder_inputs),
     output:
         report(GEO.SEARCH_CHECK, caption="../report/geometry_search_check.rst", category="Validation"),
     params:
-        row=_shoulder_row,
-        **GEO_RUN,
+        row=shoulder_row,
+        **GEOMETRY_RUN.params(),
     threads: 1
     resources:
-        mem_mb=lambda wc, input: RES.geometry_mem_mb(_ct(input)),
-        runtime=lambda wc, input: RES.geometry_runtime_min(_ct(input), RES.GEOMETRY_SEARCH_CHECK_S),
+        mem_mb=RES.geometry_mem(RES.ct_input),
+        runtime=RES.geometry_runtime(RES.ct_input, RES.GEOMETRY_SEARCH_CHECK_S),
     log:
         "logs/geometry/search_check.log",
     benchmark:
@@ -87,11 +87,11 @@ rule geometry_cohort:
         cohort=report(GEO.COHORT, caption="../report/geometry_cohort.rst", category="5.2 Geometry"),
         exclusions=report(GEO.EXCLUSIONS, caption="../report/geometry_exclusions.rst", category="5.2 Geometry"),
     localrule: True
-    priority: 10  # on the path to the cohort means and the RTSA stage (docs/performance.md)
+    priority: RES.PRIORITY_CRITICAL_PATH
     threads: 1
     resources:
-        mem_mb=1024,
-        runtime=2,
+        mem_mb=RES.MEM_MEDIUM_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
     log:
         "logs/geometry/cohort.log",
     benchmark:
@@ -109,8 +109,8 @@ rule geometry_validation:
     localrule: True
     threads: 1
     resources:
-        mem_mb=1024,
-        runtime=2,
+        mem_mb=RES.MEM_MEDIUM_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
     log:
         "logs/geometry/validation.log",
     benchmark:
@@ -130,7 +130,7 @@ rule geometry_gallery:
     output:
         gallery=report(
             directory(GEO.GALLERY),
-            patterns=[f"{{shoulder}}.{fmt}" for fmt in config["figures"]["formats"]],
+            patterns=GEO.gallery_patterns(config),
             caption="../report/geometry_shoulder_complex.rst",
             category="5.2 Geometry",
             subcategory="Shoulder complex",
@@ -139,14 +139,12 @@ rule geometry_gallery:
     params:
         stem=lambda wc: GEO.SHOULDER_FIGURE,  # a function: its {shoulder} is not a wildcard of the job
         style=config["figures"],
-    # no `group:` - a grouped job whose input waits on a checkpoint is not registered with its group
-    # when the checkpoint re-plans the DAG (Snakemake 9: KeyError in DAG.update_ready on the
-    # SLURM profile); it is one job anyway
-    priority: 1  # with the msk and surgery figure jobs: the longest figure jobs first (docs/performance.md)
+    # no `group:` - behind a checkpoint (rtsa.resources, "groups"); it is one job anyway
+    priority: RES.PRIORITY_LONG_FIGURES
     threads: 1
     resources:
-        mem_mb=768,
-        runtime=lambda wc, input: RES.runtime_min(RES.FIGURE_S * len(input)),
+        mem_mb=RES.MEM_SMALL_MB,
+        runtime=RES.figures_runtime,
     log:
         "logs/figures/geometry_gallery.log",
     benchmark:
@@ -155,4 +153,4 @@ rule geometry_gallery:
         "../scripts/geometry_gallery.py"
 
 
-register(outputs=GEO.outputs(config), raw=[str(Path(GEO_SHEET_IN).parent)])
+register(outputs=GEO.outputs(config), raw=GEO.raw_inputs(config))

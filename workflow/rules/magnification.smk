@@ -22,8 +22,8 @@ rule magnification_autoread:
     resources:
         # demo: 259 MB, 39 s for 98 images of 512 x 512; full-size images (2667 x 1945) take 0.5-0.9 s each
         # (tools/benchmark_autoread.py), so 98 of them about 90 s
-        mem_mb=1536,
-        runtime=5,
+        mem_mb=RES.MEM_LARGE_MB,
+        runtime=RES.RUNTIME_MEDIUM_MIN,
     log:
         "logs/magnification/autoread.log",
     benchmark:
@@ -57,8 +57,8 @@ rule magnification_measure:
         plausibility=config["plausibility"],
     threads: 1
     resources:
-        mem_mb=768,
-        runtime=2,
+        mem_mb=RES.MEM_SMALL_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
     log:
         "logs/magnification/measure.log",
     benchmark:
@@ -79,8 +79,8 @@ rule magnification_icc:
     localrule: True
     threads: 1
     resources:
-        mem_mb=1024,
-        runtime=2,
+        mem_mb=RES.MEM_MEDIUM_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
     log:
         "logs/magnification/icc.log",
     benchmark:
@@ -100,8 +100,8 @@ rule magnification_agreement_auto:
     localrule: True
     threads: 1
     resources:
-        mem_mb=1024,
-        runtime=2,
+        mem_mb=RES.MEM_MEDIUM_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
     log:
         "logs/magnification/agreement_auto.log",
     benchmark:
@@ -125,8 +125,8 @@ rule magnification_statistics:
     localrule: True
     threads: 1
     resources:
-        mem_mb=1024,
-        runtime=2,
+        mem_mb=RES.MEM_MEDIUM_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
     log:
         "logs/magnification/statistics.log",
     benchmark:
@@ -144,8 +144,8 @@ rule magnification_validation:
     localrule: True
     threads: 1
     resources:
-        mem_mb=1024,
-        runtime=2,
+        mem_mb=RES.MEM_MEDIUM_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
     log:
         "logs/magnification/validation.log",
     benchmark:

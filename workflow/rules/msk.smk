@@ -3,14 +3,11 @@
 # See docs/msk.md. The model and trials are third-party data read from data.msk.model_dir.
 MSK = msk_targets
 MSK_CFG = config["msk"]
-MSK_MODEL = msk_targets.model_file(config)
 MSK_TRIALS = list(MSK_CFG["trials"])
-MSK_SOLVER = msk_targets.solver_params(config)  # how every joint-load job solves
+MSK_SOLVER = MSK.solver_params(config)  # how every joint-load job solves
 # MSK_LOAD_MODELS (common.smk): the models each msk_load job solves
 
-_msk_problems = msk_targets.config_problems(config) if msk_enabled() else []
-if _msk_problems:
-    raise WorkflowError("msk stage: " + "\n".join(_msk_problems))
+# msk_model (common.smk): the model file as an input function that explains missing OpenSim data
 
 
 rule msk_geometry:
@@ -31,11 +28,11 @@ rule msk_geometry:
         max_frames=MSK_CFG["max_frames"],
         arm_bodies=MSK_CFG["arm_bodies"],
         coordinate_margin_deg=config["plausibility"]["coordinate_margin_deg"],
-    group: "msk"
+    group: RES.GROUP_MSK
     threads: 1
     resources:
-        mem_mb=1024,
-        runtime=2,
+        mem_mb=RES.MEM_MEDIUM_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
     log:
         "logs/msk/geometry/{state}/{trial}.log",
     benchmark:
@@ -59,8 +56,8 @@ rule msk_parameters:
     localrule: True
     threads: 1
     resources:
-        mem_mb=1024,
-        runtime=2,
+        mem_mb=RES.MEM_MEDIUM_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
     log:
         "logs/msk/parameters.log",
     benchmark:
@@ -80,8 +77,8 @@ rule msk_motions:
     localrule: True
     threads: 1
     resources:
-        mem_mb=1024,
-        runtime=2,
+        mem_mb=RES.MEM_MEDIUM_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
     log:
         "logs/msk/motions.log",
     benchmark:
@@ -103,8 +100,8 @@ rule msk_curves:
     localrule: True
     threads: 1
     resources:
-        mem_mb=768,
-        runtime=2,
+        mem_mb=RES.MEM_SMALL_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
     log:
         "logs/msk/curves.log",
     benchmark:
@@ -130,11 +127,11 @@ rule msk_load:
         models=MSK_LOAD_MODELS,
         tables=lambda w: MSK.LOAD,  # a pattern the script fills in (a function: not expanded here)
         **MSK_SOLVER,
-    group: "msk"
+    group: RES.GROUP_MSK
     threads: 1
     resources:
-        mem_mb=1024,
-        runtime=2,
+        mem_mb=RES.MEM_MEDIUM_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
     log:
         "logs/msk/load/{state}/{trial}.log",
     benchmark:
@@ -154,8 +151,8 @@ rule msk_load_summary:
     localrule: True
     threads: 1
     resources:
-        mem_mb=768,
-        runtime=2,
+        mem_mb=RES.MEM_SMALL_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
     log:
         "logs/msk/load_summary.log",
     benchmark:
@@ -181,8 +178,8 @@ rule msk_published_comparison:
     localrule: True
     threads: 1
     resources:
-        mem_mb=768,
-        runtime=2,
+        mem_mb=RES.MEM_SMALL_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
     log:
         "logs/msk/published_comparison.log",
     benchmark:
@@ -191,9 +188,7 @@ rule msk_published_comparison:
         "../scripts/msk_published_comparison.py"
 
 
-if msk_enabled():
-
-    register(outputs=MSK.outputs(config), raw=MSK.raw_inputs(config))
+register(outputs=MSK.all_outputs(config), raw=MSK.all_raw_inputs(config))
 
 
 # --------------------------------------------------------------------------- on demand
@@ -201,7 +196,7 @@ rule msk_feasibility:
     """Which msk.muscle_parameters setting lets each muscle model carry every active frame
     without reserve actuators (not part of `all`)."""
     input:
-        model=MSK_MODEL,
+        model=MSK.model_file(config),
         geometry=expand(MSK.GEOMETRY, state="anatomical", trial=MSK_TRIALS),
         muscles=MSK_CFG["muscle_table"],
         segments=MSK.TAB10,
@@ -212,8 +207,8 @@ rule msk_feasibility:
         **MSK_SOLVER,
     threads: 1
     resources:
-        mem_mb=1024,
-        runtime=6,
+        mem_mb=RES.MEM_MEDIUM_MB,
+        runtime=RES.RUNTIME_FEASIBILITY_MIN,
     log:
         "logs/msk/feasibility.log",
     benchmark:
@@ -242,12 +237,12 @@ rule msk_opensim_comparison:
         model_name=MSK_OSIM["model"],
         convergence=MSK_OSIM["convergence_tolerance"],
         max_frames=MSK_OSIM["max_frames"],
-        workdir=f"{MSK.MSK}/opensim/work",
+        workdir=MSK.OPENSIM_WORK,
         **MSK_SOLVER,
     threads: 1
     resources:
-        mem_mb=2048,
-        runtime=60,
+        mem_mb=RES.MEM_XLARGE_MB,
+        runtime=RES.RUNTIME_OPENSIM_MIN,
     log:
         "logs/msk/opensim_comparison.log",
     benchmark:

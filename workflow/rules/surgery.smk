@@ -1,43 +1,29 @@
 # Stage 6: virtual RTSA and the safe zone of humerus prolongation (thesis 4.6, 5.5-5.6).
 # See docs/surgery.md. Model states are edit lists of rtsa.surgery.edits, written with their
-# parameters (and the source of the RTSA numbers) to results/surgery/states.tsv; geometry and
+# parameters (and the source of the RTSA numbers) to results/surgery/states.tsv; muscle paths and
 # joint load run the msk stage's scripts (msk_geometry.py, msk_load.py) on those states, all
-# full-trial states in one job each (docs/performance.md).
-from rtsa.surgery import fmt as _fmt, grid_spec as _grid_spec
-
+# full-trial states in one job each (docs/performance.md). The msk stage's model, trials, tables
+# and solver settings come through rtsa.surgery.targets.
 SURG = surgery_targets
 SURG_MSK_CFG = config["msk"]
-SURG_MODEL = msk_targets.model_file(config)
 SURG_CFG = config["surgery"]
-SURG_SZ = SURG_CFG["safe_zone"]
-SURG_GRID_T = list(SURG_SZ["trials"].values())
-SURG_PROL, SURG_LAT = _grid_spec(SURG_CFG)
-SURG_PROL_NAMES = [_fmt(p) for p in SURG_PROL]
-SURG_LAT_NAMES = [_fmt(v) for v in SURG_LAT]
 SURG_FULL_JOBS = SURG.full_jobs(config)  # (state, trial) of the full-trial exports
-SURG_GRID_FILES = [msk_targets.trial_file(config, t) for t in SURG_GRID_T]
-SURG_GRID_AXES = {t: msk_targets.x_axis(config, t) for t in SURG_GRID_T}
-SURG_ANGLES = {"angles": SURG_SZ["angles_deg"], "tolerance": SURG_SZ["angle_tolerance_deg"]}
-
-_surg_problems = SURG.config_problems(config) if msk_enabled() else []
-if _surg_problems:
-    raise WorkflowError("surgery stage: " + "\n".join(_surg_problems))
 
 
 rule surgery_states:
     """Every model state of the stage with its edits and the source of the RTSA numbers."""
     input:
-        statistics=SURG.statistics_input(config, cohort_targets.STATISTICS),
+        statistics=SURG.statistics_input(config),
     output:
         report(SURG.STATES, caption="../report/surgery_states.rst", category="5.5 Virtual RTSA"),
     params:
         cfg=SURG.state_config(config),
     localrule: True
-    priority: 10  # on the path to the cohort means and the RTSA stage (docs/performance.md)
+    priority: RES.PRIORITY_CRITICAL_PATH
     threads: 1
     resources:
-        mem_mb=768,
-        runtime=2,
+        mem_mb=RES.MEM_SMALL_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
     log:
         "logs/surgery/states.log",
     benchmark:
@@ -50,22 +36,22 @@ rule surgery_geometry:
     """Muscle geometry of the full trials of every RTSA-related model state (no_rc, rtsa, Fig. 107),
     one job (each export ~0.5 s, a job's start-up ~1 s)."""
     input:
-        model=SURG_MODEL,
-        trials=[msk_targets.trial_file(config, t) for _, t in SURG_FULL_JOBS],
+        model=SURG.model_file(config),
+        trials=SURG.full_trial_files(config),
         states=SURG.STATES,
     output:
-        [SURG.GEOMETRY.format(state=s, trial=t) for s, t in SURG_FULL_JOBS],
+        SURG.full_geometry_outputs(config),
     params:
         jobs=SURG_FULL_JOBS,
-        **msk_targets.geometry_params(config, [t for _, t in SURG_FULL_JOBS]),
+        **SURG.full_geometry_params(config),
         max_frames=SURG_MSK_CFG["max_frames"],
         arm_bodies=SURG_MSK_CFG["arm_bodies"],
         coordinate_margin_deg=config["plausibility"]["coordinate_margin_deg"],
-    group: "msk"
-    priority: 10  # on the path to the cohort means and the RTSA stage (docs/performance.md)
+    group: RES.GROUP_MSK
+    priority: RES.PRIORITY_CRITICAL_PATH
     threads: 1
     resources:
-        mem_mb=1024,
+        mem_mb=RES.MEM_MEDIUM_MB,
         runtime=RES.runtime_min(RES.MSK_GEOMETRY_S * len(SURG_FULL_JOBS)),
     log:
         "logs/surgery/geometry.log",
@@ -78,21 +64,21 @@ rule surgery_geometry:
 rule surgery_load:
     """Active and passive GH load of every RTSA-related state and trial (surgery.model), one job."""
     input:
-        geometry=[SURG.GEOMETRY.format(state=s, trial=t) for s, t in SURG_FULL_JOBS],
-        muscles=msk_targets.TAB09,
-        segments=msk_targets.TAB10,
+        geometry=SURG.full_geometry_outputs(config),
+        muscles=SURG.MSK_MUSCLES,
+        segments=SURG.MSK_SEGMENTS,
     output:
-        msk_targets.job_load_tables(SURG.LOAD, SURG_FULL_JOBS, [SURG_CFG["model"]]),
+        SURG.full_load_outputs(config),
     params:
         jobs=SURG_FULL_JOBS,
         models=[SURG_CFG["model"]],
         tables=lambda w: SURG.LOAD,  # a pattern the script fills in
-        **msk_targets.solver_params(config),
-    group: "msk"
-    priority: 10  # on the path to the cohort means and the RTSA stage (docs/performance.md)
+        **SURG.solver_params(config),
+    group: RES.GROUP_MSK
+    priority: RES.PRIORITY_CRITICAL_PATH
     threads: 1
     resources:
-        mem_mb=1024,
+        mem_mb=RES.MEM_MEDIUM_MB,
         runtime=RES.runtime_min(RES.MSK_LOAD_S * len(SURG_FULL_JOBS)),
     log:
         "logs/surgery/load.log",
@@ -103,29 +89,29 @@ rule surgery_load:
 
 
 # --------------------------------------------------------------------------- safe-zone grid
-# the grid's rows and its reference spread over a few jobs (rtsa.surgery.targets.grid_geometry_parts)
-for _k, _part in enumerate(SURG.grid_geometry_parts(config), start=1):
+# the grid's rows and its reference spread over RES.GRID_GEOMETRY_JOBS jobs (rtsa.surgery.targets.grid_geometry_parts)
+for _k, _part in enumerate(SURG.grid_geometry_parts(config, RES.GRID_GEOMETRY_JOBS), start=1):
 
     rule:
         name:
             f"surgery_grid_geometry_{_k}"
         input:
-            model=SURG_MODEL,
-            trials=SURG_GRID_FILES,
+            model=SURG.model_file(config),
+            trials=SURG.grid_trial_files(config),
             states=SURG.STATES,
         output:
             [path for _, _, path in _part],
         params:
             jobs=[(state, trial) for state, trial, _ in _part],
-            x_axis=SURG_GRID_AXES,
+            x_axis=SURG.grid_x_axes(config),
             arm_bodies=SURG_MSK_CFG["arm_bodies"],
-            **SURG_ANGLES,
-        group: "grid"
-        priority: 10  # on the path to the cohort means and the RTSA stage (docs/performance.md)
+            **SURG.grid_angles(config),
+        group: RES.GROUP_GRID
+        priority: RES.PRIORITY_CRITICAL_PATH
         threads: 1
         resources:
-            mem_mb=1024,
-            runtime=RES.runtime_min(RES.GRID_ROW_S * len(_part) / (len(SURG_LAT) * len(SURG_GRID_T))),
+            mem_mb=RES.MEM_MEDIUM_MB,
+            runtime=RES.runtime_min(RES.GRID_ROW_S * SURG.grid_part_rows(config, _part)),
         log:
             f"logs/surgery/grid/geometry_{_k}.log",
         benchmark:
@@ -137,24 +123,23 @@ for _k, _part in enumerate(SURG.grid_geometry_parts(config), start=1):
 rule surgery_grid_load:
     """Active and passive GH load of every grid state and of the reference at the angles, one trial."""
     input:
-        geometry=[SURG.GRID_REFERENCE.replace("{trial}", "{gtrial}")]
-        + expand(SURG.GRID_ROW, prol=SURG_PROL_NAMES, lat=SURG_LAT_NAMES, trial="{gtrial}"),
+        geometry=SURG.grid_load_geometry(config),
         states=SURG.STATES,
-        muscles=msk_targets.TAB09,
-        segments=msk_targets.TAB10,
+        muscles=SURG.MSK_MUSCLES,
+        segments=SURG.MSK_SEGMENTS,
     output:
         SURG.GRID_TRIAL_LOAD,
     wildcard_constraints:
-        gtrial="|".join(SURG_GRID_T),
+        gtrial="|".join(SURG.grid_trials(config)),
     params:
         model=SURG_CFG["model"],
         motions=SURG_MSK_CFG["trials"],
-        **msk_targets.solver_params(config),
-    priority: 10  # on the path to the cohort means and the RTSA stage (docs/performance.md)
+        **SURG.solver_params(config),
+    priority: RES.PRIORITY_CRITICAL_PATH
     threads: 1
     resources:
-        mem_mb=768,
-        runtime=2,
+        mem_mb=RES.MEM_SMALL_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
     log:
         "logs/surgery/grid_load_{gtrial}.log",
     benchmark:
@@ -167,15 +152,15 @@ rule surgery_safe_zone:
     """The grid table of all trials, and the largest prolongation below the anatomical load per
     motion, angle and mode."""
     input:
-        loads=expand(SURG.GRID_TRIAL_LOAD, gtrial=SURG_GRID_T),
+        loads=expand(SURG.GRID_TRIAL_LOAD, gtrial=SURG.grid_trials(config)),
     output:
         grid=report(SURG.GRID_LOAD, caption="../report/surgery_grid_load.rst", category="5.6 Safe zone"),
         safe_zone=report(SURG.SAFE_ZONE, caption="../report/surgery_safe_zone.rst", category="5.6 Safe zone"),
     localrule: True
     threads: 1
     resources:
-        mem_mb=768,
-        runtime=2,
+        mem_mb=RES.MEM_SMALL_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
     log:
         "logs/surgery/safe_zone.log",
     benchmark:
@@ -200,12 +185,12 @@ rule surgery_comparison:
                        category="5.5 Virtual RTSA"),
     params:
         motions=SURG_MSK_CFG["trials"],
-        **SURG_ANGLES,
+        **SURG.grid_angles(config),
     localrule: True
     threads: 1
     resources:
-        mem_mb=768,
-        runtime=2,
+        mem_mb=RES.MEM_SMALL_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
     log:
         "logs/surgery/comparison.log",
     benchmark:
@@ -226,8 +211,8 @@ rule surgery_published_comparison:
     localrule: True
     threads: 1
     resources:
-        mem_mb=768,
-        runtime=2,
+        mem_mb=RES.MEM_SMALL_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
     log:
         "logs/surgery/published_comparison.log",
     benchmark:
@@ -236,6 +221,4 @@ rule surgery_published_comparison:
         "../scripts/surgery_published_comparison.py"
 
 
-if msk_enabled():
-
-    register(outputs=SURG.outputs(config))
+register(outputs=SURG.all_outputs(config))

@@ -2,31 +2,23 @@
 # Monte Carlo over perturbed segmentations with warm-started refits (docs/uncertainty.md). One job
 # per shoulder, so a cluster runs them side by side; in `all` and the document only with
 # uncertainty.in_document.
-from rtsa.uncertainty import targets as uncertainty_targets
-
 UNC = uncertainty_targets
 UNC_CFG = config["uncertainty"]
-# what the per-shoulder jobs use (uncertainty.in_document only decides which targets collect them,
-# method_error and coverage_factor only how the cohort rule combines their draws)
-UNC_RUN = {k: v for k, v in UNC_CFG.items()
-           if k not in ("in_document", "method_error", "method_error_analyses", "coverage_factor")}
 
 
 rule uncertainty_edge_noise:
     """The magnification observers' scatter about their fitted implant edges (the click noise)."""
     input:
-        per_image=MAG.PER_IMAGE,
-        annotations=MAG_IN["annotations"],
+        **UNC.edge_noise_inputs(config),
     output:
         report(UNC.EDGE_NOISE, caption="../report/uncertainty_edge_noise.rst", category="Uncertainty"),
     params:
-        exclude_observers=[MAG_CFG["auto_observer"]],
-        min_points_per_edge=MAG_CFG["min_points_per_edge"],
+        **UNC.edge_noise_params(config),
     localrule: True
     threads: 1
     resources:
-        mem_mb=768,
-        runtime=2,
+        mem_mb=RES.MEM_SMALL_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
     log:
         "logs/uncertainty/edge_noise.log",
     benchmark:
@@ -37,19 +29,19 @@ rule uncertainty_edge_noise:
 
 rule uncertainty_shoulder:
     input:
-        unpack(_shoulder_inputs),
-        geometry=GEO.SHOULDER_JSON,
+        unpack(shoulder_inputs),
+        geometry=UNC.SHOULDER_GEOMETRY,
         edge_noise=UNC.EDGE_NOISE,
     output:
         UNC.SHOULDER_JSON,
     params:
-        row=_shoulder_row,
-        cfg=UNC_RUN,
-        **GEO_RUN,
+        row=shoulder_row,
+        cfg=UNC.shoulder_config(config),
+        **GEOMETRY_RUN.params(),
     threads: 1
     resources:
-        mem_mb=lambda wc, input: RES.geometry_mem_mb(_ct(input)),
-        runtime=lambda wc, input: RES.geometry_runtime_min(_ct(input), UNC.shoulder_seconds(config)),
+        mem_mb=RES.geometry_mem(RES.ct_input),
+        runtime=RES.geometry_runtime(RES.ct_input, UNC.shoulder_seconds(config)),
     log:
         "logs/uncertainty/{shoulder}.log",
     benchmark:
@@ -62,9 +54,7 @@ rule uncertainty_method_error:
     """The method's own error per component (uncertainty.method_error): from the virtual surgeries,
     whose truth the method constructs (zero displacement), never from the demo's ground truth."""
     input:
-        virtual_surgery=VER.VIRTUAL_SURGERY if UNC_CFG["method_error"] == "virtual_surgery" else [],
-        sensitivity=[VER.SENS_LONG.format(analysis=a) for a in UNC_CFG["method_error_analyses"]]
-        if UNC_CFG["method_error"] == "sensitivity" else [],
+        **UNC.method_error_inputs(config),
     output:
         report(UNC.METHOD_ERROR, caption="../report/uncertainty_method_error.rst", category="Uncertainty"),
     params:
@@ -74,8 +64,8 @@ rule uncertainty_method_error:
     localrule: True
     threads: 1
     resources:
-        mem_mb=768,
-        runtime=2,
+        mem_mb=RES.MEM_SMALL_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
     log:
         "logs/uncertainty/method_error.log",
     benchmark:
@@ -86,7 +76,7 @@ rule uncertainty_method_error:
 
 rule uncertainty_cohort:
     input:
-        cohort=GEO.COHORT,
+        cohort=UNC.GEOMETRY_COHORT,
         results=lambda wc: expand(UNC.SHOULDER_JSON, shoulder=geometry_included()),
         method_error=UNC.METHOD_ERROR,
     output:
@@ -101,8 +91,8 @@ rule uncertainty_cohort:
     localrule: True
     threads: 1
     resources:
-        mem_mb=1024,
-        runtime=2,
+        mem_mb=RES.MEM_MEDIUM_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
     log:
         "logs/uncertainty/cohort.log",
     benchmark:
@@ -125,8 +115,8 @@ rule uncertainty_validation:
     localrule: True
     threads: 1
     resources:
-        mem_mb=1024,
-        runtime=2,
+        mem_mb=RES.MEM_MEDIUM_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
     log:
         "logs/uncertainty/validation.log",
     benchmark:
@@ -135,10 +125,4 @@ rule uncertainty_validation:
         "../scripts/uncertainty_validation.py"
 
 
-# what the target rule `uncertainty` (in the Snakefile, beside `all`) collects: the tables and Fig. 110
-UNC_FIGURES = [f.stem for f in figure_registry.figures(config) if f.stage == "uncertainty"]
-UNC_TARGET = UNC.outputs(config) + [f for stem in UNC_FIGURES for f in fig(stem)]
-
-
-if UNC.in_document(config):
-    register(outputs=UNC.outputs(config))
+register(outputs=UNC.all_outputs(config))

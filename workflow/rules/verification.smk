@@ -1,15 +1,12 @@
 # Stage 3: verification of the geometry method by virtual surgery (thesis 4.2.11, Tab. 2) and its
 # sensitivity analysis (thesis 4.2.12, Tab. 3-7, Fig. 51-55); see docs/verification.md.
-# Both run the geometry stage's library (rtsa.geometry) exactly as the geometry rules do
-# (rtsa.geometry.targets.run_params) on a seeded draw of the included shoulders of the
-# checked geometry sheet: one job per shoulder (virtual surgery) and one per drawn shoulder for all
-# the sensitivity analyses (sensitivity_cells), so that Snakemake runs them in parallel.
+# Both run the geometry stage's library (rtsa.geometry) exactly as the geometry rules do (the one
+# GEOMETRY_RUN of common.smk) on a seeded draw of the included shoulders of the checked geometry
+# sheet: one job per shoulder (virtual surgery) and a few per drawn shoulder for the sensitivity
+# analyses (sensitivity_cells_<k>), so that Snakemake runs them in parallel.
 from rtsa.verification import sheet_files
 
 VER = verification_targets
-VER_GEO = geometry_targets
-VER_RUN = geometry_targets.run_params(config)
-VER_STATISTICS = geometry_targets.statistics_input(config)
 SENS_CFG = config["sensitivity"]
 
 
@@ -19,7 +16,7 @@ wildcard_constraints:
 
 checkpoint verification_selection:
     input:
-        sheet=VER_GEO.SHEET,
+        sheet=VER.GEOMETRY_SHEET,
     output:
         VER.VER_SELECTION,
     params:
@@ -28,8 +25,8 @@ checkpoint verification_selection:
     localrule: True
     threads: 1
     resources:
-        mem_mb=1024,
-        runtime=2,
+        mem_mb=RES.MEM_MEDIUM_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
     log:
         "logs/verification/selection.log",
     benchmark:
@@ -41,7 +38,7 @@ checkpoint verification_selection:
 # a second checkpoint (`use rule` of a checkpoint does not make a checkpoint)
 checkpoint sensitivity_selection:
     input:
-        sheet=VER_GEO.SHEET,
+        sheet=VER.GEOMETRY_SHEET,
     output:
         VER.SENS_SELECTION,
     params:
@@ -50,8 +47,8 @@ checkpoint sensitivity_selection:
     localrule: True
     threads: 1
     resources:
-        mem_mb=1024,
-        runtime=2,
+        mem_mb=RES.MEM_MEDIUM_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
     log:
         "logs/sensitivity/selection.log",
     benchmark:
@@ -62,20 +59,20 @@ checkpoint sensitivity_selection:
 
 rule verification_shoulder:
     input:
-        sheet=VER_GEO.SHEET,
+        sheet=VER.GEOMETRY_SHEET,
         selection=VER.VER_SELECTION,
-        statistics=VER_STATISTICS,
+        statistics=GEOMETRY_RUN.statistics_inputs,
         # the shoulder's raw files, so that a changed file re-runs it
         files=lambda w: sheet_files(checkpoints.geometry_sheet.get().output[0], w.shoulder),
     output:
         VER.VER_SHOULDER,
     params:
-        **VER_RUN,
+        **GEOMETRY_RUN.params(),
         cut=VER.virtual_cut(config),
     threads: 1
     resources:
-        mem_mb=lambda wc, input: RES.geometry_mem_mb(_shoulder_ct(wc, input)),
-        runtime=lambda wc, input: RES.geometry_runtime_min(_shoulder_ct(wc, input), RES.VERIFICATION_SHOULDER_S),
+        mem_mb=RES.geometry_mem(RES.sheet_ct),
+        runtime=RES.geometry_runtime(RES.sheet_ct, RES.VERIFICATION_SHOULDER_S),
     log:
         "logs/verification/shoulders/{shoulder}.log",
     benchmark:
@@ -86,15 +83,15 @@ rule verification_shoulder:
 
 rule verification_table:
     input:
-        shoulders=lambda w: expand(VER.VER_SHOULDER, shoulder=_drawn(checkpoints.verification_selection)),
+        shoulders=lambda w: expand(VER.VER_SHOULDER, shoulder=drawn(checkpoints.verification_selection)),
     output:
         report(VER.VIRTUAL_SURGERY, caption="../report/verification_virtual_surgery.rst",
                category="4.2 Verification and sensitivity"),
     localrule: True
     threads: 1
     resources:
-        mem_mb=768,
-        runtime=2,
+        mem_mb=RES.MEM_SMALL_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
     log:
         "logs/verification/virtual_surgery.log",
     benchmark:
@@ -103,41 +100,36 @@ rule verification_table:
         "../scripts/verification_table.py"
 
 
-# Each drawn shoulder's analyses run in SENS_JOBS_PER_SHOULDER jobs, the analyses spread so that the
-# jobs take about the same time (longest first onto the least loaded job, by the measured seconds of
-# rtsa.resources): the slowest shoulder's cells (121 s of CPU in one job) no longer hold up the
-# tables, figures and document at the end of the run. Within a job the CT surface, the radiographs,
-# the default fit and the humerus scans and clavicle fit the cells share are made once
-# (rtsa.verification.sensitivity.shoulder_job); a cell is the same whichever job computes it (the
-# scan cache returns copies of results from byte-identical inputs). One cells file per analysis.
-SENS_ANALYSES = VER.analyses(config)
-SENS_JOBS_PER_SHOULDER = 2  # a job layout, not a setting of the analyses (docs/performance.md)
-SENS_PARTS = sensitivity_parts(SENS_ANALYSES, SENS_JOBS_PER_SHOULDER)
-
-for _k, _part in enumerate(SENS_PARTS, start=1):
+# Each drawn shoulder's analyses run in RES.SENSITIVITY_JOBS_PER_SHOULDER jobs, the analyses spread
+# so that the jobs take about the same time (rtsa.resources.sensitivity_parts): the slowest
+# shoulder's cells (121 s of CPU in one job) no longer hold up the tables, figures and document at
+# the end of the run. Within a job the CT surface, the radiographs, the default fit and the humerus
+# scans and clavicle fit the cells share are made once (rtsa.verification.sensitivity.shoulder_job);
+# a cell is the same whichever job computes it (the scan cache returns copies of results from
+# byte-identical inputs). One cells file per analysis.
+for _k, _part in enumerate(RES.sensitivity_parts(VER.analyses(config), SENS_CFG["grids"],
+                                                 RES.SENSITIVITY_JOBS_PER_SHOULDER), start=1):
 
     rule:
         name:
             f"sensitivity_cells_{_k}"
         input:
-            sheet=VER_GEO.SHEET,
+            sheet=VER.GEOMETRY_SHEET,
             selection=VER.SENS_SELECTION,
-            statistics=VER_STATISTICS,
-            default=VER_GEO.SHOULDER_JSON,
+            statistics=GEOMETRY_RUN.statistics_inputs,
+            default=VER.GEOMETRY_SHOULDER,
         output:
             expand(VER.SENS_CELLS, analysis=_part, allow_missing=True),
         params:
             analyses=_part,
-            grids={a: SENS_CFG["grids"][a] for a in _part},
+            grids=VER.cells_grids(config, _part),
             cache=SENS_CFG["cache_scans"],
-            **VER_RUN,
-        # the longest jobs of a run: after the path to the RTSA stage (10), before the figure and
-        # table jobs, so that the short jobs fill the cores at the end (docs/performance.md)
-        priority: 5
+            **GEOMETRY_RUN.params(),
+        priority: RES.PRIORITY_LONG_JOBS
         threads: 1
         resources:
-            mem_mb=lambda wc, input: RES.geometry_mem_mb(_shoulder_ct(wc, input)),
-            runtime=sensitivity_cells_runtime(_part),
+            mem_mb=RES.geometry_mem(RES.sheet_ct),
+            runtime=RES.sensitivity_cells_runtime(_part, SENS_CFG["grids"]),
         log:
             f"logs/sensitivity/cells/{{shoulder}}.{_k}.log",
         benchmark:
@@ -148,23 +140,21 @@ for _k, _part in enumerate(SENS_PARTS, start=1):
 
 # an analysis that is not among sensitivity.analyses (e.g. the on-demand `resection`), asked for by
 # its table: one job per shoulder for that analysis alone
-SENS_ON_DEMAND = [a for a in VER.ANALYSES if a not in SENS_ANALYSES and a in SENS_CFG["grids"]]
-
-if SENS_ON_DEMAND:
+if VER.on_demand_analyses(config):
 
     use rule sensitivity_cells_1 as sensitivity_cells_on_demand with:
         output:
             VER.SENS_CELLS,
         wildcard_constraints:
-            analysis="|".join(SENS_ON_DEMAND),
+            analysis="|".join(VER.on_demand_analyses(config)),
         params:
             analyses=lambda wc: [wc.analysis],
-            grids=lambda wc: {wc.analysis: SENS_CFG["grids"][wc.analysis]},
+            grids=lambda wc: VER.cells_grids(config, [wc.analysis]),
             cache=SENS_CFG["cache_scans"],
-            **VER_RUN,
+            **GEOMETRY_RUN.params(),
         resources:
-            mem_mb=lambda wc, input: RES.geometry_mem_mb(_shoulder_ct(wc, input)),
-            runtime=sensitivity_cells_runtime(None),
+            mem_mb=RES.geometry_mem(RES.sheet_ct),
+            runtime=RES.sensitivity_cells_runtime(None, SENS_CFG["grids"]),
         log:
             "logs/sensitivity/cells/{analysis}/{shoulder}.log",
         benchmark:
@@ -173,7 +163,7 @@ if SENS_ON_DEMAND:
 
 rule sensitivity_table:
     input:
-        cells=lambda w: expand(VER.SENS_CELLS, analysis=w.analysis, shoulder=_drawn(checkpoints.sensitivity_selection)),
+        cells=lambda w: expand(VER.SENS_CELLS, analysis=w.analysis, shoulder=drawn(checkpoints.sensitivity_selection)),
         selection=VER.SENS_SELECTION,
     output:
         long=report(VER.SENS_LONG, caption="../report/sensitivity_table.rst",
@@ -184,8 +174,8 @@ rule sensitivity_table:
     localrule: True
     threads: 1
     resources:
-        mem_mb=768,
-        runtime=2,
+        mem_mb=RES.MEM_SMALL_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
     log:
         "logs/sensitivity/{analysis}.log",
     benchmark:
@@ -194,30 +184,27 @@ rule sensitivity_table:
         "../scripts/sensitivity_table.py"
 
 
-# On demand (not in `all`): the first drawn shoulder's analyses re-run without the scan cache and
-# the shared contour fits, and compared with the cached cells at the file's precision (rotation:
-# the analysis whose cells share the most fits).
-CACHE_CHECK_ANALYSES = ["rotation", "ratio", "nodes"]
-
-
+# On demand (not in `all`): the first drawn shoulder's analyses VER.CACHE_CHECK_ANALYSES re-run
+# without the scan cache and the shared contour fits, and compared with the cached cells at the
+# file's precision.
 rule sensitivity_cache_check:
     input:
-        sheet=VER_GEO.SHEET,
+        sheet=VER.GEOMETRY_SHEET,
         selection=VER.SENS_SELECTION,
-        statistics=VER_STATISTICS,
-        defaults=lambda w: expand(VER_GEO.SHOULDER_JSON, shoulder=_drawn(checkpoints.sensitivity_selection)[:1]),
-        cells=lambda w: expand(VER.SENS_CELLS, analysis=CACHE_CHECK_ANALYSES,
-                               shoulder=_drawn(checkpoints.sensitivity_selection)[:1]),
+        statistics=GEOMETRY_RUN.statistics_inputs,
+        defaults=lambda w: expand(VER.GEOMETRY_SHOULDER, shoulder=drawn(checkpoints.sensitivity_selection)[:1]),
+        cells=lambda w: expand(VER.SENS_CELLS, analysis=VER.CACHE_CHECK_ANALYSES,
+                               shoulder=drawn(checkpoints.sensitivity_selection)[:1]),
     output:
         VER.CACHE_CHECK,
     params:
-        analyses=CACHE_CHECK_ANALYSES,
+        analyses=VER.CACHE_CHECK_ANALYSES,
         grids=SENS_CFG["grids"],
-        **VER_RUN,
+        **GEOMETRY_RUN.params(),
     threads: 1
     resources:
-        mem_mb=lambda wc, input: RES.geometry_mem_mb(RES.largest_ct(input.sheet)),
-        runtime=lambda wc, input: RES.geometry_runtime_min(RES.largest_ct(input.sheet), RES.SENSITIVITY_CACHE_CHECK_S),
+        mem_mb=RES.geometry_mem(RES.largest_sheet_ct),
+        runtime=RES.geometry_runtime(RES.largest_sheet_ct, RES.SENSITIVITY_CACHE_CHECK_S),
     log:
         "logs/sensitivity/cache_check.log",
     benchmark:
@@ -231,8 +218,7 @@ rule sensitivity_cache_check:
 # docs/verification.md "Centring"). On demand (target `centring`, in the Snakefile): each
 # shoulder's job regenerates its films 1 + len(grid) times and runs the method on each (the
 # point-source versions also with the parallax correction, rtsa.geometry.parallax: one refit).
-CENTRING_GRID = SENS_CFG["grids"]["centring"]
-# the jobs run the demo generator (workflow/scripts/centring_shoulder.py): its bones are inputs
+# The jobs run the demo generator (workflow/scripts/centring_shoulder.py): its bones are inputs.
 from rtsa.demo import targets as demo_targets
 
 
@@ -240,22 +226,22 @@ rule centring_shoulder:
     input:
         selection=VER.SENS_SELECTION,
         truth=data_source.DEMO_GEOMETRY_TRUTH,  # the demo cohort (its shoulders are regenerated)
-        statistics=VER_STATISTICS,
+        statistics=GEOMETRY_RUN.statistics_inputs,
         bones=lambda wc: demo_targets.geometry_bones(config),
     output:
         VER.CENTRING_SHOULDER,
     params:
         demo=config["demo"]["geometry"],
         seed=config["demo"]["seed"],
-        grid=CENTRING_GRID,
+        grid=SENS_CFG["grids"]["centring"],
         direction=SENS_CFG["centring_direction"],
         model_dir=config["data"]["msk"]["model_dir"],
         model_file=config["data"]["msk"]["model_file"],
-        **VER_RUN,
+        **GEOMETRY_RUN.params(),
     threads: 1
     resources:
-        mem_mb=2048,
-        runtime=RES.runtime_min(RES.CENTRING_VERSION_S * (1 + 2 * len(CENTRING_GRID))),  # point-source versions: + the corrected refit
+        mem_mb=RES.MEM_XLARGE_MB,
+        runtime=RES.centring_shoulder_runtime_min(len(SENS_CFG["grids"]["centring"])),
     log:
         "logs/sensitivity/centring/{shoulder}.log",
     benchmark:
@@ -266,7 +252,7 @@ rule centring_shoulder:
 
 rule centring_table:
     input:
-        shoulders=lambda w: expand(VER.CENTRING_SHOULDER, shoulder=_drawn(checkpoints.sensitivity_selection)),
+        shoulders=lambda w: expand(VER.CENTRING_SHOULDER, shoulder=drawn(checkpoints.sensitivity_selection)),
     output:
         long=report(VER.CENTRING_LONG, caption="../report/sensitivity_centring.rst",
                     category="4.2 Verification and sensitivity"),
@@ -274,8 +260,8 @@ rule centring_table:
     localrule: True
     threads: 1
     resources:
-        mem_mb=768,
-        runtime=2,
+        mem_mb=RES.MEM_SMALL_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
     log:
         "logs/sensitivity/centring_table.log",
     benchmark:
@@ -284,9 +270,4 @@ rule centring_table:
         "../scripts/centring_table.py"
 
 
-# what the target rule `centring` collects: the tables and Fig. 111
-CENTRING_FIGURES = [f.stem for f in figure_registry.figures(config) if f.stage == "centring"]
-CENTRING_TARGET = (VER.centring_outputs(config) + [f for stem in CENTRING_FIGURES for f in fig(stem)]
-                   if VER.centring_outputs(config) else [])
-
-register(outputs=VER.outputs(config) + (VER.centring_outputs(config) if VER.centring_in_document(config) else []))
+register(outputs=VER.all_outputs(config))

@@ -22,7 +22,7 @@ from collections.abc import Mapping
 import numpy as np
 import pandas as pd
 
-INDICATIONS = ("CTA", "OA", "PTD", "RA", "OCD", "PA")
+from rtsa.geometry import INDICATIONS  # the sheet's indications, in the order they are drawn
 
 
 # --------------------------------------------------------------------------------------

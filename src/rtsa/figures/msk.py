@@ -10,10 +10,8 @@ import pandas as pd
 from matplotlib.font_manager import FontProperties
 
 from rtsa.figures.style import new_figure, save
+from rtsa.msk import ACTIVE, MODE_LINESTYLES, MODEL_COLOURS, MODEL_LABELS, PASSIVE
 
-MODEL_LABELS = {"haeufle": "Haeufle 2014", "thelen": "Thelen 2003", "mclean": "McLean 2003",
-                "geyer": "Geyer 2003/2010"}
-MODEL_COLOURS = {"haeufle": "#1f4e79", "thelen": "#c0504d", "mclean": "#4f8a3c", "geyer": "#e69f00"}
 ELEMENT_COLOURS = {"CE": "#1f77b4", "PEE": "#ff7f0e", "total": "#2ca02c"}
 X_LABEL = {
     "shoulder_elv": "GH coordinate shoulder_elv [deg] (not the thesis's elevation angle)",
@@ -134,7 +132,7 @@ def load_by_model(tables: list[pd.DataFrame], motion: str, x_axis: str, stem, st
     fig, axes = _grid(style, x_axis, f"{motion.capitalize()} ({trial}): joint load by muscle model")
     for t in tables:
         m, mode = t["model"].iat[0], t["mode"].iat[0]
-        _components(axes, t, x_axis, color=MODEL_COLOURS.get(m), linestyle="-" if mode == "active" else "--",
+        _components(axes, t, x_axis, color=MODEL_COLOURS.get(m), linestyle=MODE_LINESTYLES[mode],
                     label=f"{MODEL_LABELS.get(m, m)}, {mode}")
     axes[0].legend(loc="best", fontsize="x-small")
     return save(fig, stem, style)
@@ -149,7 +147,7 @@ def load_by_trial(tables: list[pd.DataFrame], motion: str, x_axis: str, stem, st
     for t in tables:
         tr, mode = t["trial"].iat[0], t["mode"].iat[0]
         _components(axes, t, x_axis, color=colours[trials.index(tr) % len(colours)],
-                    linestyle="-" if mode == "active" else "--", label=f"{tr}, {mode}")
+                    linestyle=MODE_LINESTYLES[mode], label=f"{tr}, {mode}")
     axes[0].legend(loc="best", fontsize="x-small")
     return save(fig, stem, style)
 
@@ -157,7 +155,7 @@ def load_by_trial(tables: list[pd.DataFrame], motion: str, x_axis: str, stem, st
 def muscle_forces(tables: list[pd.DataFrame], motion: str, x_axis: str, stem, style=None):
     """Fig. 85-87: force of each muscle path, active against passive (reference model)."""
     by_mode = {t["mode"].iat[0]: t for t in tables}
-    act, pas = by_mode["active"], by_mode["passive"]
+    act, pas = by_mode[ACTIVE], by_mode[PASSIVE]
     muscles = [c[2:] for c in act.columns if c.startswith("F:")]
     n = len(muscles)
     ncols = 6
@@ -166,8 +164,8 @@ def muscle_forces(tables: list[pd.DataFrame], motion: str, x_axis: str, stem, st
     axes = np.atleast_1d(axes).ravel()
     x_a, x_p = act[_xcol(act, x_axis)], pas[_xcol(pas, x_axis)]
     for ax, m in zip(axes, muscles):
-        ax.plot(x_a, act[f"F:{m}"], color="#c0504d", label="active")
-        ax.plot(x_p, pas[f"F:{m}"], color="#1f4e79", linestyle="--", label="passive")
+        ax.plot(x_a, act[f"F:{m}"], color="#c0504d", label=ACTIVE)
+        ax.plot(x_p, pas[f"F:{m}"], color="#1f4e79", linestyle=MODE_LINESTYLES[PASSIVE], label=PASSIVE)
         ax.set_title(m, fontsize="x-small")
         ax.tick_params(labelsize="xx-small")
     label_muscle_grid(axes, n, ncols, SHORT_X_LABEL[x_axis])

@@ -27,13 +27,15 @@ from dataclasses import dataclass, field
 
 from rtsa.cohort import targets as cohort
 from rtsa.magnification import targets as magnification
+from rtsa.msk import ABDUCTION, ACTIVE, FLEXION, MOTIONS
 from rtsa.msk import targets as msk
 from rtsa.surgery import fmt, targets as surgery
 from rtsa.uncertainty import targets as uncertainty
 from rtsa.verification import ANALYSES, targets as verification
 
 CAPTIONS = "workflow/report"
-MOTIONS = ("abduction", "flexion", "shrug")
+#: where the figures are written: <stem>.<format> for each of config figures.formats
+DIR = "results/figures"
 
 # how a figure's input tables are read (identifiers as strings, not numbers)
 COHORT_DTYPES = {"shoulder_id": "str", "patient_id": "str", "surgeon": "str"}
@@ -148,13 +150,13 @@ def _surgery(config) -> list[Figure]:
                               params={"motion": motion, "x_axis": x_axis[motion]}, **rtsa_kw))
         out.append(Figure(97 + i, f"surgery_components_{motion}", draw=f"{mod}:components_planes",
                           inputs={"comp": surgery.comparison("rtsa")}, params={"motion": motion}, **rtsa_kw))
-    trial = s["comparison_trials"]["abduction"]
-    active = {"mode": "active", "model": s["model"], "trial": trial}
+    trial = s["comparison_trials"][ABDUCTION]
+    active = {"mode": ACTIVE, "model": s["model"], "trial": trial}
     out.append(Figure(100, "surgery_muscle_forces_abduction", draw=f"{mod}:muscle_forces_before_after",
                       inputs={"before": surgery.load_table("anatomical", **active),
                               "after": surgery.load_table("rtsa", **active)},
-                      params={"x_axis": x_axis["abduction"]}, **rtsa_kw))
-    for i, motion in enumerate(("abduction", "flexion")):
+                      params={"x_axis": x_axis[ABDUCTION]}, **rtsa_kw))
+    for i, motion in enumerate((ABDUCTION, FLEXION)):
         if motion not in s["safe_zone"]["trials"]:
             continue
         for k, angle in enumerate(s["safe_zone"]["angles_deg"][:3]):
@@ -165,7 +167,7 @@ def _surgery(config) -> list[Figure]:
     out.append(Figure(107, "surgery_muscle_forces_prolongation", draw=f"{mod}:muscle_forces_prolongations",
                       inputs={"a": surgery.load_table("fig107_a", **active), "b": surgery.load_table("fig107_b", **active),
                               "states": surgery.STATES},
-                      params={"x_axis": x_axis["abduction"]}, **zone_kw))
+                      params={"x_axis": x_axis[ABDUCTION]}, **zone_kw))
     return out
 
 
@@ -194,6 +196,23 @@ def figures(config) -> list[Figure]:
     return sorted(out, key=lambda f: f.number)
 
 
+def files(config, stem: str) -> list[str]:
+    """The files of one figure: one per format of config figures.formats."""
+    return [f"{DIR}/{stem}.{fmt_}" for fmt_ in config["figures"]["formats"]]
+
+
+def stage_files(config, stage: str) -> list[str]:
+    """The files of every figure of ``stage`` (enabled in ``all`` or not)."""
+    return [f for fig in figures(config) if fig.stage == stage for f in files(config, fig.stem)]
+
+
+def on_demand_target(config, stage: str, tables: list[str]) -> list[str]:
+    """What an on-demand target rule (``uncertainty``, ``centring``) collects: the stage's tables
+    and its figures; nothing when the configuration makes no tables of it (the centring analysis
+    on real data)."""
+    return list(tables) + stage_files(config, stage) if tables else []
+
+
 def by_stage(figure_list) -> dict[str, list[str]]:
     """Stage (= chapter id) -> the stems of its figures (of :func:`figures`), by number."""
     out: dict[str, list[str]] = {}
@@ -216,6 +235,21 @@ def stage_jobs(figure_list) -> dict[str, list[Figure]]:
 def job_input_name(figure: Figure, name: str) -> str:
     """The name of a figure's input table among the inputs of its stage's job."""
     return f"{figure.stem}__{name}"
+
+
+def job_inputs(figure_list) -> dict[str, str | list[str]]:
+    """The input tables of one stage job that draws ``figure_list``, by :func:`job_input_name`."""
+    return {job_input_name(f, k): v for f in figure_list for k, v in f.inputs.items()}
+
+
+def job_specs(figure_list) -> list[dict]:
+    """The ``figures`` parameter of one stage job: :func:`job_spec` of each figure it draws."""
+    return [job_spec(f) for f in figure_list]
+
+
+def enabled_stems(figure_list) -> list[str]:
+    """The stems of the figures in `all` and `figures` with this configuration, by number."""
+    return [f.stem for f in figure_list if f.enabled]
 
 
 def job_spec(figure: Figure) -> dict:

@@ -5,14 +5,16 @@ the centre of rotation, the humerus prolongation and their sum (:func:`measure_s
 sheet row :func:`run_shoulder`); the cohort's tables follow from the per-shoulder results. The
 verification and uncertainty stages repeat the method with its public parts: the humerus model,
 the preoperative fit and its magnifications, and the two levels of the fit cache
-(:func:`shared_fits`, :func:`shared_scans`). File names and targets: :mod:`rtsa.geometry.targets`.
+(:func:`shared_fits`, :func:`shared_scans`); all of them run it as one :class:`GeometryRun` of the
+config. File names and targets: :mod:`rtsa.geometry.targets`.
 """
 
 from rtsa.exports import MODULE, public
 
 __all__, __getattr__, __dir__ = public(__name__, {
     "targets": (MODULE,),
-    "columns": ("COHORT_COLUMNS", "OUTPUT_COLUMNS", "SHEET_COLUMNS"),
+    "run": ("GeometryRun", "geometry_run"),
+    "columns": ("COHORT_COLUMNS", "INDICATIONS", "OUTPUT_COLUMNS", "SHEET_COLUMNS"),
     "pipeline": ("checked_sheet", "cohort_tables", "compare_search", "ct_series_of", "job_arguments", "load_humerus",
                  "load_radiograph", "load_shoulder", "radiograph_kwargs", "read_shoulder_sheet", "run_shoulder",
                  "settings_from_config", "validation_table"),

@@ -11,7 +11,8 @@ SHEET_COLUMNS = ["shoulder_id", "patient_id", "side", "sex", "age_years", "heigh
                  "postop_segmentation"]
 COVARIATES = ["shoulder_id", "patient_id", "side", "sex", "age_years", "height_cm", "weight_kg", "bmi_kg_m2",
               "indication", "surgeon", "glenosphere"]
-INDICATIONS = {"CTA", "OA", "PTD", "RA", "OCD", "PA"}
+#: the indications a shoulder sheet may name (in this order the demo generator draws them)
+INDICATIONS = ("CTA", "OA", "PTD", "RA", "OCD", "PA")
 FIT_COLUMNS = ["magnification_preop_pct", "magnification_postop_pct", "clavicle_ratio", "iou_preop", "iou_postop",
                "iou_clavicle"]
 COHORT_COLUMNS = COVARIATES + OUTPUT_COLUMNS + FIT_COLUMNS  # the columns of results/geometry/cohort.tsv

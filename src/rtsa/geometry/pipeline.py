@@ -16,8 +16,7 @@ import numpy as np
 import pandas as pd
 
 from rtsa.errors import InputDataError
-from rtsa.geometry.columns import (COHORT_COLUMNS, COVARIATES, FIT_COLUMNS, INDICATIONS,  # noqa: F401
-                                   OUTPUT_COLUMNS, SHEET_COLUMNS)
+from rtsa.geometry.columns import COHORT_COLUMNS, COVARIATES, INDICATIONS, OUTPUT_COLUMNS, SHEET_COLUMNS
 from rtsa.geometry.targets import FILE_COLUMNS
 from rtsa.io import numeric_columns, read_table
 from rtsa.plausibility import covariate_problem
@@ -314,11 +313,13 @@ def compare_search(row: dict, root, settings: GeometrySettings, *, threshold_hu:
 
 
 def job_arguments(params, inputs) -> tuple[dict, GeometrySettings, dict]:
-    """What a geometry rule's job (workflow/rules/geometry.smk) passes to :func:`run_shoulder` /
-    :func:`compare_search`: the sheet row with the shoulder's files, the settings (the observed
-    magnification range from the ``statistics`` input when the config leaves it empty) and the
-    readers' keyword arguments."""
+    """What a job of one shoulder of the checked sheet (workflow/rules/geometry.smk, the
+    uncertainty refits) passes to :func:`run_shoulder` / :func:`compare_search`: the sheet row with
+    the shoulder's files, and of the job's :class:`~rtsa.geometry.run.GeometryRun` (its rule's
+    ``params``, the ``statistics`` input) the settings and the readers' keyword arguments."""
+    from rtsa.geometry.run import geometry_run
+
     row = dict(params.row)
     row.update({k: inputs[k] for k in FILE_COLUMNS})
-    settings = settings_from_config(params.settings, inputs.get("statistics"))
-    return row, settings, {"threshold_hu": params.threshold_hu, "radiograph_kw": params.radiograph}
+    run = geometry_run(params.settings, inputs.get("statistics"), params.threshold_hu, radiograph_kw=params.radiograph)
+    return row, run.settings(), run.run_kw()

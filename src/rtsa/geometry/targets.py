@@ -8,6 +8,7 @@ import os
 from pathlib import Path
 
 from rtsa import source
+from rtsa.geometry.run import GeometryRun, run_of_config
 from rtsa.magnification import targets as magnification
 
 DIR = "results/geometry"
@@ -44,18 +45,12 @@ def sheet_root(config, sheet: str) -> str:
     return source.data_path(config, "geometry", "root") or str(Path(sheet).parent)
 
 
-def statistics_input(config) -> list[str]:
-    """An empty geometry.magnification_range_pct means: the magnification study's observed range,
-    read from its statistics table, which is then an input of every geometry job."""
-    return [] if config["geometry"]["magnification_range_pct"] else [magnification.STATISTICS]
-
-
-def run_params(config) -> dict:
-    """How every job that runs the geometry method (stage 2 and stage 3) runs it: the settings,
-    the CT bone threshold and the radiograph reader's pixel-spacing arguments."""
-    g, m = config["geometry"], config["magnification"]
-    return {"settings": g, "threshold_hu": g["bone_threshold_hu"],
-            "radiograph": {k: m[k] for k in ("spacing_tag", "spacing_fallback", "device_correction")}}
+def geometry_run(config) -> GeometryRun:
+    """How every job that runs the geometry method (stages 2 and 3, the uncertainty refits) runs
+    it (rtsa.geometry.run): the settings, the CT bone threshold, the radiograph reader's
+    pixel-spacing arguments and, when geometry.magnification_range_pct is empty, the magnification
+    study's statistics table (its observed range), then an input of every such job."""
+    return run_of_config(config, magnification.STATISTICS)
 
 
 def outputs(config) -> list[str]:
@@ -75,3 +70,14 @@ def sheet_rows(path) -> dict[str, dict[str, str]]:
 def _sheet_rows(path: str, mtime_ns: int, size: int) -> dict[str, dict[str, str]]:
     with open(path, newline="") as fh:
         return {r["shoulder_id"]: r for r in csv.DictReader(fh, delimiter="\t")}
+
+
+# --------------------------------------------------------------------------- what the rules declare
+def raw_inputs(config) -> list[str]:
+    """The raw inputs whose checksums the document records: the folder of the shoulder sheet."""
+    return [str(Path(sheet_input(config)).parent)]
+
+
+def gallery_patterns(config) -> list[str]:
+    """The gallery's files in `snakemake --report`: one per shoulder and format (config figures.formats)."""
+    return [f"{{shoulder}}.{fmt}" for fmt in config["figures"]["formats"]]

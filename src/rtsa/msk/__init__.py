@@ -5,12 +5,15 @@ model state (the model file and its edits, :class:`ModelState`) is exported per 
 (:func:`solve_load`); Tab. 8-10, the force-length curves and the published findings follow.
 This stage defines no model edit: the stages above it register theirs (:func:`register_edit`),
 and the findings tables of both chapters share :class:`Finding` and its helpers. It imports no
-later stage. File names: :mod:`rtsa.msk.targets` (with the stage switch ``msk_enabled``)."""
+later stage. File names: :mod:`rtsa.msk.targets` (with the stage switch ``msk_enabled``); the
+names of the models, motions and modes, with their labels and colours: :mod:`rtsa.msk.vocabulary`."""
 
 from rtsa.exports import MODULE, public
 
 __all__, __getattr__, __dir__ = public(__name__, {
     "targets": (MODULE,),
+    "vocabulary": (MODULE, "ABDUCTION", "ACTIVE", "FLEXION", "MODELS", "MODEL_COLOURS", "MODEL_LABELS", "MODEL_NAMES",
+                   "MODES", "MODE_LINESTYLES", "MOTIONS", "PASSIVE", "SHRUG"),
     "states": ("ModelState", "register_edit"),
     "geometry": ("Poser", "export_state_trial", "export_trial", "x_values"),
     "io": ("load_geometry", "read_mot", "save_geometry"),

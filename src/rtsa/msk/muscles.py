@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-MODEL_NAMES = ("haeufle", "thelen", "mclean", "geyer")
+from rtsa.msk.vocabulary import MODELS
 
 
 @dataclass
@@ -242,12 +242,12 @@ class Haeufle2014(HillModel):
         return np.where(f <= df0, toe, (1.0 + unll) * ls + (f - df0) / k_lin)
 
 
-_CLASSES = {"thelen": Thelen2003, "mclean": McLean2003, "geyer": Geyer2003, "haeufle": Haeufle2014}
+_CLASSES = {cls.name: cls for cls in (Haeufle2014, Thelen2003, McLean2003, Geyer2003)}
 
 
 def make_model(name: str, muscles: MuscleParams, constants: dict) -> HillModel:
     try:
         cls = _CLASSES[name]
     except KeyError:
-        raise ValueError(f"unknown muscle model {name!r}; choose from {sorted(_CLASSES)}") from None
+        raise ValueError(f"unknown muscle model {name!r}; choose from {', '.join(MODELS)}") from None
     return cls(muscles, {k: v for k, v in constants.items() if k != "source"})

@@ -10,7 +10,7 @@ from __future__ import annotations
 from itertools import product
 from pathlib import Path
 
-from rtsa.msk.muscles import MODEL_NAMES
+from rtsa.msk.vocabulary import MODELS, MODES
 
 MSK = "results/msk"
 GEOMETRY = MSK + "/geometry/{state}/{trial}.parquet"
@@ -24,9 +24,7 @@ OPENSIM_COMPARISON = f"{MSK}/opensim_comparison.tsv"
 FEASIBILITY = f"{MSK}/feasibility.tsv"
 PUBLISHED = f"{MSK}/published_comparison.tsv"
 OPENSIM_FRAMES = MSK + "/opensim/{trial}.tsv"
-CURVE_MODELS = MODEL_NAMES  # the four Hill-type models; Fig. 64-68 show all four, whatever msk.models runs
-MODELS = "|".join(MODEL_NAMES)  # the four Hill-type models (wildcard constraint)
-MODES = ("active", "passive")
+CURVE_MODELS = MODELS  # the four Hill-type models; Fig. 64-68 show all four, whatever msk.models runs
 
 
 def msk_enabled(config) -> bool:
@@ -55,7 +53,7 @@ def trials_of(config, motion: str) -> list[str]:
     return [t for t, m in config["msk"]["trials"].items() if m == motion]
 
 
-def load_tables(config, states=None, models=None, trials=None, modes=("active", "passive")) -> list[str]:
+def load_tables(config, states=None, models=None, trials=None, modes=MODES) -> list[str]:
     m = config["msk"]
     return [LOAD.format(state=s, model=mo, trial=t, mode=md)
             for s, mo, t, md in product(states or m["load_states"], models or m["models"],
@@ -126,7 +124,10 @@ def data_problems(config) -> list[str]:
 
 
 def config_problems(config) -> list[str]:
-    """Inconsistent msk config, as messages (empty = fine); checked at start."""
+    """Inconsistent msk config, as messages (empty = fine); checked at start (rtsa.configcheck)
+    when the stage runs (:func:`msk_enabled`)."""
+    if not msk_enabled(config):
+        return []
     m = config["msk"]
     problems = []
     for motion, trial in m["figure_trial"].items():
@@ -139,3 +140,18 @@ def config_problems(config) -> list[str]:
         if t not in m["trials"]:
             problems.append(f"config msk.opensim_comparison.trials: {t} is not one of msk.trials")
     return problems
+
+
+# --------------------------------------------------------------------------- what the rules read and write
+#: the working folder of the on-demand OpenSim comparison (its setup and result files)
+OPENSIM_WORK = f"{MSK}/opensim/work"
+
+
+def all_outputs(config) -> list[str]:
+    """What `all` builds of this stage: :func:`outputs` when a model is configured (:func:`msk_enabled`)."""
+    return outputs(config) if msk_enabled(config) else []
+
+
+def all_raw_inputs(config) -> list[str]:
+    """The raw inputs the document records checksums of: :func:`raw_inputs` when the stage runs."""
+    return raw_inputs(config) if msk_enabled(config) else []

@@ -2,13 +2,13 @@
 PDF of it where WeasyPrint's system libraries are present), with provenance - the git state,
 the config's hash, the package versions, every raw input's checksum and the jobs' benchmark
 times. The chapters, their texts, tables and sentences come from workflow/report/dissertation.yaml
-and the captions; the page layout is the package's template (:data:`TEMPLATES`). The document
-job calls :func:`build_report`. File names: :mod:`rtsa.report.targets`."""
+and the captions; the page layout is the package's template (``targets.TEMPLATE``). The document
+job calls :func:`build_report`. File names, and what the document's rule reads:
+:mod:`rtsa.report.targets`."""
 
 from rtsa.exports import MODULE, public
 
 __all__, __getattr__, __dir__ = public(__name__, {
     "targets": (MODULE,),
     "build": ("build_report",),
-    "document": ("TEMPLATES",),
 })

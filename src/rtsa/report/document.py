@@ -24,8 +24,9 @@ import pandas as pd
 import yaml
 from docutils.core import publish_parts
 
+from rtsa.report.targets import TEMPLATES
+
 FIG_NUMBER = re.compile(r"^fig(\d+)_")
-TEMPLATES = Path(__file__).with_name("templates")
 
 
 class ReportError(ValueError):

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 DIR = "results/report"
 HTML = f"{DIR}/dissertation.html"
 PDF = f"{DIR}/dissertation.pdf"
@@ -12,3 +14,25 @@ RAW_INPUTS = f"{DIR}/raw_inputs.tsv"
 
 def outputs(config) -> list[str]:
     return [HTML, RAW_INPUTS] + ([PDF] if config["report"]["pdf"] else [])
+
+
+# --------------------------------------------------------------------------- what the rule reads
+#: the chapters, their texts, tables and sentences (docs/report.md)
+SPEC = "workflow/report/dissertation.yaml"
+#: the page layout: the package's templates (a change to one rebuilds the document)
+TEMPLATES = Path(__file__).with_name("templates")
+TEMPLATE = str(TEMPLATES / "dissertation.html.j2")
+
+
+def captions() -> list[str]:
+    """Every caption file of the figures and tables (rtsa.figures.registry.CAPTIONS), sorted."""
+    from rtsa.figures import registry
+
+    return sorted(str(p) for p in Path(registry.CAPTIONS).glob("*.rst"))
+
+
+def chapter_figures(config) -> dict[str, list[str]]:
+    """Chapter id (= stage) -> the stems of its figures (rtsa.figures.registry)."""
+    from rtsa.figures import registry
+
+    return registry.by_stage(registry.figures(config))

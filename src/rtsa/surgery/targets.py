@@ -1,16 +1,18 @@
 """File names and targets of the virtual-RTSA stage, from the config (used by
-workflow/rules/surgery.smk, so that the rule file holds rules only)."""
+workflow/rules/surgery.smk, so that the rule file holds rules only; it reads the msk stage's
+files and settings through the functions at the end of this module)."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
+from rtsa.cohort import targets as cohort_targets
+from rtsa.msk import ABDUCTION, ACTIVE, MODES
 from rtsa.msk import targets as msk_targets
 from rtsa.surgery.states import fmt, grid_spec, grid_state
 
 
 SURGERY = "results/surgery"
-MODES = ("active", "passive")
 STATES = f"{SURGERY}/states.tsv"
 GEOMETRY = SURGERY + "/geometry/{state}/{trial}.parquet"
 LOAD = SURGERY + "/load/{state}/{model}/{trial}_{mode}.tsv"
@@ -21,10 +23,6 @@ GRID_TRIAL_LOAD = SURGERY + "/grid/load_{gtrial}.tsv"
 GRID_LOAD = f"{SURGERY}/grid_load.tsv"
 SAFE_ZONE = f"{SURGERY}/safe_zone.tsv"
 COMPARISON_SUMMARY = f"{SURGERY}/comparison_summary.tsv"
-#: jobs the safe-zone grid's geometry is spread over (rows dealt out in order, the reference with the
-#: last): a job layout, not a setting of the analysis. Each grid row takes ~2.5 s of CPU (18 exports
-#: of ~0.13 s), a job's start-up ~1.3 s; two jobs keep two cores busy (docs/performance.md)
-GRID_GEOMETRY_JOBS = 2
 PUBLISHED = f"{SURGERY}/published_comparison.tsv"
 
 
@@ -47,20 +45,21 @@ def outputs(config) -> list[str]:
 def published_inputs(config) -> dict[str, str]:
     """The files the published-findings rows of the RTSA chapter read (rtsa.msk.published)."""
     s = config["surgery"]
-    trial = s["comparison_trials"]["abduction"]
+    trial = s["comparison_trials"][ABDUCTION]
     return {"summary": COMPARISON_SUMMARY, "comparison_rtsa": comparison("rtsa"), "safe_zone": SAFE_ZONE,
-            "grid": GRID_LOAD, "before": load_table("anatomical", trial, "active", s["model"]),
-            "after": load_table("rtsa", trial, "active", s["model"])}
+            "grid": GRID_LOAD, "before": load_table("anatomical", trial, ACTIVE, s["model"]),
+            "after": load_table("rtsa", trial, ACTIVE, s["model"])}
 
 
-def statistics_input(config, cohort_statistics: str) -> list[str]:
+def statistics_input(config) -> list[str]:
     """The cohort statistics the RTSA state's numbers come from, as an input of the states rule:
-    none for source 'fixed'; for 'auto' the file when the cohort stage makes it or it exists."""
+    none for source 'fixed'; for 'auto' the file when the cohort stage makes it (its
+    statistics table) or it exists."""
     par = config["surgery"]["parameters"]
     if par["source"] == "fixed":
         return []
     path = par["statistics"]
-    if par["source"] == "cohort" or path == cohort_statistics or Path(path).exists():
+    if par["source"] == "cohort" or path == cohort_targets.STATISTICS or Path(path).exists():
         return [path]
     return []
 
@@ -81,7 +80,7 @@ def full_states(config: dict) -> dict[str, list[str]]:
     """Full-trial states -> their trials (grid states are exported at the angles only)."""
     comp = config["surgery"]["comparison_trials"]
     return {"no_rc": list(comp.values()), "rtsa": list(comp.values()),
-            "fig107_a": [comp["abduction"]], "fig107_b": [comp["abduction"]]}
+            "fig107_a": [comp[ABDUCTION]], "fig107_b": [comp[ABDUCTION]]}
 
 
 def full_jobs(config: dict) -> list[tuple[str, str]]:
@@ -98,7 +97,7 @@ def state_config(config: dict) -> dict:
             "safe_zone": {k: s["safe_zone"][k] for k in ("prolongation_mm", "lateral_mm")}}
 
 
-def grid_geometry_parts(config: dict, n: int = GRID_GEOMETRY_JOBS) -> list[list[tuple[str, str, str]]]:
+def grid_geometry_parts(config: dict, n: int) -> list[list[tuple[str, str, str]]]:
     """The grid's geometry exports as at most ``n`` jobs: each a list of (state, trial, output
     file). The rows (one prolongation, every lateralisation and trial) are dealt out in order, in
     contiguous blocks whose sizes differ by at most one, larger blocks first; the anatomical
@@ -120,7 +119,11 @@ def grid_geometry_parts(config: dict, n: int = GRID_GEOMETRY_JOBS) -> list[list[
 
 
 def config_problems(config: dict) -> list[str]:
-    """Inconsistencies between the surgery and msk sections, as messages (empty = fine)."""
+    """Inconsistencies between the surgery and msk sections, as messages (empty = fine); checked
+    at start (rtsa.configcheck) when the stage runs (a model is configured: it runs on the msk
+    stage's)."""
+    if not enabled(config):
+        return []
     s, trials = config["surgery"], config["msk"]["trials"]
     out = []
     for where, mapping in (("comparison_trials", s["comparison_trials"]), ("safe_zone.trials", s["safe_zone"]["trials"])):
@@ -137,3 +140,86 @@ def config_problems(config: dict) -> list[str]:
     except ValueError as exc:
         out.append(str(exc))
     return out
+
+
+# --------------------------------------------------------------------------- what the rules read and write
+# The model, trials, tables and solver of the msk stage that this stage's jobs run on, and the
+# files of its jobs, for workflow/rules/surgery.smk (a rule file reads its own stage's targets).
+#: the msk stage's Tab. 9 and Tab. 10, as the solver uses them
+MSK_MUSCLES = msk_targets.TAB09
+MSK_SEGMENTS = msk_targets.TAB10
+
+
+def model_file(config) -> str:
+    """The OpenSim model of the msk stage, which the RTSA states edit."""
+    return msk_targets.model_file(config)
+
+
+def full_trial_files(config) -> list[str]:
+    """The kinematics of every full-trial export, in the order of :func:`full_jobs`."""
+    return [msk_targets.trial_file(config, t) for _, t in full_jobs(config)]
+
+
+def full_geometry_outputs(config) -> list[str]:
+    """The muscle paths of every full-trial export (the one geometry job of these states)."""
+    return [GEOMETRY.format(state=s, trial=t) for s, t in full_jobs(config)]
+
+
+def full_geometry_params(config) -> dict:
+    """x axis and grid step of the full trials (what that job needs besides its jobs)."""
+    return msk_targets.geometry_params(config, [t for _, t in full_jobs(config)])
+
+
+def full_load_outputs(config) -> list[str]:
+    """The load tables of the one load job of the full-trial states (surgery.model only)."""
+    return msk_targets.job_load_tables(LOAD, full_jobs(config), [config["surgery"]["model"]])
+
+
+def solver_params(config) -> dict:
+    """How this stage's joint-load jobs solve: as the msk stage's (rtsa.msk.targets.solver_params)."""
+    return msk_targets.solver_params(config)
+
+
+def grid_trials(config) -> list[str]:
+    """The trials of the safe-zone grid (one per motion of surgery.safe_zone.trials)."""
+    return list(config["surgery"]["safe_zone"]["trials"].values())
+
+
+def grid_trial_files(config) -> list[str]:
+    return [msk_targets.trial_file(config, t) for t in grid_trials(config)]
+
+
+def grid_x_axes(config) -> dict[str, str]:
+    """The x axis of each grid trial (the grid's exports are taken at its angles)."""
+    return {t: msk_targets.x_axis(config, t) for t in grid_trials(config)}
+
+
+def grid_angles(config) -> dict:
+    """The angles a grid export and the comparisons are taken at, and their tolerance."""
+    sz = config["surgery"]["safe_zone"]
+    return {"angles": sz["angles_deg"], "tolerance": sz["angle_tolerance_deg"]}
+
+
+def grid_load_geometry(config) -> list[str]:
+    """The muscle paths one grid-load job reads: the reference and every grid row of its trial
+    (``{gtrial}``, the job's wildcard), reference first, rows by prolongation, then lateralisation."""
+    prol, lat = grid_spec(config["surgery"])
+    return [GRID_REFERENCE.replace("{trial}", "{gtrial}")] + [
+        GRID_ROW.format(prol=fmt(p), lat=fmt(lt), trial="{gtrial}") for p in prol for lt in lat]
+
+
+def grid_part_rows(config, part) -> float:
+    """How many grid rows (one prolongation: every lateralisation and trial) a grid-geometry job
+    of ``part`` (:func:`grid_geometry_parts`) exports, the reference counted as a fraction of one."""
+    _, lat = grid_spec(config["surgery"])
+    return len(part) / (len(lat) * len(grid_trials(config)))
+
+
+def enabled(config) -> bool:
+    """The stage runs when the msk stage does: on its model (no switch of its own)."""
+    return msk_targets.msk_enabled(config)
+
+
+def all_outputs(config) -> list[str]:
+    """What `all` builds of this stage: :func:`outputs` when it runs (:func:`enabled`)."""
+    return outputs(config) if enabled(config) else []

@@ -1,4 +1,6 @@
-"""Which shoulders stage 3 works on, and how it runs the geometry stage's method on them.
+"""Which shoulders stage 3 works on. It runs the geometry stage's method on them as that stage
+does: a :class:`~rtsa.geometry.GeometryRun` of the config, which the stage's jobs rebuild from
+their rules' parameters with :func:`~rtsa.geometry.geometry_run` (both re-exported here for them).
 
 The draw (:func:`choose_shoulders`, used by the virtual surgeries and the sensitivity analyses):
 the included shoulders of the geometry sheet, sorted by id, ``numpy.random.default_rng(seed)``
@@ -9,12 +11,12 @@ from __future__ import annotations
 
 import csv
 import string
-from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
 
 from rtsa.errors import InputDataError
+from rtsa.geometry import GeometryRun as GeometryRun, geometry_run as geometry_run  # re-exported (module doc)
 from rtsa.geometry import targets as geometry_targets
 
 SELECTION_COLUMNS = ["label", "shoulder_id", "patient_id", "side", "glenosphere", "draw_seed", "draw_index"]
@@ -58,39 +60,6 @@ def choose_shoulders(sheet: pd.DataFrame, n: int, seed: int, *, path=None) -> pd
         "draw_index": [int(i) for i in idx],
     })
     return out[SELECTION_COLUMNS]
-
-
-@dataclass(frozen=True, kw_only=True)
-class GeometryRun:
-    """How the geometry stage runs a shoulder (its rule's settings and reader arguments), so that
-    stage 3 runs the same method: ``settings_from_config(cfg, statistics)`` and ``run_shoulder``'s
-    ``threshold_hu`` / ``radiograph_kw``; file columns of the sheet are relative to ``root``.
-    ``cfg`` is the config's ``geometry`` section, ``statistics`` the magnification study's table
-    (None: the config gives the range)."""
-
-    cfg: dict
-    statistics: str | None = None
-    threshold_hu: float
-    radiograph_kw: dict
-    root: str = "."
-
-    def settings(self, **override):
-        from rtsa.geometry import settings_from_config
-
-        return settings_from_config(dict(self.cfg), self.statistics, **override)
-
-    def run_kw(self) -> dict:
-        return {"threshold_hu": float(self.threshold_hu), "radiograph_kw": dict(self.radiograph_kw)}
-
-
-def geometry_run(cfg: dict, statistics=None, threshold_hu=None, *, radiograph_kw: dict, root=".") -> GeometryRun:
-    """The :class:`GeometryRun` of the rules' parameters; ``threshold_hu`` None = the config's
-    ``bone_threshold_hu``; ``radiograph_kw``: config magnification.spacing_tag, spacing_fallback,
-    device_correction."""
-    cfg = dict(cfg)
-    th = threshold_hu if threshold_hu is not None else cfg["bone_threshold_hu"]
-    return GeometryRun(cfg=cfg, statistics=None if not statistics else str(statistics), threshold_hu=float(th),
-                       radiograph_kw=dict(radiograph_kw), root=str(root))
 
 
 def read_sheet(path):

@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 from rtsa import source
+from rtsa.geometry import targets as geometry
 from rtsa.verification.sensitivity import ANALYSES
 
 VERIFICATION = "results/verification"
@@ -47,3 +48,33 @@ def centring_in_document(config) -> bool:
 
 def outputs(config) -> list[str]:
     return [VIRTUAL_SURGERY] + [p.format(analysis=a) for a in analyses(config) for p in (SENS_LONG, SENS_TABLE)]
+
+
+# --------------------------------------------------------------------------- what the rules read
+# The geometry stage's files that this stage's jobs read (workflow/rules/verification.smk reads
+# its own stage's targets): the checked sheet (the draws' population and the shoulders' files) and
+# a shoulder's default measurement (the sensitivity cells vary one setting from it).
+GEOMETRY_SHEET = geometry.SHEET
+GEOMETRY_SHOULDER = geometry.SHOULDER_JSON
+#: the analyses of the on-demand cache check (sensitivity_cache_check): the first drawn shoulder's
+#: cells re-run without the scan cache and the shared contour fits (rotation: the analysis whose
+#: cells share the most fits)
+CACHE_CHECK_ANALYSES = ["rotation", "ratio", "nodes"]
+
+
+def cells_grids(config, analyses) -> dict[str, list]:
+    """The grid of values of each of ``analyses`` (a sensitivity cells job's parameter)."""
+    return {a: config["sensitivity"]["grids"][a] for a in analyses}
+
+
+def on_demand_analyses(config) -> list[str]:
+    """The analyses with a grid that ``all`` does not build (e.g. ``resection``): asked for by
+    their table, one job per shoulder each."""
+    chosen = analyses(config)
+    return [a for a in ANALYSES if a not in chosen and a in config["sensitivity"]["grids"]]
+
+
+def all_outputs(config) -> list[str]:
+    """What `all` builds of this stage: :func:`outputs`, and the centring analysis's tables with
+    sensitivity.centring_in_document (on the demo)."""
+    return outputs(config) + (centring_outputs(config) if centring_in_document(config) else [])

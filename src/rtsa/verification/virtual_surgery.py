@@ -34,7 +34,8 @@ import pandas as pd
 import shapely
 
 from rtsa.errors import InputDataError
-from rtsa.verification.selection import GeometryRun, selection_label, sheet_row
+from rtsa.geometry import GeometryRun
+from rtsa.verification.selection import selection_label, sheet_row
 
 log = logging.getLogger(__name__)
 
