@@ -577,3 +577,40 @@ def test_the_face_checks_catch_private_uses_and_patches():
     assert len(face_bypasses(bad)) == 4  # both imports of shoulder (a module not in __all__) and of fitting
     inside = [CodeFile("src/rtsa/geometry/ok.py", "rtsa.geometry", ast.parse(BAD_CODE))]
     assert private_uses(inside) == module_patches(inside) == face_bypasses(inside) == []
+
+
+# ------------------------------------------------------------------------------ one vocabulary
+# The names of the muscle models, motions and modes are written once (rtsa.msk.vocabulary); the
+# schemas, which cannot import them, list the same names.
+def _lists(node, key):
+    if isinstance(node, dict):
+        if isinstance(node.get(key), list):
+            yield node[key]
+        for value in node.values():
+            yield from _lists(value, key)
+    elif isinstance(node, list):
+        for value in node:
+            yield from _lists(value, key)
+
+
+def test_the_schemas_name_the_models_and_motions_of_the_vocabulary():
+    import yaml
+
+    from rtsa.msk import MODELS, MOTIONS
+
+    schemas = [yaml.safe_load((SCHEMA_DIR / f"{name}.schema.yaml").read_text()) for name in ("msk", "surgery")]
+    enums = [e for schema in schemas for e in _lists(schema, "enum")]
+    required = [r for schema in schemas for r in _lists(schema, "required")]
+    models = [e for e in enums if set(e) & set(MODELS)]
+    motions = [e for e in enums + required if set(e) & set(MOTIONS)]
+    assert len(models) == 4 and all(tuple(e) == MODELS for e in models)
+    assert len(motions) >= 3 and all(tuple(e) == MOTIONS for e in motions)
+
+
+def test_labels_and_colours_are_keyed_by_the_vocabulary():
+    from rtsa.msk import vocabulary as V
+
+    for table in (V.MODEL_LABELS, V.MODEL_NAMES, V.MODEL_COLOURS):
+        assert tuple(table) == V.MODELS
+    assert tuple(V.MODE_LINESTYLES) == V.MODES
+    assert (V.ABDUCTION, V.FLEXION, V.SHRUG) == V.MOTIONS and (V.ACTIVE, V.PASSIVE) == V.MODES

@@ -7,6 +7,7 @@ import pandas as pd
 
 from rtsa.figures import msk as msk_figs
 from rtsa.figures.style import new_figure, save
+from rtsa.msk import ACTIVE, MODES
 from rtsa.msk import X_COLUMN as X_COL
 
 # one vocabulary of axes and components for the joint-load figures of chapters 5.3-5.6
@@ -24,7 +25,7 @@ def _x(comp: pd.DataFrame, x_axis: str, when: str) -> pd.Series:
 def load_before_after(comp: pd.DataFrame, motion: str, x_axis: str, stem, style=None):
     """Fig. 91-96: |R|, Rx, Ry, Rz against the x axis, anatomical (all muscles) vs the state;
     active analysis. Frames that did not converge are marked x."""
-    c = comp[(comp["motion"] == motion) & (comp["mode"] == "active")].sort_values("x")
+    c = comp[(comp["motion"] == motion) & (comp["mode"] == ACTIVE)].sort_values("x")
     state = c["state"].iat[0]
     fig, axes = new_figure(style, 2, 2, aspect=0.7, sharex=True)
     axes = axes.ravel()
@@ -49,7 +50,7 @@ def load_before_after(comp: pd.DataFrame, motion: str, x_axis: str, stem, style=
 def components_planes(comp: pd.DataFrame, motion: str, stem, style=None):
     """Fig. 97-99: reaction components after against before, sagittal (Rx-Ry) and frontal
     (Rz-Ry) plane, active analysis; the start of the motion is marked with a circle."""
-    c = comp[(comp["motion"] == motion) & (comp["mode"] == "active")].sort_values("x")
+    c = comp[(comp["motion"] == motion) & (comp["mode"] == ACTIVE)].sort_values("x")
     fig, axes = new_figure(style, 1, 2, aspect=0.45)
     for ax, (hcol, hlabel) in zip(axes, (("Rx_N", "Rx (anterior +) [N]"), ("Rz_N", "Rz (lateral +) [N]"))):
         for when, colour, text in (("before", BEFORE, "anatomical"), ("after", AFTER, "after RTSA")):
@@ -120,7 +121,7 @@ def safe_zone_map(grid: pd.DataFrame, states: pd.DataFrame, motion: str, angle: 
     minimum to 2.5 x the anatomical load (darker than the top colour: above it)."""
     fig, axes = new_figure(style, 1, 2, aspect=0.45)
     rt = states.set_index("state").loc["rtsa"]
-    for ax, mode in zip(axes, ("active", "passive")):
+    for ax, mode in zip(axes, MODES):
         sel = (grid["motion"] == motion) & np.isclose(grid["angle_deg"], angle) & (grid["mode"] == mode)
         g = grid[sel & (grid["kind"] == "grid")]
         ref = float(grid.loc[sel & (grid["kind"] == "grid_reference"), "R_N"].mean())

@@ -28,6 +28,7 @@ import pandas as pd
 
 from rtsa.msk import osim as mo
 from rtsa.msk.io import Geometry, read_mot, write_sto
+from rtsa.msk.vocabulary import ACTIVE
 
 
 
@@ -178,7 +179,7 @@ def run_comparison(model_path, geo: Geometry, tab9_model: pd.DataFrame, tab10_mo
            "reserve_optimal_force_Nm": 0.0}  # OpenSim runs without its CoordinateActuators
     t0, c0 = _time.perf_counter(), _time.process_time()
     ours = solve_load(geo, tab9_model, tab10_model, model_name, constants, cfg,
-                      equilibrium_coordinates, arm_bodies, modes=("active",))["active"]
+                      equilibrium_coordinates, arm_bodies, modes=(ACTIVE,))[ACTIVE]
     ours_seconds, ours_cpu = _time.perf_counter() - t0, _time.process_time() - c0
     theirs, so_seconds, jr_seconds = run_opensim(model_path, geo, equilibrium_coordinates,
                                                  convergence=convergence, workdir=workdir)

@@ -23,10 +23,10 @@ import numpy as np
 import pandas as pd
 
 from rtsa.msk.stage import percent_body_weight
+from rtsa.msk.vocabulary import ABDUCTION, ACTIVE, FLEXION, MODEL_NAMES, MOTIONS, SHRUG
 
 FINDING_COLUMNS = ["chapter", "finding", "thesis", "published", "regenerated", "agrees", "note", "thesis_reason",
                    "files", "columns"]
-MODEL_NAMES = {"haeufle": "Haeufle", "thelen": "Thelen", "mclean": "McLean", "geyer": "Geyer"}
 
 # The thesis's own explanations of a result, in our words (docs/sources.md, "Published results"):
 # shown beside a row whose regenerated value disagrees, so that a reader sees the thesis's reason.
@@ -74,10 +74,10 @@ class Loads:
             key = (t["state"].iat[0], t["model"].iat[0], t["trial"].iat[0], t["mode"].iat[0])
             self.tables[key], self.paths[key] = t, str(p)
 
-    def get(self, state, model, trial, mode="active"):
+    def get(self, state, model, trial, mode=ACTIVE):
         return self.tables.get((state, model, trial, mode))
 
-    def path(self, state, model, trial, mode="active"):
+    def path(self, state, model, trial, mode=ACTIVE):
         return self.paths[(state, model, trial, mode)]
 
 
@@ -126,12 +126,12 @@ def msk_rows(paths, *, figure_trial: dict, trials: dict, reference_model: str, b
     rel, spread_rel = published["approx_rel"], published["trials_spread_rel"]
     ref = reference_model
     models = sorted({k[1] for k in L.tables})
-    by_motion = {m: [t for t, mm in trials.items() if mm == m] for m in ("abduction", "flexion", "shrug")}
+    by_motion = {m: [t for t, mm in trials.items() if mm == m] for m in MOTIONS}
     rows = []
 
     # model order, per motion (figure trials, active peak)
     parts, ok, files, notes = [], True, [], []
-    for motion in ("abduction", "flexion", "shrug"):
+    for motion in MOTIONS:
         tr = figure_trial[motion]
         peaks = {m: float(L.get("anatomical", m, tr)["R_N"].max()) for m in models if L.get("anatomical", m, tr) is not None}
         files += [L.path("anatomical", m, tr) for m in peaks]
@@ -149,9 +149,9 @@ def msk_rows(paths, *, figure_trial: dict, trials: dict, reference_model: str, b
 
     # loads at 90 deg of abduction (the thesis's angle), mean over the abduction trials
     def at90(model):
-        vals = [at_angle(L.get("anatomical", model, t), 90.0, tolerance) for t in by_motion["abduction"]
+        vals = [at_angle(L.get("anatomical", model, t), 90.0, tolerance) for t in by_motion[ABDUCTION]
                 if L.get("anatomical", model, t) is not None]
-        fl = [L.path("anatomical", model, t) for t in by_motion["abduction"] if L.get("anatomical", model, t) is not None]
+        fl = [L.path("anatomical", model, t) for t in by_motion[ABDUCTION] if L.get("anatomical", model, t) is not None]
         vals = [v for v in vals if np.isfinite(v)]
         return (float(np.mean(vals)) if vals else float("nan")), fl
 
@@ -175,7 +175,7 @@ def msk_rows(paths, *, figure_trial: dict, trials: dict, reference_model: str, b
                         agrees(a), "" if a else approx_note(v, target, f"{MODEL_NAMES[model]} load at 90 deg"),
                         REASON_QUALITATIVE if a is False else "", "; ".join(fl), "R_N at arm_elevation_deg = 90 (active)"))
     if "haeufle" in models:
-        tr = figure_trial["abduction"]
+        tr = figure_trial[ABDUCTION]
         t = L.get("anatomical", "haeufle", tr)
         v = float(t["R_N"].max())
         a = approx(v, 6000.0, rel)
@@ -185,7 +185,7 @@ def msk_rows(paths, *, figure_trial: dict, trials: dict, reference_model: str, b
 
     # the most active muscle
     parts, ok, files = [], True, []
-    for motion in ("abduction", "flexion", "shrug"):
+    for motion in MOTIONS:
         t = L.get("anatomical", ref, figure_trial[motion])
         acts = t[[c for c in t.columns if c.startswith("a:")]].mean()
         top = acts.idxmax()[2:]
@@ -203,9 +203,9 @@ def msk_rows(paths, *, figure_trial: dict, trials: dict, reference_model: str, b
                 if L.get("anatomical", ref, t) is not None}
         return max(vals.values()), [L.path("anatomical", ref, t) for t in vals]
 
-    p_abd, f_abd = peak("abduction")
-    p_flx, f_flx = peak("flexion")
-    p_shr, f_shr = peak("shrug")
+    p_abd, f_abd = peak(ABDUCTION)
+    p_flx, f_flx = peak(FLEXION)
+    p_shr, f_shr = peak(SHRUG)
     a = approx(p_flx, 1600.0, rel)
     rows.append(Finding("msk", "Forward flexion reaches up to about 1600 N (Thelen 2003)", "5.4", "~1600 N",
                     f.n(p_flx) + " (peak over the flexion trials)", agrees(a),

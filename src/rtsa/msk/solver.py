@@ -55,6 +55,7 @@ import pandas as pd
 from rtsa.msk import equilibrium
 from rtsa.msk.io import Geometry
 from rtsa.msk.muscles import HillModel
+from rtsa.msk.vocabulary import ACTIVE, MODES
 
 
 # --------------------------------------------------------------------------- QP
@@ -232,8 +233,8 @@ class _Trial:
 
 def _setup(geo: Geometry, model: HillModel, masses: pd.Series, opts: SolverOptions, mode: str) -> _Trial:
     """Check that the geometry has the model's muscles, the coordinates and a mass per body."""
-    if mode not in ("active", "passive"):
-        raise ValueError(f"mode must be 'active' or 'passive', not {mode!r}")
+    if mode not in MODES:
+        raise ValueError(f"mode must be one of {', '.join(MODES)}, not {mode!r}")
     names = model.p.names
     missing = [m for m in names if m not in geo.muscles]
     if missing:
@@ -252,7 +253,7 @@ def _setup(geo: Geometry, model: HillModel, masses: pd.Series, opts: SolverOptio
     arm = np.array([b in set(opts.arm_bodies) for b in geo.bodies])
     m_arm = float(mass[arm].sum())
     rigid = opts.tendon == "rigid"
-    active = mode == "active"
+    active = mode == ACTIVE
     M = len(names)
     lo = np.where(active_mask, opts.activation_min, 0.0) if active else np.zeros(M)
     hi = np.where(active_mask, opts.activation_max, 0.0) if active else np.zeros(M)
@@ -381,7 +382,7 @@ def _solve_frame(geo: Geometry, f: int, model: HillModel, t: _Trial, opts: Solve
 
 
 def solve_trial(geo: Geometry, model: HillModel, masses: pd.Series, opts: SolverOptions,
-                mode: str = "active") -> TrialResult:
+                mode: str) -> TrialResult:
     """Solve every frame of one trial; return the per-frame table (see the module docstring)."""
     t = _setup(geo, model, masses, opts, mode)
     warm = _WarmStart(t.lo.copy())

@@ -17,13 +17,14 @@ from rtsa.errors import InputDataError
 from rtsa.msk import muscles as mu
 from rtsa.msk import solver as so
 from rtsa.msk.io import Geometry, read_muscle_table, read_segment_table
+from rtsa.msk.vocabulary import ABDUCTION, ACTIVE, FLEXION, MODES, SHRUG
 
 MOTION_DESCRIPTION = {
-    "abduction": ("Starting from neutral position, humerus abducted to 90 deg in the coronal plane; "
+    ABDUCTION: ("Starting from neutral position, humerus abducted to 90 deg in the coronal plane; "
                   "elbow fully extended", "Rotation around x-axis"),
-    "flexion": ("Starting from neutral position, humerus elevated to 90 deg in the sagittal plane; "
+    FLEXION: ("Starting from neutral position, humerus elevated to 90 deg in the sagittal plane; "
                 "elbow fully extended", "Rotation around z-axis"),
-    "shrug": ("Starting from neutral position, shoulder raise; elbow fully extended",
+    SHRUG: ("Starting from neutral position, shoulder raise; elbow fully extended",
               "Translation in +y axis"),
 }
 X_COLUMN = {"shoulder_elv": "shoulder_elv_deg", "arm_elevation": "arm_elevation_deg",
@@ -174,7 +175,7 @@ def force_length_curves(tab9: pd.DataFrame, muscle: str, models: list[str], cons
 # --------------------------------------------------------------------------- joint load
 def solve_load(geo: Geometry, tab9: pd.DataFrame, tab10: pd.DataFrame, model_name: str,
                constants: dict, solver_cfg: dict, equilibrium_coordinates: list[str],
-               arm_bodies: list[str], modes=("active", "passive")) -> dict[str, so.TrialResult]:
+               arm_bodies: list[str], modes=MODES) -> dict[str, so.TrialResult]:
     """Active and passive joint load of one trial, state and muscle model."""
     p = muscle_params(tab9, geo.muscles)
     model = mu.make_model(model_name, p, constants[model_name])
@@ -214,7 +215,7 @@ def feasibility(geometries: list[Geometry], tab9_by_source: dict[str, pd.DataFra
         for name in models:
             for geo in geometries:
                 t = solve_load(geo, tab9, tab10, name, constants, cfg, equilibrium_coordinates, arm_bodies,
-                               modes=("active",))["active"].table
+                               modes=(ACTIVE,))[ACTIVE].table
                 bad = ~t["converged"].astype(bool)
                 rows.append({"muscle_parameters": source, "model": name, "trial": t["trial"].iat[0],
                              "frames": len(t), "infeasible": int(bad.sum()),

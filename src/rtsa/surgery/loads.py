@@ -11,6 +11,7 @@ import numpy as np
 import pandas as pd
 
 from rtsa.errors import InputDataError
+from rtsa.msk import ABDUCTION, FLEXION
 from rtsa.surgery.states import fmt
 
 
@@ -158,7 +159,7 @@ def compare_loads(before: pd.DataFrame, after: pd.DataFrame, motion: str, state:
 
 
 def comparison_summary(comp: pd.DataFrame, angles, tolerance: float,
-                       angle_motions=("abduction", "flexion")) -> pd.DataFrame:
+                       angle_motions=(ABDUCTION, FLEXION)) -> pd.DataFrame:
     """Per state, motion, mode: the peak and mean load over the motion, and for the motions in
     ``angle_motions`` the load before/after at the given angles (nearest frame within
     ``tolerance``, config surgery.safe_zone.angle_tolerance_deg; shrug's x axis is a displacement,
