@@ -92,6 +92,43 @@ def geometry_run_kw() -> dict:
     return geometry_run().run_kw()
 
 
+def spacing_kw(**override) -> dict:
+    """``read_radiograph``'s pixel-spacing arguments from config/config.yaml's ``magnification``
+    (as the magnification and geometry rules pass them), with ``override``."""
+    m = project_config()["magnification"]
+    return {"spacing_tag": m["spacing_tag"], "fallback": m["spacing_fallback"],
+            "device_correction": m["device_correction"], **override}
+
+
+def film_spacing(**override) -> dict:
+    """``write_radiograph``'s pixel spacings: the device's, as config demo.magnification writes
+    them (PixelSpacing 0.136 mm, ImagerPixelSpacing 0.143 mm), with ``override``."""
+    d = project_config()["demo"]["magnification"]
+    return {"pixel_spacing_mm": d["pixel_spacing_mm"], "imager_pixel_spacing_mm": d["imager_pixel_spacing_mm"],
+            **override}
+
+
+def sphere_method(**override):
+    """The ``SphereMethod`` of config/config.yaml's ``geometry`` section (as the method builds it),
+    with ``override`` of its fields."""
+    from dataclasses import replace
+
+    from rtsa.geometry.shoulder import sphere_method as of_settings
+
+    return replace(of_settings(geometry_settings()), **override)
+
+
+def readings_kw(**override) -> dict:
+    """``cohort_table``'s choice of reading from config/config.yaml's ``magnification`` (readings,
+    auto_observer), with ``override``."""
+    m = project_config()["magnification"]
+    return {"readings": m["readings"], "auto_observer": m["auto_observer"], **override}
+
+
+#: the fewest points of an implant edge (config magnification.min_points_per_edge)
+MIN_EDGE_POINTS = load_config()["magnification"]["min_points_per_edge"]
+
+
 def measure_study_kw() -> dict:
     """``measure_study``'s keywords as the magnification rule passes them from the config."""
     cfg = project_config()
@@ -339,7 +376,7 @@ def write_case_files(folder, n_shoulders: int = 3, *, excluded=()):
             x, y = pts[:, 0] / SPACING + CASE_MARGIN_PX, -pts[:, 1] / SPACING
             shape = (int(np.ceil(y.max() + CASE_MARGIN_PX)), int(np.ceil(x.max() + CASE_MARGIN_PX)))
             write_radiograph(d / f"{name}.dcm", np.zeros(shape, np.uint16), patient_id=f"TP{i + 1}", sex="F",
-                             age_years=70, study_date=dt.date(2016, 1, 1), pixel_spacing_mm=SPACING)
+                             age_years=70, study_date=dt.date(2016, 1, 1), **film_spacing(pixel_spacing_mm=SPACING))
             pd.DataFrame({" ": np.arange(1, len(pts) + 1), "X": x, "Y": y,
                           "Counter": ctr}).to_csv(d / f"{name}.csv", index=False)
         base = f"shoulders/{sid}"

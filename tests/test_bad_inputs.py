@@ -18,8 +18,8 @@ import pandas as pd
 import pytest
 import yaml
 
-from conftest import (ROOT, SNAKEMAKE, copy_workflow, measure_study_kw, msk_trial,
-                      project_config, run_snakemake, synthetic_mesh)
+from conftest import (ROOT, SNAKEMAKE, copy_workflow, film_spacing, measure_study_kw, msk_trial,
+                      project_config, readings_kw, run_snakemake, synthetic_mesh)
 from rtsa.errors import InputDataError
 
 PLAUS = project_config()["plausibility"]
@@ -39,7 +39,7 @@ def _study(tmp: Path, *, sheet=None, annotation=None, dicom=None):
 
     dcm = tmp / "dicom" / "A.dcm"
     write_radiograph(dcm, np.zeros((512, 512)), patient_id="PA", sex="F", age_years=70,
-                     study_date=dt.date(2015, 3, 1))
+                     study_date=dt.date(2015, 3, 1), **film_spacing())
     if dicom:
         dicom(dcm)
     row = {"image_id": "A", "patient_id": "PA", "sex": "F", "age": 70, "height_cm": 165, "weight_kg": 70,
@@ -54,7 +54,7 @@ def _study(tmp: Path, *, sheet=None, annotation=None, dicom=None):
     else:
         write_edge_annotation(csv, LAT, MED)
     s, per_image, excl = measure_study(tmp / "radiographs.tsv", tmp, tmp / "annotations", **measure_study_kw())
-    cohort, excl = cohort_table(s, per_image, excl, "main")
+    cohort, excl = cohort_table(s, per_image, excl, "main", **readings_kw())
     return cohort, " | ".join(excl["reason"])
 
 
@@ -404,7 +404,7 @@ def test_segmentation_without_counter_is_an_error(tmp_path):
     p = tmp_path / "pre.csv"
     pd.DataFrame({" ": [1, 2], "X": [1, 2], "Y": [1, 3]}).to_csv(p, index=False)
     with pytest.raises(InputDataError, match="pre.csv: missing column.*Counter"):
-        read_segmentation(p)
+        read_segmentation(p, min_contour_points=8)
 
 
 def test_geometry_sheet_implausible_height_is_a_recorded_exclusion(tmp_path):
@@ -428,7 +428,8 @@ def test_geometry_records_the_pixel_spacing_source(tmp_path):
     write_case_files(tmp_path, n_shoulders=1)
     d = tmp_path / "shoulders" / "T01"
     rad = load_radiograph(d / "preop.dcm", d / "preop.csv", postop=False, spacing_tag="PixelSpacing",
-                          spacing_fallback=True, device_correction=1.0515, min_contour_points=8)
+                          spacing_fallback=True, device_correction=1.0515, min_contour_points=8,
+                          segmentation_unit="px")
     assert rad.spacing_source == "PixelSpacing" and rad.spacing_mm == (SPACING, SPACING)
     src = (ROOT / "src" / "rtsa" / "geometry" / "pipeline.py").read_text()
     assert 'res["pixel_spacing"]' in src  # run_shoulder writes it into geometry.json

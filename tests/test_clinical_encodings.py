@@ -28,7 +28,7 @@ from pydicom.uid import (UID, DeflatedExplicitVRLittleEndian, ExplicitVRBigEndia
                          HTJ2KLossless, HTJ2KLosslessRPCL, ImplicitVRLittleEndian, JPEG2000Lossless, JPEGLossless,
                          JPEGLosslessSV1, JPEGLSLossless, RLELossless, generate_uid)
 
-from conftest import measure_study_kw, project_config
+from conftest import film_spacing, measure_study_kw, project_config, spacing_kw
 from rtsa.errors import InputDataError
 
 SPACING = 0.136
@@ -92,7 +92,7 @@ def radiograph(tmp_path_factory) -> Path:
 
     img = render_radiograph(np.random.default_rng([99, 1]), 512, 512, WIDTH_PX, ANGLE, CENTRE)
     return write_radiograph(tmp_path_factory.mktemp("radiograph") / "A.dcm", img, patient_id="PA", sex="F",
-                            age_years=70, study_date=dt.date(2015, 3, 1), uid_seed="encodings")
+                            age_years=70, study_date=dt.date(2015, 3, 1), uid_seed="encodings", **film_spacing())
 
 
 def readings(folder: Path, dicom: Path, name: str = "A.dcm") -> tuple[pd.DataFrame, pd.DataFrame, str]:
@@ -134,8 +134,8 @@ def test_a_radiograph_in_a_lossless_transfer_syntax_gives_the_same_readings(radi
     from rtsa.io.dicom import read_radiograph
 
     path = reencode(radiograph, tmp_path / "enc.dcm", ts)
-    assert np.array_equal(read_radiograph(path, with_pixels=True).pixels,
-                          read_radiograph(radiograph, with_pixels=True).pixels)
+    assert np.array_equal(read_radiograph(path, **spacing_kw(), with_pixels=True).pixels,
+                          read_radiograph(radiograph, **spacing_kw(), with_pixels=True).pixels)
     assert_same_readings(readings(tmp_path / "study", path), reference)
 
 
@@ -176,7 +176,7 @@ def test_a_truncated_compressed_or_deflated_radiograph_is_a_truncated_file(radio
         path.write_bytes(path.read_bytes()[:-1000])
         for with_pixels in (False, True):
             with pytest.raises(InputDataError, match=str(path)) as err:
-                read_radiograph(path, with_pixels=with_pixels)
+                read_radiograph(path, **spacing_kw(), with_pixels=with_pixels)
             assert words in str(err.value)
 
 
@@ -191,7 +191,7 @@ def test_a_radiograph_without_a_decoder_says_which_syntax_and_what_to_do(radiogr
 
     monkeypatch.setattr(pydicom.Dataset, "pixel_array", property(missing))
     with pytest.raises(InputDataError, match=str(path)) as err:
-        read_radiograph(path, with_pixels=True)
+        read_radiograph(path, **spacing_kw(), with_pixels=True)
     assert "1.2.840.10008.1.2.4.70" in str(err.value) and "requirements.txt" in str(err.value)
 
 
@@ -236,7 +236,7 @@ def test_monochrome1_rescaled_or_windowed_radiographs_give_the_same_readings(rad
     stored, tags = GREYSCALE_VARIANTS[case]
     original = pydicom.dcmread(radiograph).pixel_array.astype(np.int64)
     path = _variant(radiograph, tmp_path / "variant.dcm", stored(original), **tags)
-    assert np.array_equal(read_radiograph(path, with_pixels=True).pixels, original)
+    assert np.array_equal(read_radiograph(path, **spacing_kw(), with_pixels=True).pixels, original)
     assert_same_readings(readings(tmp_path / "study", path), reference)
 
 
@@ -428,8 +428,10 @@ def test_the_sheets_ct_series_reaches_the_ct_reader(two_series, tmp_path):
     only_thick.mkdir()
     for f in folder.glob("b_*"):
         shutil.copy(f, only_thick / f.name)
-    named = load_humerus(folder, threshold_hu=400.0, n_nodes=None, ct_series=ct_series_of(sheet.iloc[0]))
-    assert np.array_equal(named.vertices, load_humerus(only_thick, threshold_hu=400.0, n_nodes=None).vertices)
+    named = load_humerus(folder, threshold_hu=400.0, n_nodes=None, stl_orientation="rotate",
+                         ct_series=ct_series_of(sheet.iloc[0]))
+    assert np.array_equal(named.vertices, load_humerus(only_thick, threshold_hu=400.0, n_nodes=None,
+                                                       stl_orientation="rotate").vertices)
 
 
 # ------------------------------------------------------------------------------ sheets

@@ -7,10 +7,12 @@ import copy
 import matplotlib.pyplot as plt
 import pytest
 from matplotlib.patches import Ellipse
-from conftest import make_synthetic_cohort
+from conftest import load_config, make_synthetic_cohort
 
 from rtsa.cohort.statistics import cohort_statistics
 from rtsa.figures import cohort as figs
+
+COHORT = load_config()["cohort"]
 
 
 @pytest.fixture()
@@ -38,20 +40,21 @@ def test_every_figure_writes_pdf_and_png(tables, tmp_path, repo_config):
     st = tables["statistics"]
     style = {**repo_config["figures"], "dpi": 60}
     written = []
-    written += figs.fig73_cor_histogram(cohort, st, tmp_path / "fig73", style)
-    written += figs.fig74_prolongation_histogram(cohort, st, tmp_path / "fig74", style)
+    bin_mm, alpha = COHORT["histogram_bin_mm"], COHORT["alpha"]
+    written += figs.fig73_cor_histogram(cohort, st, tmp_path / "fig73", style, bin_mm=bin_mm)
+    written += figs.fig74_prolongation_histogram(cohort, st, tmp_path / "fig74", style, bin_mm=bin_mm)
     written += figs.fig75_sex(cohort, st, tmp_path / "fig75", style)
     written += figs.fig76_side(cohort, st, tmp_path / "fig76", style)
     written += figs.fig77_glenosphere(cohort, st, tmp_path / "fig77", style)
     written += figs.fig78_indication(cohort, st, tmp_path / "fig78", style, order=["CTA", "OA"])
-    written += figs.fig79_surgeon(cohort, st, tmp_path / "fig79", style)
+    written += figs.fig79_surgeon(cohort, st, tmp_path / "fig79", style, order=[])
     written += figs.fig80_pearson(cohort, st, tables["fit_lines"], tmp_path / "fig80", style)
-    written += figs.fig81_correlation_matrix(tables["correlations"], tmp_path / "fig81", style)
+    written += figs.fig81_correlation_matrix(tables["correlations"], tmp_path / "fig81", style, alpha=alpha)
     assert len(written) == 18 and all(p.stat().st_size > 1000 for p in written)
 
 
 def test_surgeon_plot_keeps_left_out_one_member_groups(tables, captured):
-    figs.fig79_surgeon(make_synthetic_cohort(), tables["statistics"], "x")
+    figs.fig79_surgeon(make_synthetic_cohort(), tables["statistics"], "x", order=[])
     ax = captured[0].axes[0]
     ticks = [t.get_text() for t in ax.get_xticklabels()]
     assert len(ticks) == 6

@@ -8,6 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from conftest import spacing_kw
 from rtsa.demo.cohort import draw_magnification_cohort
 from rtsa.demo.generate import generate_magnification
 from rtsa.io.dicom import read_radiograph
@@ -55,7 +56,7 @@ def test_generated_files_are_byte_identical_for_one_seed(tmp_path, repo_config):
     assert list(sheet.columns[:7]) == ["image_id", "patient_id", "sex", "age", "height_cm", "weight_kg", "file"]
     truth = pd.read_csv(out_a["ground_truth"], sep="\t")
     ok = truth[truth.status != "missing_spacing"].image_id.iloc[0]
-    rg = read_radiograph(tmp_path / "a" / sheet.set_index("image_id").loc[ok, "file"], with_pixels=True)
+    rg = read_radiograph(tmp_path / "a" / sheet.set_index("image_id").loc[ok, "file"], **spacing_kw(), with_pixels=True)
     assert rg.pixels.shape == (cfg["rows"], cfg["columns"])
     assert rg.spacing_mm == (0.136, 0.136)
     # the implant band is the brightest structure of the image

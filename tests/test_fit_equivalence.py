@@ -9,13 +9,16 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import shapely
-from conftest import cheap_settings, synthetic_case, synthetic_mesh
+from conftest import cheap_settings, load_config, synthetic_case, synthetic_mesh
 from scipy.optimize import minimize
 
 from rtsa.geometry import overlap
 from rtsa.geometry import shoulder as shoulder_mod
 from rtsa.geometry.fitting import ScanResult, _starts, fit_clavicle, scan_humerus, shared_fits, shared_scans
 from rtsa.geometry.overlap import Fit
+
+_G = load_config()["geometry"]
+MIN_IOU = {"humerus": _G["min_iou_humerus"], "clavicle": _G["min_iou_clavicle"]}
 
 
 def _scipy_nm(func, simplex, **opts):
@@ -111,6 +114,7 @@ def test_shared_fits_give_the_scans_without_it():
     contour = _blob(rng, a=31, b=56)
     angles = np.arange(8) * 45.0
     runs = [dict(views=None), dict(views=[0, 1, 7]), dict(views=None), dict(views=[1, 2, 3], search="exhaustive")]
+    runs = [{"search": "pruned", "min_iou": MIN_IOU["humerus"], **kw} for kw in runs]
     plain = [_scan_dict(scan_humerus(contour, hulls, angles, [10.0, 12.0, 14.0], keep_views=2, **kw)) for kw in runs]
     with shared_fits() as cache:
         shared = [_scan_dict(scan_humerus(contour, hulls, angles, [10.0, 12.0, 14.0], keep_views=2, **kw))
@@ -121,10 +125,10 @@ def test_shared_fits_give_the_scans_without_it():
     assert cache["hits"] > 0 and cache["misses"] > 0
     # the clavicle fit too
     a, b = _blob(rng, 30, 10.0, 0.2), _blob(rng, 30, 10.0, 0.2)
-    ref = fit_clavicle(a, b, [0.98, 1.0, 1.02])
+    ref = fit_clavicle(a, b, [0.98, 1.0, 1.02], min_iou=MIN_IOU["clavicle"])
     with shared_fits() as cache:
-        fit_clavicle(a, b, [0.98, 1.0, 1.02])
-        again = fit_clavicle(a, b, [0.98, 1.0, 1.02])
+        fit_clavicle(a, b, [0.98, 1.0, 1.02], min_iou=MIN_IOU["clavicle"])
+        again = fit_clavicle(a, b, [0.98, 1.0, 1.02], min_iou=MIN_IOU["clavicle"])
     assert cache["hits"] == 3
     assert again.as_dict() == ref.as_dict() and again.scores == ref.scores
 
@@ -144,9 +148,9 @@ def test_shared_scans_give_the_method_without_them():
         second = shoulder_mod.measure_shoulder(mesh, pre, post, **kw)
         with shared_scans() as inner:
             assert inner is counts  # a nested block shares the outer one
-        cl = fit_clavicle(post.clavicle, pre.clavicle, [0.98, 1.0])
+        cl = fit_clavicle(post.clavicle, pre.clavicle, [0.98, 1.0], min_iou=MIN_IOU["clavicle"])
         cl.scores.append(-1.0)
-        assert fit_clavicle(post.clavicle, pre.clavicle, [0.98, 1.0]).scores == cl.scores[:-1]
+        assert fit_clavicle(post.clavicle, pre.clavicle, [0.98, 1.0], min_iou=MIN_IOU["clavicle"]).scores == cl.scores[:-1]
     assert first == second == plain
     assert counts is stats and misses >= 3 and stats["hits"] >= misses  # pre scan, post scan, clavicle fits
     with shared_scans() as later:
@@ -305,11 +309,11 @@ def test_scan_is_the_scan_with_the_fits_one_by_one(search, monkeypatch):
     hulls = [_blob(rng, a=27 + k, b=52 - k) for k in range(10)]
     contour = _blob(rng, a=30, b=55)
     args = (contour, hulls, np.arange(10) * 36.0, [10.0, 11.5, 13.0, 14.5])
-    together = _scan_dict(scan_humerus(*args, keep_views=2, search=search))
+    together = _scan_dict(scan_humerus(*args, keep_views=2, search=search, min_iou=MIN_IOU["humerus"]))
     assert together == _scan_dict(_reference_scan(*args, keep_views=2, search=search))
     masked = shapely.Point(0.0, 0.0).buffer(9.0)
-    assert (_scan_dict(scan_humerus(*args, keep_views=3, search=search, mask=masked, views=[8, 9, 0, 1, 2]))
+    assert (_scan_dict(scan_humerus(*args, keep_views=3, search=search, min_iou=MIN_IOU["humerus"], mask=masked, views=[8, 9, 0, 1, 2]))
             == _scan_dict(_reference_scan(*args, keep_views=3, search=search, mask=masked, views=[8, 9, 0, 1, 2])))
     monkeypatch.setattr(overlap.Moving, "fit_many", lambda self, jobs: [self.fit(t, s, st, **kw) for t, s, st, kw in jobs])
-    alone = _scan_dict(scan_humerus(*args, keep_views=2, search=search))
+    alone = _scan_dict(scan_humerus(*args, keep_views=2, search=search, min_iou=MIN_IOU["humerus"]))
     assert together == alone and together["n_fits"] > 10

@@ -8,10 +8,13 @@ import pydicom
 import pytest
 import trimesh
 
+from conftest import load_config
 from rtsa.errors import InputDataError
 from rtsa.geometry.mesh import ct_to_mesh
 from rtsa.geometry.segmentation import read_segmentation
 from rtsa.io.ct import read_ct_series, read_stl, write_ct_series
+
+MIN_CONTOUR_POINTS = load_config()["geometry"]["min_contour_points"]
 
 
 def ball_volume(n=24, spacing=1.0):
@@ -100,20 +103,20 @@ def _circle(n, r=50.0, c=(200.0, 300.0)):
 
 def test_segmentation_checks(tmp_path):
     ok = _csv(tmp_path / "ok.csv", [(0, _circle(30)), (1, _circle(20, 30, (100, 100)))])
-    seg = read_segmentation(ok)
+    seg = read_segmentation(ok, min_contour_points=MIN_CONTOUR_POINTS)
     assert seg.mm(0, (0.2, 0.1))[:, 0].max() == pytest.approx(25.0)  # X * column spacing
     assert seg.mm(0, (0.2, 0.1))[:, 1].max() == pytest.approx(-0.2 * 250.0, abs=0.1)  # -Y * row spacing
     short = _csv(tmp_path / "short.csv", [(0, _circle(5)), (1, _circle(20))])
     with pytest.raises(InputDataError, match="humerus contour has 5 points") as err:
-        read_segmentation(short)
+        read_segmentation(short, min_contour_points=MIN_CONTOUR_POINTS)
     assert "short.csv" in str(err.value)
     c = _circle(30)
     c[[3, 17]] = c[[17, 3]]  # two swapped clicks make the outline cross itself
     crossing = _csv(tmp_path / "cross.csv", [(0, c), (1, _circle(20))])
     with pytest.raises(InputDataError, match="self-intersecting"):
-        read_segmentation(crossing)
+        read_segmentation(crossing, min_contour_points=MIN_CONTOUR_POINTS)
     missing = _csv(tmp_path / "nocl.csv", [(0, _circle(30))])
     with pytest.raises(InputDataError, match="Counter 1"):
-        read_segmentation(missing)
+        read_segmentation(missing, min_contour_points=MIN_CONTOUR_POINTS)
     with pytest.raises(InputDataError, match="Counter 2"):
-        read_segmentation(ok, required=(0, 1, 2, 3, 4, 5))
+        read_segmentation(ok, required=(0, 1, 2, 3, 4, 5), min_contour_points=MIN_CONTOUR_POINTS)

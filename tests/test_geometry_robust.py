@@ -8,10 +8,14 @@ import pytest
 import trimesh
 from skimage.measure import marching_cubes
 
-from conftest import geometry_settings
+from conftest import geometry_settings, load_config
+from conftest import sphere_method as config_sphere_method
 from rtsa.geometry.mesh import decimate
 from rtsa.geometry.shoulder import resection, sphere_method
-from rtsa.geometry.sphere import SphereMethod, articular_fit, humerus_axis
+from rtsa.geometry.sphere import articular_fit, humerus_axis
+
+BAND = config_sphere_method(method="band")  # every node of the head band (thesis)
+DISTAL_BAND_MM = tuple(load_config()["geometry"]["distal_band_mm"])
 
 R = 23.0  # true head radius [mm], centre at the origin
 CUT = 0.25  # the head cap ends 0.25 R below the centre along the neck axis (articular margin)
@@ -65,7 +69,7 @@ def test_band_fit_is_biased_by_a_high_tuberosity(tuberosity_bone):
     mesh, _ = tuberosity_bone
     v = np.asarray(mesh.vertices)
     assert v[:, 2].max() == pytest.approx(R, abs=0.3)  # the apex is the head's
-    band, _ = articular_fit(v, 25.0, SphereMethod("band"))
+    band, _ = articular_fit(v, 25.0, BAND)
     assert np.linalg.norm(band.centre) > 1.0 or abs(band.radius - R) > 0.5
 
 
@@ -77,7 +81,7 @@ def test_trimmed_fit_recovers_the_sphere(tuberosity_bone):
     # the inliers are the head's: none on the tuberosity (outside the sphere by > 1 mm)
     assert (np.abs(np.linalg.norm(v[mask], axis=1) - R) < 0.5).all()
     # the axis runs from the robust centre
-    ax = humerus_axis(v, 25.0, method=_trimmed(), normals=mesh.vertex_normals)
+    ax = humerus_axis(v, 25.0, DISTAL_BAND_MM, method=_trimmed(), normals=mesh.vertex_normals)
     assert np.allclose(ax.sphere.centre, s.centre) and ax.articular.sum() == mask.sum()
 
 
@@ -92,7 +96,7 @@ def test_trimmed_agrees_with_band_on_a_plain_head():
     """Without non-articular bone in the band (a 10 mm band of a bone without tuberosity) the
     trimmed fit is the band fit."""
     mesh, _ = bone(None)
-    band, _ = articular_fit(mesh.vertices, 10.0, SphereMethod("band"))
+    band, _ = articular_fit(mesh.vertices, 10.0, BAND)
     trim, _ = articular_fit(mesh.vertices, 10.0, _trimmed(), normals=mesh.vertex_normals)
     assert np.linalg.norm(band.centre - trim.centre) < 0.05 and abs(band.radius - trim.radius) < 0.05
 
@@ -108,7 +112,7 @@ def test_trimmed_fit_on_the_demo_humerus():
     grid = np.stack(np.meshgrid(*[np.arange(a, b, step) for a, b in zip(lo, hi)], indexing="ij"), -1)
     v, f, _, _ = marching_cubes(hum.sdf(grid.reshape(-1, 3)).reshape(grid.shape[:3]), 0.0, spacing=(step,) * 3)
     mesh = decimate(trimesh.Trimesh(v + lo, f[:, ::-1], process=True), 10_000)
-    band, _ = articular_fit(mesh.vertices, 25.0, SphereMethod("band"))
+    band, _ = articular_fit(mesh.vertices, 25.0, BAND)
     trim, _ = articular_fit(mesh.vertices, 25.0, _trimmed(), normals=mesh.vertex_normals)
     err_t = np.linalg.norm(trim.centre - hum.head_centre)
     assert err_t < 0.3 and abs(trim.radius - hum.head_radius) < 0.3
@@ -146,7 +150,7 @@ def test_resection_offset_moves_the_plane(tuberosity_bone):
     v = np.asarray(mesh.vertices)
     s0 = geometry_settings(resection_rule="margin", resection_offset_mm=0.0)
     s3 = geometry_settings(resection_rule="margin", resection_offset_mm=3.0)
-    ax = humerus_axis(v, 25.0, method=sphere_method(s0), normals=mesh.vertex_normals)
+    ax = humerus_axis(v, 25.0, DISTAL_BAND_MM, method=sphere_method(s0), normals=mesh.vertex_normals)
     r0 = resection(v, ax, s0, normals=mesh.vertex_normals, edges=mesh.edges_unique)
     r3 = resection(v, ax, s3, normals=mesh.vertex_normals, edges=mesh.edges_unique)
     assert r3.plane_mm == pytest.approx(r0.plane_mm - 3.0)
@@ -163,6 +167,6 @@ def test_resection_sensitivity_varies_the_articular_tolerance(tuberosity_bone):
     assert default_value("resection", base) == base.articular_tolerance_mm
     mesh, _ = tuberosity_bone
     v = np.asarray(mesh.vertices)
-    ax = humerus_axis(v, 25.0, method=sphere_method(base), normals=mesh.vertex_normals)
+    ax = humerus_axis(v, 25.0, DISTAL_BAND_MM, method=sphere_method(base), normals=mesh.vertex_normals)
     kept = [resection(v, ax, settings_for("resection", t, base)).keep.sum() for t in (0.5, 1.5, 4.0)]
     assert kept[0] > kept[1] > kept[2]  # a larger tolerance takes more of the bone around the head

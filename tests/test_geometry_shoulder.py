@@ -94,8 +94,8 @@ def test_stl_in_place_of_ct(one_shoulder, tmp_path):
     from rtsa.io.ct import write_stl
 
     row, _ = one_shoulder
-    mesh = load_humerus(row["ct"], threshold_hu=geometry_run_kw()["threshold_hu"], n_nodes=3000)
+    mesh = load_humerus(row["ct"], threshold_hu=geometry_run_kw()["threshold_hu"], n_nodes=3000, stl_orientation="rotate")
     stl = write_stl(mesh, tmp_path / "humerus.stl")
-    again = load_humerus(stl, threshold_hu=geometry_run_kw()["threshold_hu"], n_nodes=None)
+    again = load_humerus(stl, threshold_hu=geometry_run_kw()["threshold_hu"], n_nodes=None, stl_orientation="rotate")
     assert again.is_watertight and len(again.vertices) == len(mesh.vertices)
     assert np.allclose(again.bounds, mesh.bounds, atol=1e-3)

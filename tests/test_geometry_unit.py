@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 import shapely
 
+from conftest import load_config, sphere_method
 from rtsa.errors import InputDataError
 from rtsa.geometry.fitting import fit_clavicle, magnification_values, scan_humerus
 from rtsa.geometry.implant import intersect, midline, offset_inferior
@@ -14,6 +15,9 @@ from rtsa.geometry.overlap import Moving, Target, check_contour, fit_overlap, po
 from rtsa.geometry.projection import project, view_angles, view_hulls
 from rtsa.geometry.sphere import fit_sphere, humerus_axis
 from rtsa.lines import Line
+
+G = load_config()["geometry"]
+BAND = sphere_method(method="band")  # every node of the head band (thesis)
 
 
 def sphere_points(centre, r, n, rng, cap_deg=180.0):
@@ -60,7 +64,7 @@ def synthetic_humerus(rng, tilt=(0.05, -0.03)):
 def test_axis_from_head_centre_to_distal_band():
     rng = np.random.default_rng(2)
     pts, axis = synthetic_humerus(rng)
-    ax = humerus_axis(pts, head_band_mm=15.0)
+    ax = humerus_axis(pts, 15.0, G["distal_band_mm"], method=BAND)
     assert np.linalg.norm(ax.sphere.centre) < 0.3
     # the distal band is symmetric about the shaft axis: the axis is the shaft's
     assert np.degrees(np.arccos(ax.direction @ axis)) < 0.5
@@ -69,7 +73,7 @@ def test_axis_from_head_centre_to_distal_band():
 def test_projection_and_hull():
     rng = np.random.default_rng(3)
     pts, _ = synthetic_humerus(rng)
-    ax = humerus_axis(pts, head_band_mm=15.0)
+    ax = humerus_axis(pts, 15.0, G["distal_band_mm"], method=BAND)
     assert len(view_angles(5.0)) == 72 and len(view_angles(20.0)) == 18
     with pytest.raises(ValueError):
         view_angles(7.0)
@@ -132,7 +136,7 @@ def test_scan_pruned_equals_exhaustive_on_views():
     rng = np.random.default_rng(4)
     pts, _ = synthetic_humerus(rng)
     pts[:, 0] += 6.0 * (pts[:, 2] > 5) * (pts[:, 0] > 0)  # asymmetry: a "tuberosity"
-    ax = humerus_axis(pts, head_band_mm=15.0)
+    ax = humerus_axis(pts, 15.0, G["distal_band_mm"], method=BAND)
     views = view_hulls(pts, ax, 20.0)
     truth_view = 7
     ang = np.radians(170.0)
@@ -141,8 +145,9 @@ def test_scan_pruned_equals_exhaustive_on_views():
     mags = magnification_values(6.0, 14.0, 1.0)
     hulls = [v.hull for v in views]
     angles = [v.angle_deg for v in views]
-    a = scan_humerus(contour, hulls, angles, mags, search="pruned", keep_views=3)
-    b = scan_humerus(contour, hulls, angles, mags, search="exhaustive")
+    a = scan_humerus(contour, hulls, angles, mags, search="pruned", keep_views=3, min_iou=G["min_iou_humerus"])
+    b = scan_humerus(contour, hulls, angles, mags, search="exhaustive", keep_views=G["keep_views"],
+                     min_iou=G["min_iou_humerus"])
     assert a.view_index == b.view_index == truth_view
     assert a.magnification_pct == b.magnification_pct == pytest.approx(10.0)
     assert a.fit.iou == pytest.approx(b.fit.iou, abs=1e-4) and a.fit.iou > 0.999
@@ -155,7 +160,7 @@ def test_clavicle_fit_finds_mutual_magnification():
     ang = np.radians(3.0)
     r = np.array([[np.cos(ang), -np.sin(ang)], [np.sin(ang), np.cos(ang)]])
     post = (clav @ r.T) / 1.04 + [5.0, -3.0]
-    res = fit_clavicle(post, clav, magnification_values(0.9, 1.1, 0.01))
+    res = fit_clavicle(post, clav, magnification_values(0.9, 1.1, 0.01), min_iou=G["min_iou_clavicle"])
     assert res.ratio == pytest.approx(1.04, abs=1e-9)
     assert res.fit.iou > 0.995 and res.converged
 
@@ -163,7 +168,7 @@ def test_clavicle_fit_finds_mutual_magnification():
 def test_line_intersection_and_parallel_axes():
     a = Line(np.array([0.0, 0.0]), np.array([1.0, 0.0]))
     b = Line(np.array([3.0, -5.0]), np.array([0.0, 1.0]))
-    assert np.allclose(intersect(a, b), [3.0, 0.0])
+    assert np.allclose(intersect(a, b, min_angle_deg=G["min_axis_angle_deg"]), [3.0, 0.0])
     c = Line(np.array([0.0, 2.0]), np.array([np.cos(0.05), np.sin(0.05)]))
     with pytest.raises(InputDataError, match="parallel"):
         intersect(a, c, min_angle_deg=10.0, path="x.csv")
@@ -182,13 +187,13 @@ def test_implant_cor_from_edges_and_eccentric_offset():
     aa = np.c_[u, np.full(5, 4 + 4.5)]
     ab = np.c_[u, np.full(5, 4 - 4.5)] + rng.normal(0, 1e-3, (5, 2))
     anch = midline(aa, ab)
-    cor = intersect(comp, offset_inferior(anch, 4.0))
+    cor = intersect(comp, offset_inferior(anch, 4.0), min_angle_deg=G["min_axis_angle_deg"])
     assert np.allclose(cor, [0.0, 0.0], atol=1e-2)
 
 
 def test_contour_checks():
     with pytest.raises(InputDataError, match="fewer than"):
-        check_contour(np.array([[0, 0], [1, 0], [1, 1]], float), "c.csv", "humerus")
+        check_contour(np.array([[0, 0], [1, 0], [1, 1]], float), "c.csv", "humerus", G["min_contour_points"])
     bowtie = np.array([[0, 0], [10, 10], [10, 0], [0, 10], [-1, 5], [-2, 3], [-1, 1], [-0.5, 0.2]], float)
     with pytest.raises(InputDataError, match="self-intersecting"):
-        check_contour(bowtie, "c.csv", "humerus")
+        check_contour(bowtie, "c.csv", "humerus", G["min_contour_points"])

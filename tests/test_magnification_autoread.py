@@ -70,7 +70,7 @@ def test_the_readings_switch_chooses_the_cohort_reading():
     per_image = pd.DataFrame({"image_id": ["A", "A", "B", "C"], "observer": ["main", "auto", "auto", "main"],
                               "diameter_mm": [41.0, 41.1, 40.0, 42.0], "magnification_pct": [12.0, 12.3, 9.3, 14.8]})
     excl = pd.DataFrame({"image_id": ["B"], "observer": ["main"], "reason": ["too few points"]})
-    manual, ex_manual = cohort_table(sheet, per_image, excl, "main")
+    manual, ex_manual = cohort_table(sheet, per_image, excl, "main", readings="manual", auto_observer="auto")
     assert list(manual.image_id) == ["A", "C"] and "B" in set(ex_manual.image_id)
     auto, ex_auto = cohort_table(sheet, per_image, excl, "main", readings="auto", auto_observer="auto")
     assert list(auto.image_id) == ["A", "B"] and list(auto.observer) == ["auto", "auto"]
@@ -78,7 +78,7 @@ def test_the_readings_switch_chooses_the_cohort_reading():
     both, _ = cohort_table(sheet, per_image, excl, "main", readings="auto_where_missing", auto_observer="auto")
     assert dict(zip(both.image_id, both.observer)) == {"A": "main", "B": "auto", "C": "main"}
     with pytest.raises(ValueError):
-        cohort_table(sheet, per_image, excl, "main", readings="auto")
+        cohort_table(sheet, per_image, excl, "main", readings="auto", auto_observer=None)
 
 
 def test_agreement_of_the_automatic_reading_and_the_thesis_icc_without_it():

@@ -10,7 +10,7 @@ import pandas as pd
 import pydicom
 import pytest
 
-from conftest import measure_study_kw, project_config
+from conftest import MIN_EDGE_POINTS, film_spacing, measure_study_kw, project_config, readings_kw, spacing_kw
 from rtsa.errors import InputDataError, MissingTagError
 from rtsa.magnification.annotations import read_edge_annotation, write_edge_annotation
 from rtsa.io.dicom import read_radiograph, write_radiograph
@@ -64,12 +64,13 @@ def test_pixels_to_mm_uses_column_then_row_spacing():
 
 def _radiograph(path, **kwargs):
     return write_radiograph(
-        path, np.zeros((512, 512)), patient_id="P1", sex="F", age_years=70, study_date=dt.date(2015, 3, 1), **kwargs
+        path, np.zeros((512, 512)), patient_id="P1", sex="F", age_years=70, study_date=dt.date(2015, 3, 1),
+        **film_spacing(**kwargs)
     )
 
 
 def test_read_radiograph_pixel_spacing(tmp_path):
-    rg = read_radiograph(_radiograph(tmp_path / "a.dcm"))
+    rg = read_radiograph(_radiograph(tmp_path / "a.dcm"), **spacing_kw())
     assert rg.spacing_mm == (0.136, 0.136)
     assert rg.spacing_source == "PixelSpacing"
     assert (rg.patient_id, rg.sex, rg.age_years) == ("P1", "F", 70)
@@ -77,22 +78,22 @@ def test_read_radiograph_pixel_spacing(tmp_path):
 
 def test_imager_pixel_spacing_only_is_converted_by_the_documented_rule(tmp_path):
     path = _radiograph(tmp_path / "b.dcm", pixel_spacing_mm=None)
-    rg = read_radiograph(path, device_correction=1.0515)
+    rg = read_radiograph(path, **spacing_kw(device_correction=1.0515))
     assert rg.spacing_mm[0] == pytest.approx(0.143 / 1.0515)
     assert "ImagerPixelSpacing" in rg.spacing_source
     # an EstimatedRadiographicMagnificationFactor in the file takes precedence
     ds = pydicom.dcmread(path)
     ds.EstimatedRadiographicMagnificationFactor = 1.1
     ds.save_as(path)
-    assert read_radiograph(path).spacing_mm[0] == pytest.approx(0.143 / 1.1)
+    assert read_radiograph(path, **spacing_kw()).spacing_mm[0] == pytest.approx(0.143 / 1.1)
     with pytest.raises(MissingTagError, match="PixelSpacing"):
-        read_radiograph(path, fallback=False)
+        read_radiograph(path, **spacing_kw(fallback=False))
 
 
 def test_missing_spacing_names_file_and_tags(tmp_path):
     path = _radiograph(tmp_path / "c.dcm", pixel_spacing_mm=None, imager_pixel_spacing_mm=None)
     with pytest.raises(MissingTagError) as err:
-        read_radiograph(path)
+        read_radiograph(path, **spacing_kw())
     assert "c.dcm" in str(err.value)
     assert err.value.tags == ("PixelSpacing", "ImagerPixelSpacing")
 
@@ -101,12 +102,12 @@ def test_not_a_dicom_file(tmp_path):
     bad = tmp_path / "d.dcm"
     bad.write_text("hello")
     with pytest.raises(InputDataError, match="d.dcm"):
-        read_radiograph(bad)
+        read_radiograph(bad, **spacing_kw())
 
 
 def test_annotation_roundtrip_and_bad_annotations(tmp_path):
     path = write_edge_annotation(tmp_path / "R1" / "main.csv", [[10, 5], [11, 60]], [[50, 6], [51, 61]])
-    ann = read_edge_annotation(path)
+    ann = read_edge_annotation(path, MIN_EDGE_POINTS)
     assert (ann.image_id, ann.observer) == ("R1", "main")
     assert ann.lateral_px.shape == (2, 2) and ann.medial_px.shape == (2, 2)
 
@@ -114,19 +115,19 @@ def test_annotation_roundtrip_and_bad_annotations(tmp_path):
     one_edge.parent.mkdir()
     pd.DataFrame({" ": [1, 2], "X": [1, 2], "Y": [3, 4], "Counter": [0, 0]}).to_csv(one_edge, index=False)
     with pytest.raises(InputDataError, match=r"R2.*no point on the medial edge"):
-        read_edge_annotation(one_edge)
+        read_edge_annotation(one_edge, MIN_EDGE_POINTS)
 
     few = tmp_path / "R3" / "main.csv"
     few.parent.mkdir()
     pd.DataFrame({" ": [1, 2, 3], "X": [1, 2, 3], "Y": [3, 4, 5], "Counter": [0, 0, 1]}).to_csv(few, index=False)
     with pytest.raises(InputDataError, match=r"1 point\(s\) on the medial edge, at least 2"):
-        read_edge_annotation(few)
+        read_edge_annotation(few, MIN_EDGE_POINTS)
 
     text = tmp_path / "R4" / "main.csv"
     text.parent.mkdir()
     text.write_text(" ,X,Y,Counter\n1,a,3,0\n")
     with pytest.raises(InputDataError, match="non-numeric coordinate or counter"):
-        read_edge_annotation(text)
+        read_edge_annotation(text, MIN_EDGE_POINTS)
 
 
 def _study(tmp_path, rows, annotations):
@@ -152,7 +153,8 @@ def test_study_with_bad_inputs_records_exclusions(tmp_path):
         [("A", "main", *good), ("B", "main", *good), ("Z", "main", *good)],
     )
     sheet_df, per_image, excl = measure_study(sheet, tmp_path, tmp_path / "annotations", **measure_study_kw())
-    cohort, excl = cohort_table(sheet_df, per_image, excl, project_config()["magnification"]["main_observer"])
+    cohort, excl = cohort_table(sheet_df, per_image, excl, project_config()["magnification"]["main_observer"],
+                                **readings_kw())
     assert list(cohort["image_id"]) == ["A"]
     assert cohort["magnification_pct"].iloc[0] == pytest.approx(10.0, abs=0.05)
     reasons = dict(zip(excl["image_id"], excl["reason"]))

@@ -64,7 +64,7 @@ def test_one_surface_decimated_per_node_count_is_the_mesh_of_load_humerus(tmp_pa
     n_full = len(surface.vertices)
     inputs = ShoulderInputs("S", "P", "L", "concentric", None, None, ct=str(ct_dir), threshold_hu=400.0)
     for n in (None, n_full + 10, 1500, 600):
-        direct = load_humerus(ct_dir, threshold_hu=400.0, n_nodes=n)
+        direct = load_humerus(ct_dir, threshold_hu=400.0, n_nodes=n, stl_orientation="rotate")
         np.testing.assert_array_equal(reduced(surface, n, ct.path).vertices, direct.vertices)
         np.testing.assert_array_equal(ct_to_mesh(ct, 400.0, n).faces, direct.faces)
         shared = inputs.mesh_for(n)
@@ -79,7 +79,7 @@ def test_an_stl_is_decimated_as_load_humerus_does(tmp_path):
     inputs = ShoulderInputs("S", "P", "L", "concentric", None, None, ct=str(path), threshold_hu=400.0)
     for n in (None, 800):
         np.testing.assert_array_equal(inputs.mesh_for(n).vertices,
-                                      load_humerus(path, threshold_hu=400.0, n_nodes=n).vertices)
+                                      load_humerus(path, threshold_hu=400.0, n_nodes=n, stl_orientation="rotate").vertices)
 
 
 @pytest.fixture(scope="module")

@@ -40,7 +40,7 @@ def test_icc21_uses_only_targets_read_by_every_rater():
 def test_welch_t_test_matches_r_t_test_on_sleep():
     # R: t.test(extra ~ group, data = sleep)
     #   t = -1.8608, df = 17.776, p-value = 0.07939, 95 % CI -3.3654832 0.2054832
-    res = welch_ttest(SLEEP_1, SLEEP_2)
+    res = welch_ttest(SLEEP_1, SLEEP_2, 0.05)
     assert res["statistic"] == pytest.approx(-1.8608, abs=1e-4)
     assert res["df"] == pytest.approx(17.776, abs=1e-3)
     assert res["p"] == pytest.approx(0.07939, abs=1e-5)
@@ -55,7 +55,7 @@ def test_pearson_matches_r_cor_test_documentation_example():
     #   95 % CI -0.1497426 0.8955795, cor 0.5711816
     x = [44.4, 45.9, 41.9, 53.3, 44.7, 44.1, 50.7, 45.2, 60.1]
     y = [2.6, 3.1, 2.5, 5.0, 3.6, 4.0, 5.2, 2.8, 3.8]
-    res = pearson(x, y)
+    res = pearson(x, y, 0.05)
     assert res["estimate"] == pytest.approx(0.5711816, abs=1e-6)
     assert res["df"] == 7
     assert res["p"] == pytest.approx(0.1082, abs=1e-4)

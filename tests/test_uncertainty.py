@@ -11,7 +11,7 @@ import pandas as pd
 import pytest
 from scipy import stats as sps
 
-from conftest import copy_workflow, geometry_run_kw, geometry_settings, load_config, project_config
+from conftest import MIN_EDGE_POINTS, copy_workflow, geometry_run_kw, geometry_settings, load_config, project_config
 from rtsa.geometry.implant import intersect, midline
 from rtsa.magnification.annotations import write_edge_annotation
 from rtsa.uncertainty import summary
@@ -93,7 +93,7 @@ def test_edge_scatter_recovers_the_click_noise(tmp_path, n_points, same_position
             rows.append({"image_id": img, "observer": obs, "spacing_mm": spacing,
                          "diameter_mm": edge_diameter(lat_r * spacing, med_r * spacing)[0]})
     per_image = pd.DataFrame(rows)
-    table = edge_scatter(per_image, tmp_path, exclude_observers=["auto"])
+    table = edge_scatter(per_image, tmp_path, exclude_observers=["auto"], min_points_per_edge=MIN_EDGE_POINTS)
     assert len(table) == 60 and (table["n_readings"] == 6).all() and (table["points_per_edge"] == n_points).all()
     assert pooled_edge_sd(table) == pytest.approx(sd_px * spacing, rel=0.12)
     gain = table["gain_ss"].mean()
@@ -108,7 +108,8 @@ def test_edge_scatter_recovers_the_click_noise(tmp_path, n_points, same_position
     else:
         assert np.isnan(within_edge_sd(table))
     # the automatic reading's scatter would have inflated it
-    assert pooled_edge_sd(edge_scatter(per_image, tmp_path)) > 2 * sd_px * spacing
+    assert pooled_edge_sd(edge_scatter(per_image, tmp_path, exclude_observers=[],
+                                       min_points_per_edge=MIN_EDGE_POINTS)) > 2 * sd_px * spacing
     # images read by one observer only cannot show the noise
     with pytest.raises(Exception, match="two or more observers"):
         pooled_edge_sd(table.assign(diameter_dof=0))
@@ -117,7 +118,7 @@ def test_edge_scatter_recovers_the_click_noise(tmp_path, n_points, same_position
 def test_a_missing_annotation_of_a_reading_names_the_file(tmp_path):
     with pytest.raises(Exception, match="M9/main.csv"):
         edge_scatter(pd.DataFrame([{"image_id": "M9", "observer": "main", "spacing_mm": 0.1, "diameter_mm": 38.0}]),
-                     tmp_path)
+                     tmp_path, exclude_observers=[], min_points_per_edge=MIN_EDGE_POINTS)
 
 
 # ------------------------------------------------------------------------------ warm start
@@ -150,7 +151,8 @@ def demo_shoulder(tmp_path_factory):
 def _radiographs(row, settings):
     from rtsa.geometry.pipeline import load_radiograph
 
-    kw = dict(geometry_run_kw()["radiograph_kw"], min_contour_points=settings.min_contour_points)
+    kw = dict(geometry_run_kw()["radiograph_kw"], min_contour_points=settings.min_contour_points,
+              segmentation_unit=settings.segmentation_unit)
     return (load_radiograph(row["preop_radiograph"], row["preop_segmentation"], postop=False, **kw),
             load_radiograph(row["postop_radiograph"], row["postop_segmentation"], postop=True, **kw))
 
@@ -340,6 +342,7 @@ def test_monte_carlo_intervals_cover_a_known_truth_at_their_nominal_rate():
     Over 300 cases the 95 % intervals hold the truth in 0.95 +- 0.04 of them (3.2 binomial SD)."""
     rng = np.random.default_rng(11)
     sd, n_cases, n_draws = 0.3, 300, 80
+    min_angle_deg = project_config()["geometry"]["min_axis_angle_deg"]
     rows = []
     for i in range(n_cases):
         cor = rng.uniform(-5, 5, 2)
@@ -353,7 +356,7 @@ def test_monte_carlo_intervals_cover_a_known_truth_at_their_nominal_rate():
                 edges.append(cor + t[:, None] * d + (s * half + rng.normal(0, sd, 5))[:, None] * nrm)
 
         def estimate(e):
-            return intersect(midline(e[0], e[1]), midline(e[2], e[3]))
+            return intersect(midline(e[0], e[1]), midline(e[2], e[3]), min_angle_deg=min_angle_deg)
 
         est = estimate(edges)
         draws = [dict(zip(("x", "y"), estimate([perturb_edge(e, sd, rng) for e in edges])), draw=k, ok=True,
@@ -402,9 +405,9 @@ def test_method_error_from_the_sensitivity_spread_about_each_default():
 def test_coverage_tolerance_is_the_binomial_ci_of_the_cohort():
     """The tolerance of the demo's coverage: the nominal 0.95 must lie in the Clopper-Pearson 95 %
     interval of k covered of n shoulders (with 32 shoulders: 28 / 32 passes, 27 / 32 fails)."""
-    assert summary.coverage_check(32, 32, 0.95) and summary.coverage_check(28, 32, 0.95)
-    assert not summary.coverage_check(27, 32, 0.95) and not summary.coverage_check(13, 32, 0.95)
-    ks = [k for k in range(33) if summary.coverage_check(k, 32, 0.95)]
+    assert summary.coverage_check(32, 32, 0.95, 0.95) and summary.coverage_check(28, 32, 0.95, 0.95)
+    assert not summary.coverage_check(27, 32, 0.95, 0.95) and not summary.coverage_check(13, 32, 0.95, 0.95)
+    ks = [k for k in range(33) if summary.coverage_check(k, 32, 0.95, 0.95)]
     assert ks == list(range(28, 33))
 
 

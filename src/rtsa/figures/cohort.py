@@ -60,12 +60,12 @@ def _histograms(cohort, statistics, columns, stem, style, bin_mm):
     return save(fig, stem, style)
 
 
-def fig73_cor_histogram(cohort, statistics, stem, style=None, bin_mm: float = 2.5):
+def fig73_cor_histogram(cohort, statistics, stem, style=None, *, bin_mm: float):
     """Histograms of the medial and inferior shift of the COR with the fitted Gaussians."""
     return _histograms(cohort, statistics, ["cor_medial_mm", "cor_inferior_mm"], stem, style, bin_mm)
 
 
-def fig74_prolongation_histogram(cohort, statistics, stem, style=None, bin_mm: float = 2.5):
+def fig74_prolongation_histogram(cohort, statistics, stem, style=None, *, bin_mm: float):
     """Histograms of the humerus prolongation (axial), lateral shift and total prolongation."""
     return _histograms(cohort, statistics, ["prolongation_axial_mm", "prolongation_lateral_mm",
                                             "prolongation_total_mm"], stem, style, bin_mm)
@@ -146,11 +146,11 @@ def _many_groups(cohort, statistics, key, column, order, xlabel, stem, style):
     return save(fig, stem, style)
 
 
-def fig78_indication(cohort, statistics, stem, style=None, order=None):
+def fig78_indication(cohort, statistics, stem, style=None, *, order):
     return _many_groups(cohort, statistics, "indication", "indication", order, "Indication", stem, style)
 
 
-def fig79_surgeon(cohort, statistics, stem, style=None, order=None):
+def fig79_surgeon(cohort, statistics, stem, style=None, *, order):
     return _many_groups(cohort, statistics, "surgeon", "surgeon", order, "Surgeon", stem, style)
 
 
@@ -187,7 +187,7 @@ def fig80_pearson(cohort, statistics, lines, stem, style=None, colour_by: str = 
     return save(fig, stem, style)
 
 
-def fig81_correlation_matrix(correlations: pd.DataFrame, stem, style=None, alpha: float = 0.05):
+def fig81_correlation_matrix(correlations: pd.DataFrame, stem, style=None, *, alpha: float):
     """Pearson r of every pair: p-value printed in each box, an ellipse (inclination and colour by the
     sign and size of r, as R's corrplot method "ellipse") only where p < alpha."""
     variables = list(dict.fromkeys(correlations["var_x"]))

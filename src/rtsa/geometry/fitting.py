@@ -228,7 +228,7 @@ def magnification_values(lo: float, hi: float, step: float) -> np.ndarray:
 
 @_through_shared_scans
 def scan_humerus(contour_mm: np.ndarray, hulls: list[np.ndarray], angles_deg, magnifications_pct,
-                 *, search: str = "pruned", keep_views: int = 6, min_iou: float = 0.85,
+                 *, search: str, keep_views: int, min_iou: float,
                  coarse_maxiter: int = 60, xatol: float = 0.01, mask=None, views=None) -> ScanResult:
     """Best view, magnification and pose of one radiograph's humerus contour.
 
@@ -325,7 +325,7 @@ class ClavicleResult:
 
 
 @_through_shared_scans
-def fit_clavicle(postop_mm: np.ndarray, preop_mm: np.ndarray, ratios, *, min_iou: float = 0.8,
+def fit_clavicle(postop_mm: np.ndarray, preop_mm: np.ndarray, ratios, *, min_iou: float,
                  xatol: float = 0.01) -> ClavicleResult:
     """Postop clavicle onto the preop one: centroids aligned, then shift + rotation by
     Nelder-Mead at each mutual magnification (scale of the postop contour)."""

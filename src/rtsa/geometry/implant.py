@@ -23,8 +23,9 @@ def midline(edge_a: np.ndarray, edge_b: np.ndarray) -> Line:
     return Line(0.5 * (la.point + lb.point), d)
 
 
-def intersect(a: Line, b: Line, *, min_angle_deg: float = 10.0, path=None) -> np.ndarray:
-    """Intersection point of two 2D lines; nearly parallel lines are an input error."""
+def intersect(a: Line, b: Line, *, min_angle_deg: float, path=None) -> np.ndarray:
+    """Intersection point of two 2D lines; lines less than ``min_angle_deg`` apart (config
+    geometry.min_axis_angle_deg) are an input error."""
     cross = a.direction[0] * b.direction[1] - a.direction[1] * b.direction[0]
     if abs(cross) < np.sin(np.radians(min_angle_deg)):
         ang = np.degrees(np.arcsin(min(1.0, abs(cross))))

@@ -28,7 +28,7 @@ def humerus_mask(ct: CTVolume, threshold_hu: float) -> np.ndarray:
     return ndimage.binary_fill_holes(keep)
 
 
-def ct_to_mesh(ct: CTVolume, threshold_hu: float = 400.0, n_nodes: int | None = 10_000) -> trimesh.Trimesh:
+def ct_to_mesh(ct: CTVolume, threshold_hu: float, n_nodes: int | None) -> trimesh.Trimesh:
     """Humerus surface from a CT volume, decimated to ``n_nodes`` vertices (None: no decimation)."""
     return reduced(ct_surface(ct, threshold_hu), n_nodes, ct.path)
 
@@ -44,7 +44,7 @@ def reduced(surface: trimesh.Trimesh, n_nodes: int | None, path) -> trimesh.Trim
     return mesh
 
 
-def ct_surface(ct: CTVolume, threshold_hu: float = 400.0) -> trimesh.Trimesh:
+def ct_surface(ct: CTVolume, threshold_hu: float) -> trimesh.Trimesh:
     """The humerus surface at full resolution (marching cubes, cleaned), not yet checked."""
     mask = humerus_mask(ct, threshold_hu)
     # HU of the humerus component only (others set to air), padded so the surface closes

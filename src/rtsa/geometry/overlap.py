@@ -47,8 +47,9 @@ def polygon_moments(coords: np.ndarray) -> tuple[float, np.ndarray, float]:
     return abs(a), np.array([cx, cy]), float(ang)
 
 
-def check_contour(points: np.ndarray, path, what: str, min_points: int = 8) -> np.ndarray:
-    """A closed outline usable as an area: enough points, not self-intersecting."""
+def check_contour(points: np.ndarray, path, what: str, min_points: int) -> np.ndarray:
+    """A closed outline usable as an area: at least ``min_points`` (config
+    geometry.min_contour_points), not self-intersecting."""
     p = np.asarray(points, float)
     if p.ndim != 2 or p.shape[1] != 2 or len(p) < min_points:
         raise InputDataError(path, f"{what} contour has {len(p)} points, fewer than the {min_points} needed")

@@ -59,12 +59,11 @@ def read_shoulder_sheet(path) -> pd.DataFrame:
     return df
 
 
-def load_humerus(path, *, threshold_hu: float, n_nodes: int | None, stl_orientation: str = "rotate",
-                 ct_series: str = ""):
+def load_humerus(path, *, threshold_hu: float, n_nodes: int | None, stl_orientation: str, ct_series: str = ""):
     """A CT series folder -> humerus mesh; an ``.stl`` file is checked (closed, head at +z:
     :mod:`rtsa.geometry.stl`) and decimated. ``threshold_hu``: config geometry.bone_threshold_hu;
-    ``n_nodes``: geometry.mesh_nodes (None: as given); ``stl_orientation``: geometry.stl_orientation
-    (the stage passes it; callers that don't get ``rotate``); ``ct_series``: the sheet's
+    ``n_nodes``: geometry.mesh_nodes (None: as given); ``stl_orientation``: geometry.stl_orientation;
+    ``ct_series``: the sheet's
     ``ct_series`` cell, the series of a folder with several (:func:`rtsa.io.ct.select_series`;
     empty: its rule)."""
     from rtsa.geometry.mesh import ct_to_mesh, decimate
@@ -100,7 +99,7 @@ def calibration_spacing(dicom_path) -> tuple[float, float] | None:
 
 
 def load_radiograph(dicom_path, segmentation_path, *, postop: bool, spacing_tag: str, spacing_fallback: bool,
-                    device_correction: float, min_contour_points: int, segmentation_unit: str = "px") -> RadiographInput:
+                    device_correction: float, min_contour_points: int, segmentation_unit: str) -> RadiographInput:
     """A radiograph's segmentation in image mm; the spacing arguments are config ``magnification``'s
     (as the geometry rule passes them), ``min_contour_points`` is geometry.min_contour_points,
     ``segmentation_unit`` the unit of the CSV's X, Y (px | mm; :mod:`rtsa.geometry.segmentation`;

@@ -89,7 +89,10 @@ class Segmentation:
         return Segmentation(self.path, pts, self.data_rows)
 
 
-def read_segmentation(path, required=(0, 1), min_contour_points: int = 8, min_edge_points: int = 2) -> Segmentation:
+def read_segmentation(path, required=(0, 1), *, min_contour_points: int, min_edge_points: int = 2) -> Segmentation:
+    """The points of a segmentation CSV by structure; the ``required`` structures present, each
+    contour of at least ``min_contour_points`` (config geometry.min_contour_points) and each
+    implant edge of at least ``min_edge_points`` (two define its line)."""
     points = read_points(path, "segmentation", require_counter=True)
     path, ctr = points.path, points.counter
     unknown = sorted(set(ctr) - set(STRUCTURES))

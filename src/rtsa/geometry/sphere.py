@@ -75,12 +75,12 @@ class SphereMethod:
     sphere_keep_fraction, sphere_trim_k, sphere_trim_floor_mm, sphere_normal_max_deg,
     sphere_max_iterations; module doc)."""
 
-    method: str = "band"  # "band" | "trimmed"
-    keep_fraction: float = 0.5  # first stage: least trimmed squares over this fraction of the band
-    trim_k: float = 3.0  # second stage: outlier beyond this many robust SDs
-    trim_floor_mm: float = 0.05  # a residual below this is never an outlier [mm]
-    normal_max_deg: float | None = 30.0  # None: normals not used
-    max_iterations: int = 100
+    method: str  # "band" | "trimmed"
+    keep_fraction: float  # first stage: least trimmed squares over this fraction of the band
+    trim_k: float  # second stage: outlier beyond this many robust SDs
+    trim_floor_mm: float  # a residual below this is never an outlier [mm]
+    normal_max_deg: float | None  # None: normals not used
+    max_iterations: int
 
 
 MIN_ARTICULAR_NODES = 10
@@ -126,7 +126,7 @@ def _trimmed_sphere(cand: np.ndarray, m: SphereMethod, unit_n: np.ndarray | None
     return replace(sphere, inlier_tol_mm=float(tol)), inl
 
 
-def articular_fit(vertices: np.ndarray, band_mm: float, method: SphereMethod = SphereMethod(),
+def articular_fit(vertices: np.ndarray, band_mm: float, method: SphereMethod,
                   normals: np.ndarray | None = None,
                   up: np.ndarray = np.array([0.0, 0.0, 1.0])) -> tuple[Sphere, np.ndarray]:
     """The head sphere and the boolean mask (over ``vertices``) of the nodes it was fitted to."""
@@ -148,9 +148,10 @@ def articular_fit(vertices: np.ndarray, band_mm: float, method: SphereMethod = S
     return sphere, mask
 
 
-def distal_point(vertices: np.ndarray, band_mm: tuple[float, float] = (10.0, 20.0),
+def distal_point(vertices: np.ndarray, band_mm: tuple[float, float],
                  up: np.ndarray = np.array([0.0, 0.0, 1.0])) -> np.ndarray:
-    """Mean of the vertices between ``band_mm`` (from, to) above the distal end of the model."""
+    """Mean of the vertices between ``band_mm`` (from, to; config geometry.distal_band_mm) above
+    the distal end of the model."""
     v = np.asarray(vertices, dtype=float)
     h = v @ up
     lo, hi = h.min() + band_mm[0], h.min() + band_mm[1]
@@ -172,12 +173,12 @@ class HumerusAxis:
         return float(np.linalg.norm(self.distal - self.sphere.centre))
 
 
-def humerus_axis(vertices: np.ndarray, head_band_mm: float = 25.0,
-                 distal_band_mm: tuple[float, float] = (10.0, 20.0),
-                 up: np.ndarray = np.array([0.0, 0.0, 1.0]), *, method: SphereMethod = SphereMethod(),
+def humerus_axis(vertices: np.ndarray, head_band_mm: float, distal_band_mm: tuple[float, float],
+                 up: np.ndarray = np.array([0.0, 0.0, 1.0]), *, method: SphereMethod,
                  normals: np.ndarray | None = None) -> HumerusAxis:
-    """Sphere fit to the articular nodes (``method``, starting from the head band) and the
-    longitudinal axis from its centre to the distal point."""
+    """Sphere fit to the articular nodes (``method``, starting from the head band of
+    ``head_band_mm``; config geometry.head_band_mm and the sphere_* keys) and the longitudinal
+    axis from its centre to the distal point (:func:`distal_point`)."""
     sphere, art = articular_fit(vertices, head_band_mm, method, normals, up)
     distal = distal_point(vertices, distal_band_mm, up)
     d = distal - sphere.centre

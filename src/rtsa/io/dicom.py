@@ -79,11 +79,13 @@ def _spacing_pair(value, path, tag) -> tuple[float, float]:
 def pixel_spacing(
     ds: pydicom.Dataset,
     path: str | Path,
-    tag: str = "PixelSpacing",
-    fallback: bool = True,
-    device_correction: float = 0.143 / 0.136,
+    tag: str,
+    fallback: bool,
+    device_correction: float,
 ) -> tuple[tuple[float, float], str]:
-    """Return ((row, col) spacing in mm, how it was obtained) following the module's rule."""
+    """Return ((row, col) spacing in mm, how it was obtained) following the module's rule; ``tag``,
+    ``fallback`` and ``device_correction`` are config magnification.spacing_tag, spacing_fallback,
+    device_correction."""
     if tag not in SPACING_TAGS:
         raise ValueError(f"spacing tag must be one of {SPACING_TAGS}, got {tag!r}")
     other = SPACING_TAGS[1] if tag == SPACING_TAGS[0] else SPACING_TAGS[0]
@@ -341,13 +343,14 @@ def presentation_pixels(ds: pydicom.Dataset, stored: np.ndarray, path: str | Pat
 
 def read_radiograph(
     path: str | Path,
-    spacing_tag: str = "PixelSpacing",
-    fallback: bool = True,
-    device_correction: float = 0.143 / 0.136,
+    spacing_tag: str,
+    fallback: bool,
+    device_correction: float,
     with_pixels: bool = False,
 ) -> Radiograph:
     """Read a radiograph's header (and optionally its pixels, presentation-ready: bright = dense,
-    :func:`presentation_pixels`); errors name the file and problem."""
+    :func:`presentation_pixels`); the spacing arguments as :func:`pixel_spacing`'s; errors name
+    the file and problem."""
     path = Path(path)
     if not path.is_file():
         raise InputDataError(path, "DICOM file not found")
@@ -399,8 +402,8 @@ def write_radiograph(
     sex: str,
     age_years: int,
     study_date: _dt.date,
-    pixel_spacing_mm: float | None = 0.136,
-    imager_pixel_spacing_mm: float | None = 0.143,
+    pixel_spacing_mm: float | None,
+    imager_pixel_spacing_mm: float | None,
     body_part: str = "SHOULDER",
     view: str = "AP",
     laterality: str | None = None,

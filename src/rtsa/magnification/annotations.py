@@ -31,8 +31,9 @@ class EdgeAnnotation:
     medial_px: np.ndarray
 
 
-def read_edge_annotation(path: str | Path, min_points: int = 2) -> EdgeAnnotation:
-    """Read one annotation CSV; InputDataError names the file and the problem."""
+def read_edge_annotation(path: str | Path, min_points: int) -> EdgeAnnotation:
+    """Read one annotation CSV, each edge of at least ``min_points`` (config
+    magnification.min_points_per_edge); InputDataError names the file and the problem."""
     points = read_points(path, "annotation", require_counter=False)
     path, pts, df = points.path, points.xy, points.table
     if points.counter is not None:

@@ -224,8 +224,7 @@ def _chosen_readings(per_image, main_observer: str, readings: str, auto_observer
     return pd.concat([main, auto[~auto["image_id"].isin(main["image_id"])]], ignore_index=True)
 
 
-def cohort_table(sheet, per_image, exclusions, main_observer: str, *, readings: str = "manual",
-                 auto_observer: str | None = None):
+def cohort_table(sheet, per_image, exclusions, main_observer: str, *, readings: str, auto_observer: str):
     """One row per included image: its reading (``readings``: the main observer's, as the thesis;
     ``auto``: the detector's; ``auto_where_missing``: the main observer's, else the detector's)
     with the sheet's covariates and the ``observer`` whose reading it is.

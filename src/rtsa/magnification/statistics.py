@@ -31,12 +31,13 @@ def _pct(x):
 def study_statistics(cohort: pd.DataFrame, alpha: float) -> tuple[pd.DataFrame, pd.DataFrame]:
     """Descriptives, Shapiro-Wilk, Welch t-test by sex, OLS M ~ weight + height, Pearson r.
 
-    Returns (statistics rows, regression lines with 95 % bands for Fig. 72).
+    Returns (statistics rows, regression lines with (1 - alpha) bands for Fig. 72).
     """
     if len(cohort) < 3:
         raise ValueError(f"the cohort has {len(cohort)} included image(s); see exclusions.tsv for why")
     m = cohort["magnification_pct"]
     groups = {"all": cohort, "F": cohort[cohort.sex == "F"], "M": cohort[cohort.sex == "M"]}
+    level = int(round(100 * (1 - alpha)))  # of the confidence intervals [%]
     rows = []
     for g, d in groups.items():
         desc = describe(d["magnification_pct"])
@@ -62,7 +63,7 @@ def study_statistics(cohort: pd.DataFrame, alpha: float) -> tuple[pd.DataFrame, 
         "sentence": f"A {higher} radiographic magnification was observed in male (mean {_pct(t['mean_a'])}, "
                     f"standard deviation {_pct(t['sd_a'])}) than in female patients (mean "
                     f"{_pct(t['mean_b'])}, standard deviation {_pct(t['sd_b'])}); the difference was {sig} "
-                    f"(difference = {s.num(t['estimate'])}, {s.ci(t['ci_low'], t['ci_high'])}, Welch Two "
+                    f"(difference = {s.num(t['estimate'])}, {s.ci(t['ci_low'], t['ci_high'], level=level)}, Welch Two "
                     f"Sample t-test t({s.num(t['df'])}) = {s.num(t['statistic'])}, {s.pval(t['p'])}; "
                     f"Cohen's d = {s.num(t['cohen_d'])}).",
     })
@@ -77,7 +78,7 @@ def study_statistics(cohort: pd.DataFrame, alpha: float) -> tuple[pd.DataFrame, 
         r2 = {k: v for k, v in r.items() if k != "group"}
         sentence = (f"The effect of {label} is {s.significance(r['p'], alpha)} and {s.direction(r['estimate'])} "
                     f"(beta = {s.num(r['estimate'], 3)}{unit}, SE = {s.num(r['se'], 3)}, "
-                    f"{s.ci(r['ci_low'], r['ci_high'], 3)}, t({s.num(r['df'], 0)}) = {s.num(r['statistic'])}, "
+                    f"{s.ci(r['ci_low'], r['ci_high'], level=level, digits=3)}, t({s.num(r['df'], 0)}) = {s.num(r['statistic'])}, "
                     f"{s.pval(r['p'])}).")
         if term != "Intercept":
             effects.append(sentence)
@@ -98,7 +99,7 @@ def study_statistics(cohort: pd.DataFrame, alpha: float) -> tuple[pd.DataFrame, 
         rows.append({
             "name": f"pearson_{label}", "group": "all", **r,
             "sentence": f"Between radiographic magnification and {label} was a {s.direction(r['estimate'])} "
-                        f"correlation, r({r['df']}) = {s.num(r['estimate'])}, {s.ci(r['ci_low'], r['ci_high'])}, "
+                        f"correlation, r({r['df']}) = {s.num(r['estimate'])}, {s.ci(r['ci_low'], r['ci_high'], level=level)}, "
                         f"{s.pval(r['p'])}.",
         })
         x = cohort[var].to_numpy(float)

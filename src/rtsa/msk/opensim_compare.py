@@ -145,7 +145,12 @@ def _read_sto(path) -> pd.DataFrame:
     return df
 
 
-def compare(ours: pd.DataFrame, theirs: pd.DataFrame, muscle: str = "DeltoideusScapula_M") -> dict:
+#: the muscle whose force the comparison shows beside the joint load (the middle deltoid, the
+#: prime mover of abduction)
+COMPARED_MUSCLE = "DeltoideusScapula_M"
+
+
+def compare(ours: pd.DataFrame, theirs: pd.DataFrame, muscle: str) -> dict:
     """Agreement of |R|, its components and one muscle force over the frames both solved."""
     n = min(len(ours), len(theirs))
     o, t = ours.iloc[:n].reset_index(drop=True), theirs.iloc[:n].reset_index(drop=True)
@@ -166,7 +171,7 @@ def compare(ours: pd.DataFrame, theirs: pd.DataFrame, muscle: str = "DeltoideusS
 def run_comparison(model_path, geo: Geometry, tab9_model: pd.DataFrame, tab10_model: pd.DataFrame,
                    model_name: str, constants: dict, solver_cfg: dict, equilibrium_coordinates,
                    arm_bodies, *, convergence: float, workdir=None,
-                   muscle: str = "DeltoideusScapula_M") -> tuple[pd.DataFrame, dict]:
+                   muscle: str = COMPARED_MUSCLE) -> tuple[pd.DataFrame, dict]:
     """OpenSim and our solver on the same frames, ours set up like OpenSim's SO.
 
     ``tab9_model`` / ``tab10_model``: the model's own muscle parameters and masses (the

@@ -184,9 +184,9 @@ class SolverOptions:
     max_outer_iterations: int
     activation_tol: float
     residual_tol_Nm: float
-    reserve_optimal_force_Nm: float = 0.0   # config key; 0 = no reserve actuators
-    reserve_weight: float = 1.0
-    reserve_flag_fraction: float = 0.05
+    reserve_optimal_force_Nm: float  # 0 = no reserve actuators
+    reserve_weight: float
+    reserve_flag_fraction: float
     qp_weight: float = 1e8           # not a config key: penalty on the equilibrium residual [1/(N m)^2]
     exclude_muscles: list[str] = field(default_factory=list)  # not a config key
 

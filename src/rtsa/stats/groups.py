@@ -52,7 +52,7 @@ def _root_in_ncp(cdf, target: float, start: float) -> float:
     raise ArithmeticError(f"no noncentrality parameter bracketed for target {target}")
 
 
-def ncp_t_ci(t: float, df: float, level: float = 0.95) -> tuple[float, float]:
+def ncp_t_ci(t: float, df: float, level: float) -> tuple[float, float]:
     """Two-sided CI of the noncentrality parameter of an observed t (Steiger & Fouladi 1997;
     as ``effectsize``'s internal ``.get_ncp_t``)."""
     if not (math.isfinite(t) and math.isfinite(df) and df > 0):
@@ -62,14 +62,14 @@ def ncp_t_ci(t: float, df: float, level: float = 0.95) -> tuple[float, float]:
     return (_root_in_ncp(cdf, 1.0 - a, t), _root_in_ncp(cdf, a, t))
 
 
-def t_to_d(t: float, df: float, level: float = 0.95) -> dict:
+def t_to_d(t: float, df: float, level: float) -> dict:
     """d = 2 t / sqrt(df) and its noncentral-t CI (``effectsize::t_to_d``, two-sided)."""
     lo, hi = ncp_t_ci(t, df, level)
     k = 2.0 / math.sqrt(df)
     return {"d": t * k, "ci_low": lo * k, "ci_high": hi * k}
 
 
-def cohens_d(a, b, pooled_sd: bool = True, level: float = 0.95) -> dict:
+def cohens_d(a, b, pooled_sd: bool, level: float) -> dict:
     """Cohen's d of a - b with the noncentral-t CI, as ``effectsize::cohens_d(pooled_sd=)``."""
     x, y = _clean(a), _clean(b)
     n1, n2 = x.size, y.size
@@ -90,7 +90,7 @@ def cohens_d(a, b, pooled_sd: bool = True, level: float = 0.95) -> dict:
     return {"d": float(d), "ci_low": lo * math.sqrt(hn), "ci_high": hi * math.sqrt(hn), "df": float(df)}
 
 
-def welch_comparison(a, b, alpha: float = 0.05, d_method: str = "t_to_d") -> dict:
+def welch_comparison(a, b, alpha: float, d_method: str) -> dict:
     """Welch two-sample t-test of a - b (``inference.welch_ttest``) plus Cohen's d and its
     (1 - alpha) CI by ``d_method`` (see the module docstring)."""
     if d_method not in D_METHODS:
@@ -108,7 +108,7 @@ def welch_comparison(a, b, alpha: float = 0.05, d_method: str = "t_to_d") -> dic
     return res
 
 
-def ncp_f_ci(f: float, df1: float, df2: float, level: float = 0.95) -> tuple[float, float]:
+def ncp_f_ci(f: float, df1: float, df2: float, level: float) -> tuple[float, float]:
     """One-sided CI [lower, inf) of the noncentrality of an observed F (``effectsize``'s
     default ``alternative = "greater"`` for eta^2); 0 when F is below its level quantile."""
     if not (math.isfinite(f) and df1 > 0 and df2 > 0):
@@ -120,7 +120,7 @@ def ncp_f_ci(f: float, df1: float, df2: float, level: float = 0.95) -> tuple[flo
     return (_root_in_ncp(cdf, target, max(f * df1 - df1, 1.0)), math.inf)
 
 
-def f_to_eta2(f: float, df1: float, df2: float, level: float = 0.95) -> dict:
+def f_to_eta2(f: float, df1: float, df2: float, level: float) -> dict:
     """(Partial) eta^2 = F df1 / (F df1 + df2) with the one-sided noncentral-F CI
     (``effectsize::F_to_eta2``: lambda / (lambda + df1 + df2 + 1))."""
     eta2 = f * df1 / (f * df1 + df2)
@@ -129,7 +129,7 @@ def f_to_eta2(f: float, df1: float, df2: float, level: float = 0.95) -> dict:
             "ci_high": 1.0}
 
 
-def select_groups(data: pd.DataFrame, column: str, min_group_size: int = 1,
+def select_groups(data: pd.DataFrame, column: str, min_group_size: int,
                   order: list | None = None) -> tuple[list, list]:
     """Groups of ``column`` (in ``order``, else sorted, as R's factor levels) that have at
     least ``min_group_size`` non-missing rows, and the groups left out with their sizes."""
@@ -141,7 +141,7 @@ def select_groups(data: pd.DataFrame, column: str, min_group_size: int = 1,
     return kept, left
 
 
-def one_way_anova(data: pd.DataFrame, dv: str, between: str, alpha: float = 0.05) -> dict:
+def one_way_anova(data: pd.DataFrame, dv: str, between: str, alpha: float) -> dict:
     """Classic one-way ANOVA (pingouin, type II sums of squares = R's ``aov`` for one factor):
     F(df1, df2), p and eta^2 with its CI."""
     d = data[[dv, between]].dropna()
@@ -162,7 +162,7 @@ def one_way_anova(data: pd.DataFrame, dv: str, between: str, alpha: float = 0.05
             "effect_size_type": "eta2"}
 
 
-def tukey_hsd(data: pd.DataFrame, dv: str, between: str, alpha: float = 0.05,
+def tukey_hsd(data: pd.DataFrame, dv: str, between: str, alpha: float,
               order: list | None = None) -> pd.DataFrame:
     """Tukey HSD of every pair (statsmodels; Tukey-Kramer for unequal sizes, as R's
     ``TukeyHSD(aov(dv ~ between))``). One row per pair, named as R names it, "B-A" with

@@ -53,7 +53,7 @@ def shapiro_wilk(x) -> dict:
     return {"n": int(a.size), "statistic": float(res.statistic), "p": float(res.pvalue)}
 
 
-def welch_ttest(a, b, alpha: float = 0.05) -> dict:
+def welch_ttest(a, b, alpha: float) -> dict:
     """Welch two-sample t-test of a - b (pingouin): difference, its CI, t, df, p, Cohen's d."""
     x, y = _clean(a), _clean(b)
     with full_precision():
@@ -77,7 +77,7 @@ def welch_ttest(a, b, alpha: float = 0.05) -> dict:
     }
 
 
-def pearson(x, y, alpha: float = 0.05) -> dict:
+def pearson(x, y, alpha: float) -> dict:
     """Pearson r with df = n - 2, p and the Fisher-z CI (scipy)."""
     xs, ys = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
     ok = np.isfinite(xs) & np.isfinite(ys)
@@ -93,7 +93,7 @@ def pearson(x, y, alpha: float = 0.05) -> dict:
     }
 
 
-def ols(data: pd.DataFrame, formula: str, alpha: float = 0.05):
+def ols(data: pd.DataFrame, formula: str, alpha: float):
     """Ordinary least squares (statsmodels): the fitted model and one row per coefficient
     (estimate, SE, t, p, Wald CI) plus a model row (R, R^2, F, its dfs and p)."""
     fit = smf.ols(formula, data=data).fit()
@@ -129,7 +129,7 @@ def ols(data: pd.DataFrame, formula: str, alpha: float = 0.05):
     return fit, rows
 
 
-def line_band(x, y, grid, alpha: float = 0.05) -> pd.DataFrame:
+def line_band(x, y, grid, alpha: float) -> pd.DataFrame:
     """Simple regression y ~ x evaluated on ``grid`` with the confidence band of the mean."""
     d = pd.DataFrame({"x": np.asarray(x, float), "y": np.asarray(y, float)}).dropna()
     fit = smf.ols("y ~ x", data=d).fit()

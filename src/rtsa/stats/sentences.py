@@ -32,7 +32,7 @@ def pval(p: float, digits: int = 3) -> str:
     return f"p = {p:.{digits}f}"
 
 
-def significance(p: float, alpha: float = 0.05) -> str:
+def significance(p: float, alpha: float) -> str:
     return "statistically significant" if p < alpha else "statistically not significant"
 
 
@@ -44,7 +44,7 @@ def r2_power(r2: float) -> str:
     return "very weak" if r2 < 0.02 else "weak" if r2 < 0.13 else "moderate" if r2 < 0.26 else "substantial"
 
 
-def ci(lo: float, hi: float, digits: int = 2, level: int = 95) -> str:
+def ci(lo: float, hi: float, *, level: int, digits: int = 2) -> str:
     return f"{level}% CI [{num(lo, digits)}, {num(hi, digits)}]"
 
 

@@ -16,14 +16,17 @@ import pandas as pd
 from rtsa.msk import (ABDUCTION, ACTIVE, FINDING_COLUMNS, FLEXION, REASON_FLEXION, REASON_QUALITATIVE, SHRUG, Finding,
                       LoadText, agrees, approx, approx_note)
 
+#: the muscle of the thesis's finding on the deltoid's force after RTSA (Fig. 100: the middle deltoid)
+DELTOID = "DeltoideusScapula_M"
 REASON_SHRUG = ("Thesis (discussion): the joint load in shrugging is much lower than in abduction and "
                 "forward flexion.")
 
 
 def surgery_rows(*, summary_path, comparison_rtsa_path, safe_zone_path, grid_path, before_path, after_path,
-                 body_mass_kg: float, published: dict, muscle: str = "DeltoideusScapula_M") -> pd.DataFrame:
+                 body_mass_kg: float, published: dict) -> pd.DataFrame:
     """Rows of the RTSA chapter from comparison_summary.tsv, comparison_rtsa.tsv, safe_zone.tsv,
     grid_load.tsv and the anatomical / RTSA active abduction load tables (Fig. 100)."""
+    muscle = DELTOID
     f = LoadText(body_mass_kg)
     rel, negl = published["approx_rel"], published["negligible_pct"]
     S = pd.read_csv(summary_path, sep="\t")

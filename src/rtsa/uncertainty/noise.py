@@ -51,8 +51,8 @@ def diameter_gain(lateral_mm: np.ndarray, medial_mm: np.ndarray, h: float = 1e-3
     return float(ss)
 
 
-def edge_scatter(per_image: pd.DataFrame, annotations_dir, *, exclude_observers=(),
-                 min_points_per_edge: int = 2) -> pd.DataFrame:
+def edge_scatter(per_image: pd.DataFrame, annotations_dir, *, exclude_observers,
+                 min_points_per_edge: int) -> pd.DataFrame:
     """One row per image of the magnification study with the observers' scatter: the readings
     of the image, their mean points per edge, the diameters' mean and sum of squares about it
     [mm^2] (degrees of freedom readings - 1), and the edge points' residual sum of squares about

@@ -37,7 +37,7 @@ import numpy as np
 
 from rtsa.errors import InputDataError
 from rtsa.geometry import (OUTPUT_COLUMNS, GeometrySettings, RadiographInput, ct_series_of, humerus_model, load_humerus,
-                           load_radiograph, magnification_values, measure_shoulder)
+                           load_radiograph, magnification_values, measure_shoulder, radiograph_kwargs)
 from rtsa.uncertainty.noise import perturb_contour, perturb_edge
 
 
@@ -197,8 +197,8 @@ def shoulder_uncertainty(row: dict, default: dict, settings: GeometrySettings, *
         raise ValueError("the uncertainty stage refits measured shoulders, not the virtual surgery")
     t0 = time.process_time()
     mesh = load_humerus(Path(row["ct"]), threshold_hu=threshold_hu, n_nodes=settings.mesh_nodes,
-                        ct_series=ct_series_of(row))
-    kw = dict(radiograph_kw, min_contour_points=settings.min_contour_points)
+                        stl_orientation=settings.stl_orientation, ct_series=ct_series_of(row))
+    kw = dict(radiograph_kwargs(row, radiograph_kw, settings), min_contour_points=settings.min_contour_points)
     pre = load_radiograph(row["preop_radiograph"], row["preop_segmentation"], postop=False, **kw)
     post = load_radiograph(row["postop_radiograph"], row["postop_segmentation"], postop=True, **kw)
     load_s = time.process_time() - t0

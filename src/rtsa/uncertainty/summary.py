@@ -355,7 +355,7 @@ def coverage_table(cohort: pd.DataFrame, truth: pd.DataFrame, components, level:
     return pd.DataFrame(rows)
 
 
-def coverage_check(covered: int, n: int, nominal: float, level: float = 0.95) -> bool:
+def coverage_check(covered: int, n: int, nominal: float, level: float) -> bool:
     """Whether ``covered`` of ``n`` intervals is consistent with the nominal coverage: the
     two-sided Clopper-Pearson interval of the proportion at ``level`` holds ``nominal``. With n
     intervals the tolerance is the binomial's own: at nominal 0.95 and n = 32 a coverage of 28 / 32
