@@ -115,7 +115,7 @@ def test_each_load_is_a_model_of_its_own():
 
 def test_pose_and_x_value_match_the_plain_routes():
     from rtsa.msk import osim as mo
-    from rtsa.msk.geometry import Poser, x_values
+    from rtsa.msk.paths import Poser, x_values
     from rtsa.msk.io import read_mot
 
     poser = Poser(MODEL, ARM_BODIES)

@@ -15,14 +15,14 @@ ARM_BODIES = project_config()["msk"]["arm_bodies"]
 
 @pytest.fixture(scope="module")
 def poser():
-    from rtsa.msk.geometry import Poser
+    from rtsa.msk.paths import Poser
 
     return Poser(MODEL, ARM_BODIES)
 
 
 @pytest.fixture(scope="module")
 def geo(poser):
-    from rtsa.msk.geometry import export_trial
+    from rtsa.msk.paths import export_trial
 
     return export_trial(MODEL, TRIAL, x_axis="shoulder_elv", step=1.0, poser=poser, max_frames=4)
 
@@ -123,7 +123,7 @@ def test_model_state_edits_are_applied_before_initialisation():
     import opensim as osim
 
     from rtsa.msk import states
-    from rtsa.msk.geometry import export_state_trial
+    from rtsa.msk.paths import export_state_trial
 
     @states.edit("_test_no_gravity")
     def _no_gravity(model):
@@ -143,7 +143,7 @@ def test_model_state_edits_are_applied_before_initialisation():
 
 
 def test_select_frames_first_crossing_on_the_way_up():
-    from rtsa.msk.geometry import select_frames
+    from rtsa.msk.paths import select_frames
 
     t = np.linspace(0, 10, 1001)
     x = 10 + 80 * np.sin(np.pi * t / 10)  # up to 90 then down again
@@ -168,7 +168,7 @@ def test_arm_elevation_is_the_thesis_angle_arm_horizontal_at_90(poser):
     has the line from the GH centre to the hand's centre of mass horizontal (perpendicular to
     gravity), and 30 / 60 deg lie that far from the downward vertical; shoulder_elv is then
     only ~60-65 deg (docs/sources.md, "OpenSim model and API")."""
-    from rtsa.msk.geometry import export_trial
+    from rtsa.msk.paths import export_trial
 
     geo = export_trial(MODEL, TRIAL, x_axis="arm_elevation", step=1.0, at=[30.0, 60.0, 90.0], poser=poser)
     assert list(geo.frames["x_axis"]) == ["arm_elevation"] * 3
@@ -192,7 +192,7 @@ def test_precomputed_x_gives_the_same_geometry(poser):
     grid jobs pose each trial once instead of twice): the geometry is the same, bit for bit; an x
     of the wrong length is refused."""
     from rtsa.msk import osim as mo
-    from rtsa.msk.geometry import export_trial, x_values
+    from rtsa.msk.paths import export_trial, x_values
     from rtsa.msk.io import read_mot
 
     kw = dict(x_axis="arm_elevation", step=1.0, at=[30.0, 60.0], poser=poser)

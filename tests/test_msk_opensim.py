@@ -12,7 +12,7 @@ CFG = load_config()["msk"]
 
 def test_opensim_static_optimisation_agrees_with_ours(tmp_path):
     from rtsa.msk import opensim_compare as oc
-    from rtsa.msk.geometry import export_trial
+    from rtsa.msk.paths import export_trial
     from rtsa.msk.stage import muscle_parameters, segment_parameters
 
     geo = export_trial(MODEL, msk_trial("abd01"), x_axis="shoulder_elv",

@@ -127,7 +127,7 @@ def test_feasible_frame_gets_almost_no_reserve():
 
 @pytest.mark.parametrize("name", ["thelen", "haeufle"])
 def test_real_geometry_equilibrium_holds(name, tmp_path):
-    from rtsa.msk.geometry import export_trial
+    from rtsa.msk.paths import export_trial
     from rtsa.msk.stage import muscle_parameters, segment_parameters, solve_load
 
     geo = export_trial(MODEL, msk_trial("abd01"), x_axis="shoulder_elv",

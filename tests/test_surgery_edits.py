@@ -14,7 +14,7 @@ ANGLES = [20.0, 30.0, 60.0, 90.0]  # abd01's raising phase starts at 19 deg of s
 
 def _geometry(edits, state_apply=None):
     from rtsa.surgery import register_edits
-    from rtsa.msk.geometry import Poser, export_trial
+    from rtsa.msk.paths import Poser, export_trial
     from rtsa.msk.states import ModelState
 
     register_edits()  # the msk stage applies the edits its caller registered

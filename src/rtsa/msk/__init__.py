@@ -15,7 +15,7 @@ __all__, __getattr__, __dir__ = public(__name__, {
     "vocabulary": (MODULE, "ABDUCTION", "ACTIVE", "FLEXION", "MODELS", "MODEL_COLOURS", "MODEL_LABELS", "MODEL_NAMES",
                    "MODES", "MODE_LINESTYLES", "MOTIONS", "PASSIVE", "SHRUG"),
     "states": ("ModelState", "register_edit"),
-    "geometry": ("Poser", "export_state_trial", "export_trial", "x_values"),
+    "paths": ("Poser", "export_state_trial", "export_trial", "x_values"),
     "io": ("load_geometry", "read_mot", "save_geometry"),
     "osim": ("coordinate_values", "load_model"),
     "stage": ("MUSCLE_PARAMETER_SOURCES", "X_COLUMN", "feasibility", "force_length_curves", "load_summary",

@@ -4,7 +4,7 @@ A *state* is what the geometry export runs on (``results/msk/geometry/{state}/{t
 anatomical state is the model as given (no edits). A state's edits are config-style dicts
 (``{type: <edit>, ...params}``), listed in the config (``msk.states``) or made by a later stage
 (the RTSA states of :mod:`rtsa.surgery`, in its states table), and every state runs through the
-same export, :func:`rtsa.msk.geometry.export_state_trial`, so the cached rule ``msk_geometry``
+same export, :func:`rtsa.msk.paths.export_state_trial`, so the cached rule ``msk_geometry``
 serves every state.
 
 An edit is a function ``f(model, **params)`` that changes an OpenSim ``Model`` *before*

@@ -1,4 +1,5 @@
-"""Muscle geometry of a trial from the OpenSim model: frame selection and per-frame export.
+"""Muscle paths of a trial from the OpenSim model ("muscle geometry" in the thesis): frame
+selection and the per-frame export (the files of rule ``msk_geometry``, results/msk/geometry/).
 
 Per frame and muscle: musculotendon length, the moment arm about every generalised speed
 (J^T f: the path's point-force directions mapped through the system Jacobian, i.e. the
