@@ -11,7 +11,7 @@ from conftest import load_config, sphere_method
 from rtsa.errors import InputDataError
 from rtsa.geometry.fitting import fit_clavicle, magnification_values, scan_humerus
 from rtsa.geometry.implant import intersect, midline, offset_inferior
-from rtsa.geometry.overlap import Moving, Target, check_contour, fit_overlap, polygon_moments
+from rtsa.geometry.overlap import Moving, Target, check_contour, polygon_moments
 from rtsa.geometry.projection import project, view_angles, view_hulls
 from rtsa.geometry.sphere import fit_sphere, humerus_axis
 from rtsa.lines import Line
@@ -114,7 +114,8 @@ def test_overlap_recovers_known_shift_rotation_and_scale():
     r = np.array([[np.cos(ang), -np.sin(ang)], [np.sin(ang), np.cos(ang)]])
     moving = 1.12 * (target @ r.T) + [40.0, -15.0]  # radiograph: magnified, rotated, shifted
     scales = 1 / (1 + magnification_values(6.0, 18.0, 1.0) / 100)
-    fits = [fit_overlap(moving, target, s) for s in scales]
+    mv, tg = Moving(moving), Target(target)
+    fits = [mv.fit(tg, s, [mv.aligned_start(tg)]) for s in scales]
     best = int(np.argmax([f.iou for f in fits]))
     assert 1 / scales[best] == pytest.approx(1.12, abs=1e-9)
     f = fits[best]

@@ -26,6 +26,8 @@ from pathlib import Path
 
 import yaml
 
+from rtsa.plausibility import RANGE_KEYS
+
 
 class ConfigError(ValueError):
     """A setting of config/config.yaml (or a --configfile) that cannot work; the message names it."""
@@ -120,7 +122,7 @@ RANGES = [  # (key, count, may be empty)
     ("msk.curves.l_ce_range", 2, False),
     ("cohort.effect_sizes.cohens_d", 3, False),
     ("cohort.effect_sizes.r", 3, False),
-    *((f"plausibility.{k}", 2, False) for k in ("magnification_pct", "height_cm", "weight_kg", "age_years")),
+    *((f"plausibility.{k}", 2, False) for k in RANGE_KEYS),
     *((f"demo.geometry.{k}", 2, False) for k in (
         "head_radius_mm", "neck_shaft_angle_deg", "retroversion_deg", "tuberosity_scale", "shaft_radius_mm",
         "shaft_taper", "magnification_range_pct", "postop_ratio_range", "arm_rotation_deg", "abduction_deg",

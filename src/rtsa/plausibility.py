@@ -24,6 +24,7 @@ COVARIATES = {
     "age": ("age_years", "age", "years"),
     "age_years": ("age_years", "age", "years"),
 }
+#: the ranges of config ``plausibility`` ([low, high]; rtsa.configcheck checks their order)
 RANGE_KEYS = ("magnification_pct", "height_cm", "weight_kg", "age_years")
 
 

@@ -101,10 +101,6 @@ class Pose:
     def inverse(self, q: np.ndarray) -> np.ndarray:
         return (np.asarray(q, float) - self.m) @ _rot(self.alpha_deg) / self.scale + self.centroid
 
-    def inverse_direction(self, d: np.ndarray) -> np.ndarray:
-        v = np.asarray(d, float) @ _rot(self.alpha_deg)
-        return v / np.linalg.norm(v)
-
     def as_dict(self) -> dict:
         return {"scale": float(self.scale), "alpha_deg": float(self.alpha_deg),
                 "m": [float(v) for v in self.m], "centroid": [float(v) for v in self.centroid]}
@@ -424,8 +420,3 @@ def nelder_mead_many(batch_func, problems: list[tuple]) -> list[tuple]:
                 del pending[k]
     return out
 
-
-def fit_overlap(moving: np.ndarray, target: np.ndarray, scale: float, **kw) -> Fit:
-    """Fit ``moving`` onto ``target`` at a fixed scale from the aligned start (a convenience)."""
-    mv, tg = Moving(moving), Target(target)
-    return mv.fit(tg, scale, [mv.aligned_start(tg)], **kw)

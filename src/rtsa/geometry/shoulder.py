@@ -213,11 +213,6 @@ def resection(verts: np.ndarray, axis, s: GeometrySettings, *, normals=None, edg
     return out
 
 
-def resected_nodes(verts: np.ndarray, axis, s: GeometrySettings, *, normals=None, edges=None) -> np.ndarray:
-    """The nodes of :func:`resection`."""
-    return verts[resection(verts, axis, s, normals=normals, edges=edges).keep]
-
-
 def _outline(points: np.ndarray, s: GeometrySettings) -> np.ndarray:
     """The humerus contour as fitted: its convex hull (default) or as segmented.
 

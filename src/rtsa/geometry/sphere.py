@@ -62,13 +62,6 @@ def fit_sphere(points: np.ndarray) -> Sphere:
     return Sphere(centre + shift, radius, float(np.sqrt(np.mean(resid**2))), len(p))
 
 
-def head_points(vertices: np.ndarray, band_mm: float, up: np.ndarray = np.array([0.0, 0.0, 1.0])) -> np.ndarray:
-    """Vertices within ``band_mm`` vertical distance of the top of the head (highest vertex)."""
-    v = np.asarray(vertices, dtype=float)
-    h = v @ up
-    return v[h >= h.max() - band_mm]
-
-
 @dataclass(frozen=True)
 class SphereMethod:
     """How the articular nodes are chosen (config ``geometry``: sphere_method,

@@ -119,10 +119,3 @@ def read_vtp(path) -> PolyData:
         raise InputDataError(path, "VTK PolyData file has no polygons")
     return PolyData(str(path), points, np.asarray(tris, dtype=np.int64))
 
-
-def read_vtp_mesh(path):
-    """The ``.vtp`` surface as a ``trimesh.Trimesh`` (vertices merged, file units)."""
-    import trimesh
-
-    pd = read_vtp(path)
-    return trimesh.Trimesh(pd.points, pd.triangles, process=True)
