@@ -8,6 +8,7 @@ import copy
 import functools
 import io
 import json
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -614,3 +615,51 @@ def test_labels_and_colours_are_keyed_by_the_vocabulary():
         assert tuple(table) == V.MODELS
     assert tuple(V.MODE_LINESTYLES) == V.MODES
     assert (V.ABDUCTION, V.FLEXION, V.SHRUG) == V.MOTIONS and (V.ACTIVE, V.PASSIVE) == V.MODES
+
+
+# ------------------------------------------------------------------------------ rules that only declare
+# A stage's rule file reads its own stage's targets module, the config and the helpers of
+# common.smk (rtsa.resources, rtsa.source among them), never the globals of another rule file nor
+# another stage's targets module (docs/architecture.md, "Where each kind of code lives").
+RULE_TARGETS = {"demo.smk": "demo_targets", "magnification.smk": "magnification_targets",
+                "geometry.smk": "geometry_targets", "verification.smk": "verification_targets",
+                "cohort.smk": "cohort_targets", "msk.smk": "msk_targets", "surgery.smk": "surgery_targets",
+                "uncertainty.smk": "uncertainty_targets", "figures.smk": "figure_registry",
+                "report.smk": "report_targets"}
+
+
+def _globals_of(text: str) -> set[str]:
+    """The names a rule file binds at its top level (assignments, defs, imports)."""
+    names = set(re.findall(r"^([A-Za-z_]\w*)\s*=", text, re.M)) | set(re.findall(r"^def (\w+)", text, re.M))
+    names |= set(re.findall(r"^(?:from \S+ )?import .* as (\w+)$", text, re.M))
+    return names
+
+
+def rule_file_reads(rules_dir: Path) -> dict[str, list[str]]:
+    """Per rule file, the other rule files' globals and the other stages' targets modules it names."""
+    texts = {p.name: p.read_text() for p in sorted(rules_dir.glob("*.smk"))}
+    own = {name: _globals_of(text) for name, text in texts.items()}
+    aliases = set(RULE_TARGETS.values())
+    found = {}
+    for name, text in texts.items():
+        if name == "common.smk":
+            continue
+        code = "\n".join(line.split("#", 1)[0] for line in text.splitlines())
+        words = set(re.findall(r"(?<![.\w])[A-Za-z_]\w*", code))  # names, not attributes
+        foreign = {w for other, names in own.items() if other not in (name, "common.smk") for w in names} - own[name]
+        targets = (aliases - {RULE_TARGETS.get(name)}) - own[name]
+        found[name] = sorted(words & (foreign | targets))
+    return {k: v for k, v in found.items() if v}
+
+
+def test_rule_files_read_their_own_targets_and_the_common_helpers():
+    assert set(RULE_TARGETS) == {p.name for p in RULES.glob("*.smk")} - {"common.smk"}
+    assert rule_file_reads(RULES) == {}
+
+
+def test_the_rule_file_check_catches_a_foreign_read(tmp_path):
+    for p in RULES.glob("*.smk"):
+        (tmp_path / p.name).write_text(p.read_text())
+    with (tmp_path / "cohort.smk").open("a") as f:
+        f.write("\nX = MSK_CFG['models'] + geometry_targets.outputs(config)\n")
+    assert rule_file_reads(tmp_path) == {"cohort.smk": ["MSK_CFG", "geometry_targets"]}

@@ -202,6 +202,9 @@ GROUP_FIGURES = "figures"
 #: jobs each drawn shoulder's sensitivity analyses are spread over (:func:`sensitivity_parts`): a
 #: job layout, not a setting of the analyses (docs/performance.md)
 SENSITIVITY_JOBS_PER_SHOULDER = 2
+#: the document's threads: the figures' embedded copies in 2 processes, beside the page, the
+#: provenance and the PDF (rtsa.report.document.ImageCopies)
+REPORT_THREADS = 2
 #: jobs the safe-zone grid's geometry is spread over (rows dealt out in order, the reference with
 #: the last; rtsa.surgery.targets.grid_geometry_parts): a job layout, not a setting of the
 #: analysis. Each grid row takes ~2.5 s of CPU (18 exports of ~0.13 s), a job's start-up ~1.3 s;

@@ -14,13 +14,13 @@ rule report:
         html=REPORT.HTML,
         # every raw input file's SHA-256 and size (the document summarises them per folder)
         raw_inputs=REPORT.RAW_INPUTS,
-        pdf=([REPORT.PDF] if config["report"]["pdf"] else []),
+        pdf=REPORT.pdf_outputs(config),
     params:
         config=config,
         raw=raw_inputs(),
         figures=figure_stems(),
         chapter_figures=REPORT.chapter_figures(config),
-    threads: 2  # the figures' embedded copies in 2 processes, beside the page, the provenance and the PDF (rtsa.report.document.ImageCopies)
+    threads: RES.REPORT_THREADS
     resources:
         mem_mb=RES.MEM_XLARGE_MB,
         runtime=RES.RUNTIME_MEDIUM_MIN,

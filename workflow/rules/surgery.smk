@@ -100,9 +100,9 @@ for _k, _part in enumerate(SURG.grid_geometry_parts(config, RES.GRID_GEOMETRY_JO
             trials=SURG.grid_trial_files(config),
             states=SURG.STATES,
         output:
-            [path for _, _, path in _part],
+            SURG.grid_part_outputs(_part),
         params:
-            jobs=[(state, trial) for state, trial, _ in _part],
+            jobs=SURG.grid_part_jobs(_part),
             x_axis=SURG.grid_x_axes(config),
             arm_bodies=SURG_MSK_CFG["arm_bodies"],
             **SURG.grid_angles(config),

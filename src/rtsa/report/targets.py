@@ -12,8 +12,13 @@ PDF = f"{DIR}/dissertation.pdf"
 RAW_INPUTS = f"{DIR}/raw_inputs.tsv"
 
 
+def pdf_outputs(config) -> list[str]:
+    """The PDF when report.pdf asks for it (WeasyPrint)."""
+    return [PDF] if config["report"]["pdf"] else []
+
+
 def outputs(config) -> list[str]:
-    return [HTML, RAW_INPUTS] + ([PDF] if config["report"]["pdf"] else [])
+    return [HTML, RAW_INPUTS] + pdf_outputs(config)
 
 
 # --------------------------------------------------------------------------- what the rule reads

@@ -208,6 +208,16 @@ def grid_load_geometry(config) -> list[str]:
         GRID_ROW.format(prol=fmt(p), lat=fmt(lt), trial="{gtrial}") for p in prol for lt in lat]
 
 
+def grid_part_outputs(part) -> list[str]:
+    """The files one grid-geometry job of ``part`` (:func:`grid_geometry_parts`) writes."""
+    return [path for _, _, path in part]
+
+
+def grid_part_jobs(part) -> list[tuple[str, str]]:
+    """The (state, trial) exports of one grid-geometry job of ``part``, in its order."""
+    return [(state, trial) for state, trial, _ in part]
+
+
 def grid_part_rows(config, part) -> float:
     """How many grid rows (one prolongation: every lateralisation and trial) a grid-geometry job
     of ``part`` (:func:`grid_geometry_parts`) exports, the reference counted as a fraction of one."""
