@@ -1,13 +1,12 @@
-# Stage 5: muscle geometry from the OpenSim shoulder model, four Hill-type muscle models,
+# Stage 5: muscle paths ("muscle geometry") from the OpenSim shoulder model, four Hill-type muscle models,
 # quasi-static muscle redundancy and glenohumeral joint load (thesis 4.3-4.5, 5.3-5.4).
 # See docs/msk.md. The model and trials are third-party data read from data.msk.model_dir.
 MSK = msk_targets
 MSK_CFG = config["msk"]
 MSK_TRIALS = list(MSK_CFG["trials"])
 MSK_SOLVER = MSK.solver_params(config)  # how every joint-load job solves
-# MSK_LOAD_MODELS (common.smk): the models each msk_load job solves
-
-# msk_model (common.smk): the model file as an input function that explains missing OpenSim data
+# MSK_LOAD_MODELS (common.smk): the models each msk_load job solves; msk_model (common.smk): the
+# model file as an input function that explains missing OpenSim data
 
 
 rule msk_geometry:

@@ -24,6 +24,7 @@ import pandas as pd
 import yaml
 from docutils.core import publish_parts
 
+from rtsa.figures import registry as figure_registry
 from rtsa.report.targets import TEMPLATES
 
 FIG_NUMBER = re.compile(r"^fig(\d+)_")
@@ -558,7 +559,7 @@ def build_html(spec: Mapping, config: Mapping, *, workers: int = 1, **kw) -> str
 
 
 def build_page(spec: Mapping, config: Mapping, *, root: str | Path, report_dir: str | Path,
-               schema_dir: str | Path, provenance, figures_dir: str = "results/figures",
+               schema_dir: str | Path, provenance, figures_dir: str = figure_registry.DIR,
                expected_figures=None, registered=None, chapter_figures=None,
                copies: ImageCopies | None = None) -> tuple[str, list]:
     """The document, its images as placeholders, and the images' (PNG, width) list
