@@ -8,23 +8,19 @@ import copy
 import functools
 import io
 import json
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
 import snakemake.utils
 
+import rtsa.configcheck
 from conftest import ROOT, copy_workflow, load_config
 
 SRC = ROOT / "src" / "rtsa"
 TESTS = ROOT / "tests"
 SCHEMA_DIR = ROOT / "config" / "schema"
-# The sections the Snakefile validates with config/schema/<section>.schema.yaml (top level),
-# demo_<section>.schema.yaml (demo.<section>) and data_<section>.schema.yaml (data.<section>);
-# config.schema.yaml validates the whole file.
-SCHEMA_SECTIONS = ("plausibility", "geometry", "cohort", "verification", "sensitivity", "msk", "surgery", "report",
-                   "uncertainty")
-SCHEMA_PARENTS = {"": (), "demo_": ("demo",), "data_": ("data",)}
 # Target rules that only collect the outputs of other rules: no job runs for them, so they have
 # no log and no benchmark. Any other rule without shell/script/run must be listed here.
 COLLECTORS = {"all", "figures", "uncertainty", "centring"}
@@ -342,35 +338,33 @@ def test_the_structure_checks_catch_a_rule_without_log(parsed_broken):
 # ------------------------------------------------------------------------------ the config schemas
 
 
-def _section_of(schema: Path) -> tuple[str, ...] | None:
-    """The config keys a schema file validates, by the Snakefile's naming; None for no section."""
-    name = schema.name.removesuffix(".schema.yaml")
-    if name == "config":
-        return ()
-    for prefix, parents in SCHEMA_PARENTS.items():
-        section = name.removeprefix(prefix)
-        if name.startswith(prefix) and section in SCHEMA_SECTIONS:
-            return (*parents, section)
-    return None
-
-
+# The config keys each schema file validates, as rtsa.configcheck finds them from the file names
+# (config.schema.yaml the whole config, <section>, demo_<section>, data_<section>.schema.yaml).
 SCHEMA_FILES = sorted(SCHEMA_DIR.glob("*.schema.yaml"))
+SCHEMA_KEYS = {path.name: keys for path, keys in rtsa.configcheck.schema_sections(SCHEMA_DIR)}
 
 
 def test_every_schema_file_is_validated_by_the_workflow(parsed):
-    assert SCHEMA_FILES
+    assert SCHEMA_FILES and set(SCHEMA_KEYS) == {p.name for p in SCHEMA_FILES}
     assert {p.relative_to(ROOT).as_posix() for p in SCHEMA_FILES} - parsed.schemas == set()
 
 
 @pytest.mark.parametrize("schema", SCHEMA_FILES, ids=lambda p: p.name)
 def test_repository_config_is_valid_against_the_schema(schema):
-    keys = _section_of(schema)
-    assert keys is not None, f"{schema.name} is named after no section the Snakefile validates"
+    keys = SCHEMA_KEYS[schema.name]
     data = load_config()
     for key in keys:
         assert key in data, f"config.yaml has no {'.'.join(keys)} for {schema.name}"
         data = data[key]
     snakemake.utils.validate(copy.deepcopy(data), str(schema))
+
+
+def test_schema_files_are_found_by_their_names(tmp_path):
+    for name in ("config", "geometry", "demo_geometry", "data_msk"):
+        (tmp_path / f"{name}.schema.yaml").write_text("{}")
+    assert rtsa.configcheck.schema_sections(tmp_path) == [
+        (tmp_path / "config.schema.yaml", ()), (tmp_path / "data_msk.schema.yaml", ("data", "msk")),
+        (tmp_path / "demo_geometry.schema.yaml", ("demo", "geometry")), (tmp_path / "geometry.schema.yaml", ("geometry",))]
 
 
 # ------------------------------------------------------------------ each package's public face
@@ -584,3 +578,88 @@ def test_the_face_checks_catch_private_uses_and_patches():
     assert len(face_bypasses(bad)) == 4  # both imports of shoulder (a module not in __all__) and of fitting
     inside = [CodeFile("src/rtsa/geometry/ok.py", "rtsa.geometry", ast.parse(BAD_CODE))]
     assert private_uses(inside) == module_patches(inside) == face_bypasses(inside) == []
+
+
+# ------------------------------------------------------------------------------ one vocabulary
+# The names of the muscle models, motions and modes are written once (rtsa.msk.vocabulary); the
+# schemas, which cannot import them, list the same names.
+def _lists(node, key):
+    if isinstance(node, dict):
+        if isinstance(node.get(key), list):
+            yield node[key]
+        for value in node.values():
+            yield from _lists(value, key)
+    elif isinstance(node, list):
+        for value in node:
+            yield from _lists(value, key)
+
+
+def test_the_schemas_name_the_models_and_motions_of_the_vocabulary():
+    import yaml
+
+    from rtsa.msk import MODELS, MOTIONS
+
+    schemas = [yaml.safe_load((SCHEMA_DIR / f"{name}.schema.yaml").read_text()) for name in ("msk", "surgery")]
+    enums = [e for schema in schemas for e in _lists(schema, "enum")]
+    required = [r for schema in schemas for r in _lists(schema, "required")]
+    models = [e for e in enums if set(e) & set(MODELS)]
+    motions = [e for e in enums + required if set(e) & set(MOTIONS)]
+    assert len(models) == 4 and all(tuple(e) == MODELS for e in models)
+    assert len(motions) >= 3 and all(tuple(e) == MOTIONS for e in motions)
+
+
+def test_labels_and_colours_are_keyed_by_the_vocabulary():
+    from rtsa.msk import vocabulary as V
+
+    for table in (V.MODEL_LABELS, V.MODEL_NAMES, V.MODEL_COLOURS):
+        assert tuple(table) == V.MODELS
+    assert tuple(V.MODE_LINESTYLES) == V.MODES
+    assert (V.ABDUCTION, V.FLEXION, V.SHRUG) == V.MOTIONS and (V.ACTIVE, V.PASSIVE) == V.MODES
+
+
+# ------------------------------------------------------------------------------ rules that only declare
+# A stage's rule file reads its own stage's targets module, the config and the helpers of
+# common.smk (rtsa.resources, rtsa.source among them), never the globals of another rule file nor
+# another stage's targets module (docs/architecture.md, "Where each kind of code lives").
+RULE_TARGETS = {"demo.smk": "demo_targets", "magnification.smk": "magnification_targets",
+                "geometry.smk": "geometry_targets", "verification.smk": "verification_targets",
+                "cohort.smk": "cohort_targets", "msk.smk": "msk_targets", "surgery.smk": "surgery_targets",
+                "uncertainty.smk": "uncertainty_targets", "figures.smk": "figure_registry",
+                "report.smk": "report_targets"}
+
+
+def _globals_of(text: str) -> set[str]:
+    """The names a rule file binds at its top level (assignments, defs, imports)."""
+    names = set(re.findall(r"^([A-Za-z_]\w*)\s*=", text, re.M)) | set(re.findall(r"^def (\w+)", text, re.M))
+    names |= set(re.findall(r"^(?:from \S+ )?import .* as (\w+)$", text, re.M))
+    return names
+
+
+def rule_file_reads(rules_dir: Path) -> dict[str, list[str]]:
+    """Per rule file, the other rule files' globals and the other stages' targets modules it names."""
+    texts = {p.name: p.read_text() for p in sorted(rules_dir.glob("*.smk"))}
+    own = {name: _globals_of(text) for name, text in texts.items()}
+    aliases = set(RULE_TARGETS.values())
+    found = {}
+    for name, text in texts.items():
+        if name == "common.smk":
+            continue
+        code = "\n".join(line.split("#", 1)[0] for line in text.splitlines())
+        words = set(re.findall(r"(?<![.\w])[A-Za-z_]\w*", code))  # names, not attributes
+        foreign = {w for other, names in own.items() if other not in (name, "common.smk") for w in names} - own[name]
+        targets = (aliases - {RULE_TARGETS.get(name)}) - own[name]
+        found[name] = sorted(words & (foreign | targets))
+    return {k: v for k, v in found.items() if v}
+
+
+def test_rule_files_read_their_own_targets_and_the_common_helpers():
+    assert set(RULE_TARGETS) == {p.name for p in RULES.glob("*.smk")} - {"common.smk"}
+    assert rule_file_reads(RULES) == {}
+
+
+def test_the_rule_file_check_catches_a_foreign_read(tmp_path):
+    for p in RULES.glob("*.smk"):
+        (tmp_path / p.name).write_text(p.read_text())
+    with (tmp_path / "cohort.smk").open("a") as f:
+        f.write("\nX = MSK_CFG['models'] + geometry_targets.outputs(config)\n")
+    assert rule_file_reads(tmp_path) == {"cohort.smk": ["MSK_CFG", "geometry_targets"]}

@@ -18,8 +18,8 @@ import pandas as pd
 import pytest
 import yaml
 
-from conftest import (ROOT, SNAKEMAKE, copy_workflow, measure_study_kw, msk_trial,
-                      project_config, run_snakemake, synthetic_mesh)
+from conftest import (ROOT, SNAKEMAKE, copy_workflow, film_spacing, measure_study_kw, msk_trial,
+                      project_config, readings_kw, run_snakemake, synthetic_mesh)
 from conftest import table as contract
 from rtsa.errors import InputDataError
 
@@ -40,7 +40,7 @@ def _study(tmp: Path, *, sheet=None, annotation=None, dicom=None):
 
     dcm = tmp / "dicom" / "A.dcm"
     write_radiograph(dcm, np.zeros((512, 512)), patient_id="PA", sex="F", age_years=70,
-                     study_date=dt.date(2015, 3, 1))
+                     study_date=dt.date(2015, 3, 1), **film_spacing())
     if dicom:
         dicom(dcm)
     row = {"image_id": "A", "patient_id": "PA", "sex": "F", "age": 70, "height_cm": 165, "weight_kg": 70,
@@ -55,7 +55,7 @@ def _study(tmp: Path, *, sheet=None, annotation=None, dicom=None):
     else:
         write_edge_annotation(csv, LAT, MED)
     s, per_image, excl = measure_study(tmp / "radiographs.tsv", tmp, tmp / "annotations", **measure_study_kw())
-    cohort, excl = cohort_table(s, per_image, excl, "main")
+    cohort, excl = cohort_table(s, per_image, excl, "main", **readings_kw())
     return cohort, " | ".join(excl["reason"])
 
 
@@ -405,7 +405,7 @@ def test_segmentation_without_counter_is_an_error(tmp_path):
     p = tmp_path / "pre.csv"
     pd.DataFrame({" ": [1, 2], "X": [1, 2], "Y": [1, 3]}).to_csv(p, index=False)
     with pytest.raises(InputDataError, match="pre.csv: missing column.*Counter"):
-        read_segmentation(p)
+        read_segmentation(p, min_contour_points=8)
 
 
 def test_geometry_sheet_implausible_height_is_a_recorded_exclusion(tmp_path):
@@ -429,7 +429,8 @@ def test_geometry_records_the_pixel_spacing_source(tmp_path):
     write_case_files(tmp_path, n_shoulders=1)
     d = tmp_path / "shoulders" / "T01"
     rad = load_radiograph(d / "preop.dcm", d / "preop.csv", postop=False, spacing_tag="PixelSpacing",
-                          spacing_fallback=True, device_correction=1.0515, min_contour_points=8)
+                          spacing_fallback=True, device_correction=1.0515, min_contour_points=8,
+                          segmentation_unit="px")
     assert rad.spacing_source == "PixelSpacing" and rad.spacing_mm == (SPACING, SPACING)
     src = (ROOT / "src" / "rtsa" / "geometry" / "pipeline.py").read_text()
     assert 'res["pixel_spacing"]' in src  # run_shoulder writes it into geometry.json
@@ -532,16 +533,12 @@ def test_bad_kinematics_file_is_an_error_naming_it(tmp_path, text, words):
 
 # ------------------------------------------------------------------------------ configuration
 def _config_error(change) -> str:
-    from rtsa.configcheck import ConfigError, cross_check, validate_node
+    from rtsa.configcheck import ConfigError, check_config
 
     config = project_config()
     change(config)
-    schemas = ROOT / "config" / "schema"
     with pytest.raises(ConfigError) as err:
-        validate_node(config, schemas / "config.schema.yaml")
-        for section in ("plausibility", "geometry", "cohort", "msk", "surgery"):
-            validate_node(config[section], schemas / f"{section}.schema.yaml", section)
-        cross_check(config)
+        check_config(config, ROOT / "config" / "schema")
     return str(err.value)
 
 
@@ -565,6 +562,11 @@ CONFIG_ERRORS = {
                                     "plausibility.height_cm"),
     "grid_stop_below_start": (lambda c: c["surgery"]["safe_zone"]["prolongation_mm"].update(start=10.0, stop=-10.0),
                               "stop -10.0 is below start 10.0"),
+    # a stage's own check (rtsa.<stage>.targets.config_problems), collected by rtsa.configcheck
+    "figure_trial_not_a_trial": (lambda c: c["msk"]["figure_trial"].update(abduction="abd09"),
+                                 "config msk.figure_trial.abduction: abd09 is not one of msk.trials"),
+    "safe_zone_trial_of_another_motion": (lambda c: c["surgery"]["safe_zone"]["trials"].update(abduction="flx01"),
+                                          "config surgery.safe_zone.trials.abduction: flx01 is a flexion trial"),
 }
 
 

@@ -47,8 +47,9 @@ def polygon_moments(coords: np.ndarray) -> tuple[float, np.ndarray, float]:
     return abs(a), np.array([cx, cy]), float(ang)
 
 
-def check_contour(points: np.ndarray, path, what: str, min_points: int = 8) -> np.ndarray:
-    """A closed outline usable as an area: enough points, not self-intersecting."""
+def check_contour(points: np.ndarray, path, what: str, min_points: int) -> np.ndarray:
+    """A closed outline usable as an area: at least ``min_points`` (config
+    geometry.min_contour_points), not self-intersecting."""
     p = np.asarray(points, float)
     if p.ndim != 2 or p.shape[1] != 2 or len(p) < min_points:
         raise InputDataError(path, f"{what} contour has {len(p)} points, fewer than the {min_points} needed")
@@ -99,10 +100,6 @@ class Pose:
 
     def inverse(self, q: np.ndarray) -> np.ndarray:
         return (np.asarray(q, float) - self.m) @ _rot(self.alpha_deg) / self.scale + self.centroid
-
-    def inverse_direction(self, d: np.ndarray) -> np.ndarray:
-        v = np.asarray(d, float) @ _rot(self.alpha_deg)
-        return v / np.linalg.norm(v)
 
     def as_dict(self) -> dict:
         return {"scale": float(self.scale), "alpha_deg": float(self.alpha_deg),
@@ -423,8 +420,3 @@ def nelder_mead_many(batch_func, problems: list[tuple]) -> list[tuple]:
                 del pending[k]
     return out
 
-
-def fit_overlap(moving: np.ndarray, target: np.ndarray, scale: float, **kw) -> Fit:
-    """Fit ``moving`` onto ``target`` at a fixed scale from the aligned start (a convenience)."""
-    mv, tg = Moving(moving), Target(target)
-    return mv.fit(tg, scale, [mv.aligned_start(tg)], **kw)

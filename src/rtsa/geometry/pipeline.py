@@ -16,8 +16,7 @@ import numpy as np
 import pandas as pd
 
 from rtsa.errors import InputDataError
-from rtsa.geometry.columns import (COHORT_COLUMNS, COVARIATES, FIT_COLUMNS, INDICATIONS,  # noqa: F401
-                                   OUTPUT_COLUMNS, SHEET_COLUMNS)
+from rtsa.geometry.columns import COHORT_COLUMNS, COVARIATES, INDICATIONS, OUTPUT_COLUMNS, SHEET_COLUMNS
 from rtsa.geometry.targets import FILE_COLUMNS
 from rtsa.io import numeric_columns, read_table
 from rtsa.plausibility import covariate_problem
@@ -60,12 +59,11 @@ def read_shoulder_sheet(path) -> pd.DataFrame:
     return df
 
 
-def load_humerus(path, *, threshold_hu: float, n_nodes: int | None, stl_orientation: str = "rotate",
-                 ct_series: str = ""):
+def load_humerus(path, *, threshold_hu: float, n_nodes: int | None, stl_orientation: str, ct_series: str = ""):
     """A CT series folder -> humerus mesh; an ``.stl`` file is checked (closed, head at +z:
     :mod:`rtsa.geometry.stl`) and decimated. ``threshold_hu``: config geometry.bone_threshold_hu;
-    ``n_nodes``: geometry.mesh_nodes (None: as given); ``stl_orientation``: geometry.stl_orientation
-    (the stage passes it; callers that don't get ``rotate``); ``ct_series``: the sheet's
+    ``n_nodes``: geometry.mesh_nodes (None: as given); ``stl_orientation``: geometry.stl_orientation;
+    ``ct_series``: the sheet's
     ``ct_series`` cell, the series of a folder with several (:func:`rtsa.io.ct.select_series`;
     empty: its rule)."""
     from rtsa.geometry.mesh import ct_to_mesh, decimate
@@ -101,7 +99,7 @@ def calibration_spacing(dicom_path) -> tuple[float, float] | None:
 
 
 def load_radiograph(dicom_path, segmentation_path, *, postop: bool, spacing_tag: str, spacing_fallback: bool,
-                    device_correction: float, min_contour_points: int, segmentation_unit: str = "px") -> RadiographInput:
+                    device_correction: float, min_contour_points: int, segmentation_unit: str) -> RadiographInput:
     """A radiograph's segmentation in image mm; the spacing arguments are config ``magnification``'s
     (as the geometry rule passes them), ``min_contour_points`` is geometry.min_contour_points,
     ``segmentation_unit`` the unit of the CSV's X, Y (px | mm; :mod:`rtsa.geometry.segmentation`;
@@ -314,11 +312,13 @@ def compare_search(row: dict, root, settings: GeometrySettings, *, threshold_hu:
 
 
 def job_arguments(params, inputs) -> tuple[dict, GeometrySettings, dict]:
-    """What a geometry rule's job (workflow/rules/geometry.smk) passes to :func:`run_shoulder` /
-    :func:`compare_search`: the sheet row with the shoulder's files, the settings (the observed
-    magnification range from the ``statistics`` input when the config leaves it empty) and the
-    readers' keyword arguments."""
+    """What a job of one shoulder of the checked sheet (workflow/rules/geometry.smk, the
+    uncertainty refits) passes to :func:`run_shoulder` / :func:`compare_search`: the sheet row with
+    the shoulder's files, and of the job's :class:`~rtsa.geometry.run.GeometryRun` (its rule's
+    ``params``, the ``statistics`` input) the settings and the readers' keyword arguments."""
+    from rtsa.geometry.run import geometry_run
+
     row = dict(params.row)
     row.update({k: inputs[k] for k in FILE_COLUMNS})
-    settings = settings_from_config(params.settings, inputs.get("statistics"))
-    return row, settings, {"threshold_hu": params.threshold_hu, "radiograph_kw": params.radiograph}
+    run = geometry_run(params.settings, inputs.get("statistics"), params.threshold_hu, radiograph_kw=params.radiograph)
+    return row, run.settings(), run.run_kw()

@@ -2,10 +2,10 @@
 PDF of it where WeasyPrint's system libraries are present), with provenance - the git state,
 the config's hash, the package versions, every raw input's checksum and the jobs' benchmark
 times. The chapters, their texts, tables and sentences come from workflow/report/dissertation.yaml
-and the captions; the page layout is the package's template (:data:`TEMPLATES`). The document
-job calls :func:`build_report`. The specification names a results table by its contract
-(``magnification.ICC``): :mod:`rtsa.report.tables`, the registry of every stage's tables. File
-names: :mod:`rtsa.report.targets`."""
+and the captions; the page layout is the package's template (``targets.TEMPLATE``). The document
+job calls :func:`build_report`. The specification names a results table by its
+contract (``magnification.ICC``): :mod:`rtsa.report.tables`, the registry of every stage's tables.
+File names, and what the document's rule reads: :mod:`rtsa.report.targets`."""
 
 from rtsa.exports import MODULE, public
 
@@ -13,5 +13,4 @@ __all__, __getattr__, __dir__ = public(__name__, {
     "targets": (MODULE,),
     "tables": (MODULE,),
     "build": ("build_report",),
-    "document": ("TEMPLATES",),
 })

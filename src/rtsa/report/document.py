@@ -29,9 +29,9 @@ from docutils.core import publish_parts
 from rtsa.figures import registry as figure_registry
 from rtsa.io import Table
 from rtsa.report.tables import UnknownTableError, resolve
+from rtsa.report.targets import TEMPLATES
 
 FIG_NUMBER = re.compile(r"^fig(\d+)_")
-TEMPLATES = Path(__file__).with_name("templates")
 
 
 class ReportError(ValueError):

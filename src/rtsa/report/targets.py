@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from pathlib import Path
 from rtsa.io import INT, STR, Table
 
 DIR = "results/report"
@@ -13,5 +14,32 @@ RAW_INPUTS = Table(f"{DIR}/raw_inputs.tsv", "raw input file: its size, SHA-256 a
                    "under", {"file": STR, "bytes": INT, "sha256": STR, "folder": STR})
 
 
+def pdf_outputs(config) -> list[str]:
+    """The PDF when report.pdf asks for it (WeasyPrint)."""
+    return [PDF] if config["report"]["pdf"] else []
+
+
 def outputs(config) -> list[str]:
-    return [HTML, RAW_INPUTS] + ([PDF] if config["report"]["pdf"] else [])
+    return [HTML, RAW_INPUTS] + pdf_outputs(config)
+
+
+# --------------------------------------------------------------------------- what the rule reads
+#: the chapters, their texts, tables and sentences (docs/report.md)
+SPEC = "workflow/report/dissertation.yaml"
+#: the page layout: the package's templates (a change to one rebuilds the document)
+TEMPLATES = Path(__file__).with_name("templates")
+TEMPLATE = str(TEMPLATES / "dissertation.html.j2")
+
+
+def captions() -> list[str]:
+    """Every caption file of the figures and tables (rtsa.figures.registry.CAPTIONS), sorted."""
+    from rtsa.figures import registry
+
+    return sorted(str(p) for p in Path(registry.CAPTIONS).glob("*.rst"))
+
+
+def chapter_figures(config) -> dict[str, list[str]]:
+    """Chapter id (= stage) -> the stems of its figures (rtsa.figures.registry)."""
+    from rtsa.figures import registry
+
+    return registry.by_stage(registry.figures(config))
