@@ -408,13 +408,19 @@ def write_radiograph(
     model: str = "DigitalDiagnost",
     description: str = "Shoulder AP",
     uid_seed: str | None = None,
+    photometric: str = "MONOCHROME2",
+    window: tuple[float, float] = (2048, 4096),
 ) -> Path:
-    """Write a 16-bit MONOCHROME2 DX image with the tags a clinical device writes.
+    """Write a 16-bit (12 bits stored) DX image with the tags a clinical device writes.
 
     ``pixel_spacing_mm`` / ``imager_pixel_spacing_mm`` set to ``None`` leave the tag out (the
     demo's deliberately defective file). With ``uid_seed`` the UIDs are derived from it, so
-    the same seed writes the same bytes.
+    the same seed writes the same bytes. ``photometric``: MONOCHROME2 (bright = dense) or
+    MONOCHROME1 (``pixels`` are then the stored values, minimum = white); ``window``: the
+    WindowCenter and WindowWidth written.
     """
+    if photometric not in GREYSCALE:
+        raise ValueError(f"photometric must be one of {GREYSCALE}, got {photometric!r}")
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     pixels = np.asarray(pixels)
@@ -454,7 +460,7 @@ def write_radiograph(
     ds.PresentationIntentType = "FOR PRESENTATION"
     ds.Rows, ds.Columns = pixels.shape
     ds.SamplesPerPixel = 1
-    ds.PhotometricInterpretation = "MONOCHROME2"
+    ds.PhotometricInterpretation = photometric
     ds.BitsAllocated = 16
     ds.BitsStored = 12
     ds.HighBit = 11
@@ -466,8 +472,7 @@ def write_radiograph(
         ds.PixelSpacing = [pixel_spacing_mm, pixel_spacing_mm]
     if imager_pixel_spacing_mm is not None and pixel_spacing_mm is not None:
         ds.EstimatedRadiographicMagnificationFactor = round(imager_pixel_spacing_mm / pixel_spacing_mm, 4)
-    ds.WindowCenter = 2048
-    ds.WindowWidth = 4096
+    ds.WindowCenter, ds.WindowWidth = window
     ds.PixelData = pixels.tobytes()
     ds.save_as(path, enforce_file_format=True)
     return path
