@@ -140,14 +140,20 @@ magnification:                   # stage 1: radiographic magnification (thesis 4
   auto_observer: auto            # observer name of the automatic reading in per_image.tsv
   autoread:                      # automatic reading of the implant's edges (docs/magnification.md)
     magnification_range_pct: [-5.0, 40.0]  # magnifications the edge pair's width may correspond to [%]
-    coarse_size_px: 512          # the Hough search runs on the image reduced to at most this size [pixels]
+    body_height_mm: [30.0, 38.0] # heights of the humeral body [mm]: the search's band is 0.8 x the lowest, a straight stretch longer than the highest (+5 mm, magnified) is not the body (docs/magnification.md, "Demo films", on the source)
+    search_width_px: 12          # the search runs on the film reduced by block means until the narrowest body is this wide [pixels]
+    search_angle_step_deg: 6.0   # step of the search's orientations [deg] (the full-resolution fit finds the exact one)
+    candidates: 6                # the best bands of the search measured at full resolution, best first [-]
     profile_step_mm: 0.5         # spacing of the edge profiles along the edges [mm]
-    smoothing_px: 1.0            # Gaussian smoothing of each profile [pixels]
-    ransac_residual_px: 0.7      # largest distance of an inlier from the parallel pair [pixels]
+    smoothing_px: 2.0            # Gaussian smoothing of each profile [pixels]
+    ransac_residual_px: 1.0      # largest distance of an inlier from the parallel pair [pixels]
     ransac_trials: 300           # random samples of the parallel-pair RANSAC
-    min_edge_length_mm: 15.0     # shortest straight stretch of each edge [mm]
-    max_rms_px: 0.5              # largest RMS distance of the inliers from their edge line [pixels]
-    min_contrast: 5.0            # smallest step of each edge, in pixel-noise SDs [-]
+    min_edge_length_mm: 20.0     # shortest straight stretch of each edge [mm] (the lowest body is 30 mm)
+    max_edge_gap_mm: 6.0         # an edge's straight stretch ends at a gap between its points longer than this [mm]
+    max_edge_sagitta_px: 0.6     # largest bow of a parabola through an edge's points over its stretch [pixels]; more: a curved edge (a glenosphere, a bone)
+    max_rms_px: 0.8              # largest RMS distance of the inliers from their edge line [pixels]
+    max_edge_blur_mm: 0.5        # largest blur (SD) of the edge-profile model [mm]; above: refused (motion)
+    min_contrast: 1.5            # smallest step of each edge, in pixel-noise SDs [-]
     min_confidence: 0.5          # below it the image is left to the manual readers [-]
 
 plausibility:                    # ranges a clinician accepts; outside them: a recorded exclusion with the value, or an error (docs/reliability.md)

@@ -1,8 +1,7 @@
 """The speed-ups of the demo generator and the automatic reading (issue 15) give the bytes and
 numbers of the code they replace: the CT series written from one encoded slice, the cortical
 shell without the distance map, the cut loops followed without networkx's search, the film's
-outlines filled in their pixel box, the Hough peaks without the full maximum filters and the
-edge model's blur weights shared between evaluations."""
+outlines filled in their pixel box and the edge model's blur weights shared between evaluations."""
 
 from __future__ import annotations
 
@@ -146,25 +145,9 @@ def test_edge_model_with_shared_blur_weights_is_the_model():
     blur = {}
     for q in ([0.0, 1.0, 900.0, 1.0, 700.0, 0.0], [0.3, 1.0, 900.0, 3.0, 650.0, 1.0], [0.3, 1.7, 800.0, 3.0, 650.0, 1.0],
               [0.3, 1.0, 800.0, 2.0, 600.0, 1.0]):
-        np.testing.assert_array_equal(autoread._edge_model(s_grid, *q, _blur=blur), autoread._edge_model(s_grid, *q))
+        np.testing.assert_array_equal(autoread._edge_model(s_grid, *q, 150.0, _blur=blur),
+                                      autoread._edge_model(s_grid, *q, 150.0))
     assert sorted(k for k in blur if k != "u") == [1.0, 1.7]  # two sigmas: the weights were reused
-
-
-def test_grid_box_holds_every_point_of_the_band():
-    rng = np.random.default_rng(9)
-    yy, xx = np.mgrid[0:256:2, 0:300:2]
-    for _ in range(200):
-        theta = rng.uniform(-np.pi, np.pi)
-        n = np.array([np.cos(theta), np.sin(theta)])
-        rho = rng.uniform(-100, 400)
-        band, lo = rng.uniform(2, 20), rng.uniform(-300, 300)
-        hi = lo + rng.uniform(0, 200)
-        p_rho, p_t = xx * n[0] + yy * n[1], -xx * n[1] + yy * n[0]
-        inside = (p_rho > rho - 1.5 - band) & (p_rho < rho + 1.5 + band) & (p_t >= lo) & (p_t <= hi)
-        sub = autoread._grid_box(n, (rho - 1.5 - band, rho + 1.5 + band), (lo, hi), xx.shape, 2, margin=2.0)
-        boxed = np.zeros_like(inside)
-        boxed[sub] = inside[sub]
-        np.testing.assert_array_equal(boxed, inside)
 
 
 def test_inside_out_is_the_sign_of_trimeshs_volume():

@@ -48,7 +48,7 @@ def test_an_image_without_an_implant_is_refused_with_the_reason(settings):
     img = 800 + 200 * x / 512 + rng.normal(0, 30, (512, 512))
     res = read_edges(img, SPACING, settings)
     assert res.status == "refused"
-    assert "no pair of parallel edges" in res.reason
+    assert "no humeral body found" in res.reason and "read it manually" in res.reason
 
 
 def test_a_bright_band_of_the_wrong_width_or_too_short_is_refused(settings):

@@ -103,17 +103,24 @@ properties:
         type: object
         additionalProperties: false
         description: Automatic reading of the implant's edges (rtsa.magnification.autoread, docs/magnification.md).
-        required: [magnification_range_pct, coarse_size_px, profile_step_mm, smoothing_px, ransac_residual_px,
-                   ransac_trials, min_edge_length_mm, max_rms_px, min_contrast, min_confidence]
+        required: [magnification_range_pct, body_height_mm, search_width_px, search_angle_step_deg, candidates,
+                   profile_step_mm, smoothing_px, ransac_residual_px, ransac_trials, min_edge_length_mm,
+                   max_edge_gap_mm, max_edge_sagitta_px, max_rms_px, max_edge_blur_mm, min_contrast, min_confidence]
         properties:
           magnification_range_pct: {type: array, items: {type: number}, minItems: 2, maxItems: 2, description: "Magnifications [%] the width of a candidate edge pair may correspond to."}
-          coarse_size_px: {type: integer, minimum: 64, description: "Largest size of the reduced image of the Hough search [pixels]."}
+          body_height_mm: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 2, maxItems: 2, description: "Lowest and highest humeral body [mm]: the search's band is 0.8 x the lowest; a straight stretch longer than the highest (+5 mm, magnified) is not the body."}
+          search_width_px: {type: integer, minimum: 4, description: "Width of the narrowest body on the reduced film of the search [pixels]; sets the reduction."}
+          search_angle_step_deg: {type: number, exclusiveMinimum: 0, maximum: 30, description: "Step of the search's orientations [deg]."}
+          candidates: {type: integer, minimum: 1, description: "Bands of the search measured at full resolution, best first."}
           profile_step_mm: {type: number, exclusiveMinimum: 0, description: "Spacing of the edge profiles along the edges [mm]."}
           smoothing_px: {type: number, exclusiveMinimum: 0, description: "SD of the Gaussian smoothing of each profile [pixels]."}
           ransac_residual_px: {type: number, exclusiveMinimum: 0, description: "Inlier distance of the parallel-pair RANSAC [pixels]."}
           ransac_trials: {type: integer, minimum: 1, description: "Random samples of the RANSAC."}
           min_edge_length_mm: {type: number, exclusiveMinimum: 0, description: "Shortest straight stretch of each edge [mm]."}
           max_rms_px: {type: number, exclusiveMinimum: 0, description: "Largest RMS distance of the inliers from their line [pixels]."}
+          max_edge_gap_mm: {type: number, exclusiveMinimum: 0, description: "An edge's straight stretch ends at a gap between its points longer than this [mm]."}
+          max_edge_sagitta_px: {type: number, exclusiveMinimum: 0, description: "Largest bow of a parabola through an edge's points over its stretch [pixels]."}
+          max_edge_blur_mm: {type: number, exclusiveMinimum: 0, description: "Largest blur (SD) of the edge-profile model [mm]; above it the image is refused."}
           min_contrast: {type: number, minimum: 0, description: "Smallest step of each edge in pixel-noise SDs [-]."}
           min_confidence: {type: number, minimum: 0, maximum: 1, description: "Smallest confidence of a reading; below it the image is refused [-]."}
   figures:
