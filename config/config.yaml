@@ -41,10 +41,29 @@ demo:                            # synthetic demo cohort (used while `data` is e
     bmi_slope_pct_per_kg_m2: 0.2    # rise of magnification with body thickness (BMI)
     n_independent_images: 20     # images read by every independent observer
     n_independent_observers: 5   # independent observers (ICC)
-    rows: 512                    # demo image size (the device's is 2667 x 1945)
-    columns: 512                 # [pixels]
+    rows: 2667                   # film size [pixels]: the device's whole detector (2667 x 1945 at ImagerPixelSpacing 0.143 mm)
+    columns: 1945                # [pixels]
     pixel_spacing_mm: 0.136      # PixelSpacing written to the DICOM files [mm]
     imager_pixel_spacing_mm: 0.143 # ImagerPixelSpacing written [mm]
+    only_images: []              # write only these image ids, with the whole study's cohort, conditions and clicks (fast tests); [] = all
+    films:                       # the films' imaging conditions, each level in equal shares or the given ones (docs/magnification.md, "Demo films")
+      monochrome1_fraction: 0.3  # share of the films written MONOCHROME1 (minimum = white) [-]
+      dose_quanta: [60, 150, 400, 1500]  # dose levels: quanta per pixel behind the arm's soft tissue beside the body [-]
+      enhancement_gain: {none: [0.0, 0.0], moderate: [0.6, 1.0], strong: [1.5, 2.5]}  # edge enhancement levels: range of the unsharp-mask gain (SD 1-3 mm) [-]
+      field: {full: 0.5, collimated: 0.3, cropped: 0.2}  # field of view: the whole detector | collimated around the shoulder | collimated and written as its field only (shares)
+      encodings: {explicit: 0.15, rle: 0.15, jpeg_ls: 0.4, jpeg_lossless: 0.3}  # transfer syntaxes (shares): Explicit VR Little Endian, RLE Lossless, JPEG-LS Lossless, JPEG Lossless SV1
+      unreadable: {off_film: 1, motion_blur: 1, dense_bone: 1}  # films unreadable on purpose (among the included images the independent observers do not read)
+      focal_spot_mm: [0.6, 1.2]  # focal spot size (FWHM) [mm]
+      sid_mm: [1000.0, 1150.0]   # source-image distance (the ground truth's; the magnification is drawn with the cohort) [mm]
+    implant:                     # the SMR Reverse implant's parts on the films (true size; docs/magnification.md, "Demo films", on the sources)
+      body_height_mm: [30.0, 38.0]          # humeral body height, drawn per film [mm] (diameter: magnification.true_diameter_mm)
+      glenosphere_diameters_mm: [36, 40, 44] # glenosphere sizes, one drawn per film [mm]
+      polyethylene_glenosphere_mm: [44]     # sizes made of polyethylene (with a CoCrMo liner); the others CoCrMo (with a polyethylene liner) [mm]
+      stem_diameter_mm: [10.0, 14.0]        # stem diameter below the taper [mm]
+      stem_tip_diameter_mm: [6.0, 9.0]      # stem diameter at its tip [mm]
+      stem_length_mm: [70.0, 120.0]         # stem length below the taper [mm]
+      screws: [2, 4]                        # baseplate screws, fewest and most [-]
+      screw_length_mm: [24.0, 40.0]         # screw length [mm]
   geometry:                      # geometry cohort (thesis 4.2.1, 5.2); see config/schema/demo_geometry.schema.yaml
     anatomy: opensim             # opensim: bones from data.msk.model_dir's humerus/scapula/clavicle.vtp | analytic: primitives (fast tests)
     projection: orthographic     # orthographic: one magnification per film (the thesis's model) | point_source (opensim only)

@@ -1,41 +1,54 @@
-"""Speed and accuracy of the automatic edge reading on full-size synthetic radiographs.
+"""Speed of the automatic edge reading on the demo's whole films (results/demo/magnification).
 
-    PYTHONPATH=src .venv/bin/python tools/benchmark_autoread.py [n_images] [rows] [columns]
+    PYTHONPATH=src .venv/bin/python tools/benchmark_autoread.py [n_films]
 
-Renders ``n_images`` (default 10) radiographs of the device's size (2667 x 1945 pixels,
-PixelSpacing 0.136 mm) with the demo's renderer, reads each with the config's settings and
-prints the time per image (the detector only, not the rendering) and the error against the
-rendered edges in percentage points of M.
+Reads the first ``n_films`` (default all) films of the demo sheet that are not flagged, each
+once to decode it (rtsa.io.dicom.read_radiograph: the file, its transfer syntax's decoder, the
+presentation pixels) and once more to time the detector alone (rtsa.magnification.autoread.
+read_edges), and prints per film and in summary the wall and CPU (process) seconds of both, the
+machine's CPU model (/proc/cpuinfo) and the film sizes. CPU seconds do not count the time other
+processes take the cores away, so they are the figure to compare on a shared machine.
 """
 
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import yaml
 
-from rtsa.demo.films import render_radiograph
+from rtsa.io import read_radiograph
 from rtsa.magnification.autoread import AutoreadSettings, read_edges
 
-n = int(sys.argv[1]) if len(sys.argv) > 1 else 10
-rows = int(sys.argv[2]) if len(sys.argv) > 2 else 2667
-cols = int(sys.argv[3]) if len(sys.argv) > 3 else 1945
+ROOT = Path("results/demo/magnification")
 cfg = yaml.safe_load(open("config/config.yaml"))["magnification"]
-settings, spacing = AutoreadSettings.from_config(cfg), 0.136
-times, errors = [], []
-for k in range(n):
-    g = np.random.default_rng(k)
-    m = g.uniform(5, 20)
-    width = (1 + m / 100) * cfg["true_diameter_mm"] / spacing
-    angle = np.radians(g.uniform(-20, 20))
-    centre = (cols / 2 + g.uniform(-0.05, 0.05) * cols, rows / 2 + g.uniform(-0.05, 0.05) * rows)
-    img = render_radiograph(np.random.default_rng([7, k]), rows, cols, width, angle, centre).astype(np.uint16)
-    t0 = time.perf_counter()
-    res = read_edges(img, spacing, settings)
-    times.append(time.perf_counter() - t0)
-    err = (res.diameter_px / width - 1) * 100 * (1 + m / 100) if res.status == "read" else np.nan
-    errors.append(err)
-    print(f"{k}: {res.status} {times[-1]:.2f} s, error {err:+.3f} pp {res.reason}")
-e = np.asarray(errors)
-print(f"{rows} x {cols}: {np.median(times):.2f} s median, {max(times):.2f} s max per image; "
-      f"read {np.isfinite(e).sum()}/{n}; MAE {np.nanmean(np.abs(e)):.3f} pp, max {np.nanmax(np.abs(e)):.3f} pp")
+settings = AutoreadSettings.from_config(cfg)
+sheet = pd.read_csv(ROOT / "radiographs.tsv", sep="\t", keep_default_na=False)
+sheet = sheet[sheet.exclude != "yes"]
+if len(sys.argv) > 1:
+    sheet = sheet.head(int(sys.argv[1]))
+cpu = next((line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo") if line.startswith("model name")), "?")
+rows = []
+for k, r in enumerate(sheet.itertuples()):
+    w0, c0 = time.perf_counter(), time.process_time()
+    try:
+        rg = read_radiograph(ROOT / r.file, with_pixels=True)
+    except Exception as exc:  # a film without spacing tags: not timed
+        print(f"{r.image_id}: {exc}")
+        continue
+    w1, c1 = time.perf_counter(), time.process_time()
+    res = read_edges(rg.pixels, float(rg.spacing_mm[0]), settings, seed=k)
+    w2, c2 = time.perf_counter(), time.process_time()
+    rows.append({"image_id": r.image_id, "shape": rg.pixels.shape, "status": res.status,
+                 "decode_wall_s": w1 - w0, "decode_cpu_s": c1 - c0, "detector_wall_s": w2 - w1, "detector_cpu_s": c2 - c1})
+    print(f"{r.image_id} {rg.pixels.shape}: {res.status}, decode {w1 - w0:.2f} s ({c1 - c0:.2f} CPU), "
+          f"detector {w2 - w1:.2f} s ({c2 - c1:.2f} CPU)")
+d = pd.DataFrame(rows)
+full = d[[s == (2667, 1945) for s in d["shape"]]]
+print(f"CPU: {cpu}; {len(d)} films ({len(full)} of 2667 x 1945)")
+for name, g in (("all films", d), ("full-size films", full)):
+    print(f"{name}: detector CPU {g.detector_cpu_s.median():.2f} s median, {g.detector_cpu_s.max():.2f} s max "
+          f"(wall {g.detector_wall_s.median():.2f} / {g.detector_wall_s.max():.2f}); decode CPU "
+          f"{g.decode_cpu_s.median():.2f} s median, {g.decode_cpu_s.max():.2f} max; detector + decode CPU "
+          f"{(g.detector_cpu_s + g.decode_cpu_s).median():.2f} s median, {(g.detector_cpu_s + g.decode_cpu_s).max():.2f} max")

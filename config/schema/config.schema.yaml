@@ -50,7 +50,7 @@ properties:
                    magnification_sd_pct, magnification_min_pct, magnification_max_pct, male_excess_pct,
                    bmi_slope_pct_per_kg_m2, n_independent_images, n_independent_observers,
                    rows, columns, pixel_spacing_mm,
-                   imager_pixel_spacing_mm]
+                   imager_pixel_spacing_mm, only_images, films, implant]
         properties:
           n_images: {type: integer, minimum: 6, description: "Radiographs (one per patient)."}
           n_rotation_flagged: {type: integer, minimum: 0, description: "Images flagged in the sheet for obvious arm rotation."}
@@ -68,10 +68,64 @@ properties:
           bmi_slope_pct_per_kg_m2: {type: number, description: "Rise of magnification with the body mass index [% per kg/m2]."}
           n_independent_images: {type: integer, minimum: 2, description: "Images read by every independent observer."}
           n_independent_observers: {type: integer, minimum: 2, description: "Independent observers."}
-          rows: {type: integer, minimum: 128, description: "Image rows [pixels] (device 2667)."}
-          columns: {type: integer, minimum: 128, description: "Image columns [pixels] (device 1945)."}
+          rows: {type: integer, minimum: 512, description: "Film rows [pixels] (device 2667)."}
+          columns: {type: integer, minimum: 512, description: "Film columns [pixels] (device 1945)."}
           pixel_spacing_mm: {type: number, exclusiveMinimum: 0, description: "PixelSpacing written [mm]."}
           imager_pixel_spacing_mm: {type: number, exclusiveMinimum: 0, description: "ImagerPixelSpacing written [mm]."}
+          only_images: {type: array, items: {type: string}, description: "Write only these image ids (the whole study's cohort, conditions and clicks); empty = all."}
+          films:
+            type: object
+            additionalProperties: false
+            description: The films' imaging conditions (rtsa.demo.shoulder_film; docs/magnification.md, "Demo films").
+            required: [monochrome1_fraction, dose_quanta, enhancement_gain, field, encodings, unreadable, focal_spot_mm, sid_mm]
+            properties:
+              monochrome1_fraction: {type: number, minimum: 0, maximum: 1, description: "Share of the films written MONOCHROME1."}
+              dose_quanta: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0}, description: "Dose levels: quanta per pixel behind the arm's soft tissue beside the body, in equal shares."}
+              enhancement_gain:
+                type: object
+                description: "Edge-enhancement levels: the range [min, max] of the unsharp-mask gain of each."
+                required: [none, moderate, strong]
+                additionalProperties: false
+                patternProperties:
+                  "^(none|moderate|strong)$": {type: array, minItems: 2, maxItems: 2, items: {type: number, minimum: 0}}
+              field:
+                type: object
+                description: "Shares of the fields of view: the whole detector, collimated, collimated and written as its field only."
+                required: [full, collimated, cropped]
+                additionalProperties: false
+                patternProperties:
+                  "^(full|collimated|cropped)$": {type: number, minimum: 0}
+              encodings:
+                type: object
+                description: "Shares of the transfer syntaxes: explicit (Explicit VR Little Endian), rle (RLE Lossless), jpeg_ls (JPEG-LS Lossless), jpeg_lossless (JPEG Lossless, process 14 SV1)."
+                additionalProperties: false
+                minProperties: 1
+                patternProperties:
+                  "^(explicit|rle|jpeg_ls|jpeg_lossless)$": {type: number, minimum: 0}
+              unreadable:
+                type: object
+                description: "Films unreadable on purpose, by kind."
+                required: [off_film, motion_blur, dense_bone]
+                additionalProperties: false
+                patternProperties:
+                  "^(off_film|motion_blur|dense_bone)$": {type: integer, minimum: 0}
+              focal_spot_mm: {type: array, minItems: 2, maxItems: 2, items: {type: number, exclusiveMinimum: 0}, description: "Range of the focal spot size (FWHM) [mm]."}
+              sid_mm: {type: array, minItems: 2, maxItems: 2, items: {type: number, exclusiveMinimum: 0}, description: "Range of the source-image distance [mm] (ground truth only)."}
+          implant:
+            type: object
+            additionalProperties: false
+            description: The SMR Reverse implant's parts on the films (rtsa.demo.reverse_implant), true size.
+            required: [body_height_mm, glenosphere_diameters_mm, polyethylene_glenosphere_mm, stem_diameter_mm,
+                       stem_tip_diameter_mm, stem_length_mm, screws, screw_length_mm]
+            properties:
+              body_height_mm: {type: array, minItems: 2, maxItems: 2, items: {type: number, exclusiveMinimum: 0}, description: "Range of the humeral body's height [mm]."}
+              glenosphere_diameters_mm: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0}, description: "Glenosphere sizes [mm]."}
+              polyethylene_glenosphere_mm: {type: array, items: {type: number, exclusiveMinimum: 0}, description: "Glenosphere sizes made of polyethylene [mm]."}
+              stem_diameter_mm: {type: array, minItems: 2, maxItems: 2, items: {type: number, exclusiveMinimum: 0}, description: "Range of the stem diameter below the taper [mm]."}
+              stem_tip_diameter_mm: {type: array, minItems: 2, maxItems: 2, items: {type: number, exclusiveMinimum: 0}, description: "Range of the stem diameter at its tip [mm]."}
+              stem_length_mm: {type: array, minItems: 2, maxItems: 2, items: {type: number, exclusiveMinimum: 0}, description: "Range of the stem length [mm]."}
+              screws: {type: array, minItems: 2, maxItems: 2, items: {type: integer, minimum: 0}, description: "Fewest and most baseplate screws."}
+              screw_length_mm: {type: array, minItems: 2, maxItems: 2, items: {type: number, exclusiveMinimum: 0}, description: "Range of the screw length [mm]."}
     patternProperties:
       "^(geometry|msk)$": {type: object}
   magnification:

@@ -18,8 +18,9 @@ rule demo_magnification:
     localrule: True
     threads: 1
     resources:
-        mem_mb=768,
-        runtime=2,
+        # 98 whole films (2667 x 1945, rendered and encoded): 372 MB, 148 s on two loaded cores
+        mem_mb=1024,
+        runtime=8,
     log:
         "logs/demo/magnification.log",
     benchmark:

@@ -36,8 +36,10 @@ distance (``collimation_medial_mm``, true size) from the joint; the clavicle the
 its silhouette clipped to the exposed field (the humerus always lies inside it).
 
 Pixels: the geometry study's films fill the outlines (bone, clavicle, implant; the unexposed field)
-over a soft-tissue gradient, with noise (:func:`render_outlines`); the magnification study's
-radiographs draw the implant's cylindrical body in a humerus (:func:`render_radiograph`).
+over a soft-tissue gradient, with noise (:func:`render_outlines`). :func:`render_radiograph` draws
+a 512 x 512 crop around the implant's cylindrical body in a humerus: the magnification study's
+earlier films, kept as a renderer for the tests of the automatic reading; the study's films are
+whole radiographs now (:mod:`rtsa.demo.shoulder_film`).
 """
 
 from __future__ import annotations

@@ -45,6 +45,7 @@ The parts: the cohorts (:mod:`rtsa.demo.cohort`), the anatomies
 
 from __future__ import annotations
 
+import copy
 import datetime as dt
 from collections.abc import Mapping
 from pathlib import Path
@@ -52,7 +53,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from rtsa.demo import analytic_anatomy, clicks, films, writers
+from rtsa.demo import analytic_anatomy, clicks, films, shoulder_film, writers
 from rtsa.demo.cohort import draw_geometry_cohort, draw_magnification_cohort
 from rtsa.demo.implant import HUMERAL_BODY_DIAMETER_MM, PostopHumerus, draw_implant
 from rtsa.demo.pose import pose_matrix
@@ -61,6 +62,16 @@ if TYPE_CHECKING:
     from rtsa.demo.opensim_anatomy import Template
 
 MAIN_OBSERVER = "main"
+# the observers' clicks on the magnification films: spread over this stretch of the edges
+# [px] about a point drawn within +-5 % of the middle of a grid of this size [px]: the earlier
+# demo's 512 x 512 films (0.4 x 512), kept so that the clicks are the same numbers
+CLICK_STRETCH_PX = 0.4 * 512
+CLICK_GRID_PX = 512
+UNREADABLE_REASONS = {"off_film": "implant off the film: the film's top edge cuts the humeral body a few mm above "
+                                  "its distal end",
+                      "motion_blur": "heavy motion blur: the patient moved by 8-14 mm during the exposure",
+                      "dense_bone": "edges hidden behind dense bone, clipped by the window"}
+NO_SPACING_REASON = "no pixel-spacing tags (PixelSpacing, ImagerPixelSpacing)"
 TABLE_HEIGHT_MM = (-300, -200)  # the CT table: z of the head centre in LPS, drawn per shoulder
 
 
@@ -300,7 +311,16 @@ def generate_geometry(cfg: Mapping, seed: int, outdir: str | Path, magnification
 def generate_magnification(cfg: Mapping, seed: int, outdir: str | Path, *, edge_click_sd_mm: float) -> dict[str, Path]:
     """Write the whole demo magnification study; return the paths written. ``edge_click_sd_mm``:
     SD of a click perpendicular to the edge, image mm (config demo.geometry.edge_click_sd_mm,
-    the same operators' clicks as the geometry demo's implant edges)."""
+    the same operators' clicks as the geometry demo's implant edges).
+
+    The films (:mod:`rtsa.demo.shoulder_film`) are whole radiographs of ``rows`` x ``columns``
+    pixels; their conditions come from stream [seed, 3] (:func:`rtsa.demo.shoulder_film.assign_conditions`).
+    The observers click over :data:`CLICK_STRETCH_PX` about a point drawn as on the earlier demo's
+    512-pixel films (:data:`CLICK_GRID_PX`), and each film puts the body under it, moved by whole
+    pixels: the clicks are those numbers shifted, and every manual reading is the earlier demo's
+    but on the off-film film (its clicks lie on the body's short visible stretch).
+    ``only_images`` (config) writes those images only; the cohort, the conditions and the clicks
+    are those of the whole study."""
     outdir = Path(outdir)
     rng = np.random.default_rng([seed, 1])  # stream 1: magnification study
     cohort = draw_magnification_cohort(cfg, rng)
@@ -313,6 +333,17 @@ def generate_magnification(cfg: Mapping, seed: int, outdir: str | Path, *, edge_
     included_ids = cohort.loc[cohort.status == "included", "image_id"].to_numpy()
     k = min(int(cfg["n_independent_images"]), len(included_ids))
     independent = set(rng.choice(included_ids, k, replace=False))
+    only = set(cfg.get("only_images") or [])
+    unknown = only - set(cohort.image_id)
+    if unknown:
+        raise ValueError(f"demo.magnification.only_images: no such image(s) {sorted(unknown)}")
+
+    # the films' conditions (stream 3); the off-film film is chosen by its tilt, the first pose draw
+    # of each image in stream 1, which a copy of the stream replays ahead of the loop
+    tilts = _tilts(copy.deepcopy(rng), cohort, independent, len(observers), noise)
+    conditions = shoulder_film.assign_conditions(
+        cfg["films"], np.random.default_rng([seed, 3]), list(cohort.image_id), list(cohort.status == "included"),
+        independent, tilts)
 
     dicom_dir, ann_dir = outdir / "dicom", outdir / "annotations"
     truth_rows, sheet_rows = [], []
@@ -322,22 +353,35 @@ def generate_magnification(cfg: Mapping, seed: int, outdir: str | Path, *, edge_
         if width_px > 0.85 * min(rows, cols):
             raise ValueError("demo.magnification: image too small for the implant; raise rows/columns")
         angle = np.radians(rng.uniform(-20, 20))
-        centre = (cols / 2 + rng.uniform(-0.05, 0.05) * cols, rows / 2 + rng.uniform(-0.05, 0.05) * rows)
-        # each image's pixels from its own stream: the cohort and the clicks do not depend on
-        # how the image is drawn
-        pixels = films.render_radiograph(np.random.default_rng([seed, 1, i]), rows, cols, width_px, angle, centre)
+        centre = (CLICK_GRID_PX / 2 + rng.uniform(-0.05, 0.05) * CLICK_GRID_PX,
+                  CLICK_GRID_PX / 2 + rng.uniform(-0.05, 0.05) * CLICK_GRID_PX)
         study_date = base_date + dt.timedelta(days=int(rng.integers(0, 4 * 365)))
+        laterality = str(rng.choice(["L", "R"]))
+        write = not only or row.image_id in only
         missing = row.status == "missing_spacing"
         fname = f"{row.image_id}.dcm"
-        laterality = str(rng.choice(["L", "R"]))
-        writers.write_study_radiograph(dicom_dir / fname, pixels, row, seed, study_date=study_date,
-                                       pixel_spacing_mm=None if missing else ps,
-                                       imager_pixel_spacing_mm=None if missing else ips, laterality=laterality)
-        stretch = 0.4 * rows
+        cond = conditions[i]
+        stretch, film = CLICK_STRETCH_PX, None
+        if write:
+            # each film's pixels from its own stream: the cohort and the clicks do not depend on
+            # how the film is drawn
+            film = shoulder_film.render_film(
+                np.random.default_rng([seed, 1, i]), rows=rows, cols=cols, spacing_mm=ps, imager_spacing_mm=ips,
+                magnification_pct=row.true_magnification_pct, angle_rad=angle, click_centre=centre,
+                click_stretch_px=CLICK_STRETCH_PX, side=laterality, bmi=row.weight_kg / (row.height_cm / 100) ** 2,
+                conditions=cond, films_cfg=cfg["films"], implant_cfg=cfg["implant"])
+            writers.write_study_radiograph(dicom_dir / fname, film.stored, row, seed, study_date=study_date,
+                                           pixel_spacing_mm=None if missing else ps,
+                                           imager_pixel_spacing_mm=None if missing else ips, laterality=laterality,
+                                           photometric=film.photometric, encoding=cond.encoding)
+            centre, stretch = film.click_centre, film.click_stretch_px
         readers = [MAIN_OBSERVER] + (observers if row.image_id in independent else [])
         for obs in readers:
             lat, med = clicks.click_edges(rng, width_px, angle, centre, stretch, noise)
-            writers.write_observer_clicks(ann_dir, row.image_id, obs, lat, med)
+            if write:
+                writers.write_observer_clicks(ann_dir, row.image_id, obs, lat, med)
+        if not write:
+            continue
         sheet_rows.append(
             {
                 "image_id": row.image_id,
@@ -351,6 +395,7 @@ def generate_magnification(cfg: Mapping, seed: int, outdir: str | Path, *, edge_
                 "exclusion_reason": "obvious rotation of the arm" if row.status == "rotation" else "",
             }
         )
+        unreadable = UNREADABLE_REASONS.get(cond.unreadable, "") or (NO_SPACING_REASON if missing else "")
         truth_rows.append(
             {
                 "image_id": row.image_id,
@@ -362,8 +407,31 @@ def generate_magnification(cfg: Mapping, seed: int, outdir: str | Path, *, edge_
                 "independent_subset": row.image_id in independent,
                 "click_noise_px": noise,
                 "click_noise_mm": float(edge_click_sd_mm),
+                "readable": not unreadable,
+                "unreadable_kind": cond.unreadable or ("no_spacing" if missing else ""),
+                "unreadable_reason": unreadable,
+                "photometric": cond.photometric,
+                "dose_quanta": cond.dose,
+                "overlap": cond.overlap,
+                "enhancement": cond.enhancement,
+                "field": cond.field,
+                "encoding": cond.encoding,
+                "laterality": laterality,
+                **film.truth,
             }
         )
     sheet = writers.write_sheet(sheet_rows, outdir / "radiographs.tsv")
     truth = writers.write_truth(truth_rows, outdir / "ground_truth.tsv")
     return {"sheet": sheet, "dicom": dicom_dir, "annotations": ann_dir, "ground_truth": truth}
+
+
+def _tilts(rng: np.random.Generator, cohort, independent, n_observers: int, noise_px: float) -> list[float]:
+    """Each image's axis angle [deg]: the draws of :func:`generate_magnification`'s loop on a copy
+    of its stream (the pose, date, laterality and every reader's clicks, in that order)."""
+    tilts = []
+    for row in cohort.itertuples(index=False):
+        tilts.append(float(rng.uniform(-20, 20)))
+        rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05), rng.integers(0, 4 * 365), rng.choice(["L", "R"])
+        for _ in range(1 + (n_observers if row.image_id in independent else 0)):
+            clicks.click_edges(rng, 300.0, 0.0, (0.0, 0.0), CLICK_STRETCH_PX, noise_px)
+    return tilts

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pydicom
+from pydicom.uid import ExplicitVRLittleEndian, JPEGLosslessSV1, JPEGLSLossless, RLELossless
 
 from rtsa.io.ct import write_ct_series
 from rtsa.io.dicom import write_radiograph
@@ -79,9 +80,18 @@ def write_segmentation(path: Path, groups) -> None:
     df.to_csv(path, index=False)
 
 
+# the magnification study's encodings (what PACS exports write; all lossless) -> transfer syntax
+ENCODINGS = {"explicit": ExplicitVRLittleEndian, "rle": RLELossless, "jpeg_ls": JPEGLSLossless,
+             "jpeg_lossless": JPEGLosslessSV1}
+_GDCM_SYNTAX = {JPEGLSLossless: "JPEGLSLossless", JPEGLosslessSV1: "JPEGLosslessProcess14_1"}
+
+
 def write_study_radiograph(path: Path, pixels, row, seed: int, *, study_date: dt.date, pixel_spacing_mm,
-                           imager_pixel_spacing_mm, laterality: str) -> None:
-    """One radiograph of the magnification study (spacings None: the tag left out)."""
+                           imager_pixel_spacing_mm, laterality: str, photometric: str = "MONOCHROME2",
+                           encoding: str = "explicit") -> None:
+    """One radiograph of the magnification study (spacings None: the tag left out): ``pixels`` are
+    the stored values in the ``photometric`` interpretation, written in the transfer syntax of
+    ``encoding`` (:data:`ENCODINGS`)."""
     write_radiograph(
         path,
         pixels,
@@ -93,7 +103,53 @@ def write_study_radiograph(path: Path, pixels, row, seed: int, *, study_date: dt
         imager_pixel_spacing_mm=imager_pixel_spacing_mm,
         laterality=laterality,
         uid_seed=f"{seed}/magnification/{row.image_id}",
+        photometric=photometric,
     )
+    encode(path, encoding)
+
+
+def encode(path: Path, encoding: str) -> None:
+    """Re-encode an Explicit VR Little Endian file in place, losslessly: RLE with pydicom's
+    encoder; JPEG-LS and JPEG lossless (process 14, selection value 1), for which pydicom 3 has no
+    encoder in the pinned environment, with GDCM, whose codestream goes into the file's own
+    dataset (GDCM's writer adds elements of its own, among them a study time of the moment and a
+    pixel spacing of 1 where the file has none)."""
+    if encoding not in ENCODINGS:
+        raise ValueError(f"demo.magnification.films.encodings: unknown encoding {encoding!r} (one of {sorted(ENCODINGS)})")
+    ts = ENCODINGS[encoding]
+    if ts == ExplicitVRLittleEndian:
+        return
+    ds = pydicom.dcmread(path)
+    if ts in _GDCM_SYNTAX:
+        import gdcm
+
+        tmp = path.with_name(path.name + ".gdcm")
+        reader = gdcm.ImageReader()
+        reader.SetFileName(str(path))
+        if not reader.Read():
+            raise OSError(f"{path}: GDCM cannot read the file to re-encode it")
+        change = gdcm.ImageChangeTransferSyntax()
+        change.SetTransferSyntax(gdcm.TransferSyntax(getattr(gdcm.TransferSyntax, _GDCM_SYNTAX[ts])))
+        change.SetInput(reader.GetImage())
+        if not change.Change():
+            raise OSError(f"{path}: GDCM cannot encode it as {ts.name}")
+        writer = gdcm.ImageWriter()
+        writer.SetFileName(str(tmp))
+        writer.SetFile(reader.GetFile())
+        writer.SetImage(change.GetOutput())
+        if not writer.Write():
+            raise OSError(f"{tmp}: GDCM cannot write the file")
+        encoded = pydicom.dcmread(tmp)
+        tmp.unlink()
+        if encoded.file_meta.TransferSyntaxUID != ts:
+            raise OSError(f"{path}: GDCM wrote {encoded.file_meta.TransferSyntaxUID}, not {ts}")
+        ds.PixelData = encoded.PixelData
+        ds["PixelData"].VR = "OB"
+        ds["PixelData"].is_undefined_length = True
+        ds.file_meta.TransferSyntaxUID = ts
+    else:
+        ds.compress(ts, encoding_plugin="pydicom", generate_instance_uid=False)
+    ds.save_as(path, enforce_file_format=True)
 
 
 def write_observer_clicks(annotations_dir: Path, image_id: str, observer: str, lateral_px, medial_px) -> None:
