@@ -138,9 +138,14 @@ rule magnification_statistics:
 rule magnification_validation:
     input:
         per_image=MAG.PER_IMAGE,
+        autoread=MAG.AUTOREAD,
         truth=data_source.DEMO_MAGNIFICATION_TRUTH,
     output:
-        report(MAG.VALIDATION, caption="../report/magnification_validation.rst", category="Validation"),
+        table=report(MAG.VALIDATION, caption="../report/magnification_validation.rst", category="Validation"),
+        conditions=report(MAG.VALIDATION_CONDITIONS, caption="../report/magnification_validation_conditions.rst",
+                          category="Validation"),
+    params:
+        auto_observer=MAG_CFG["auto_observer"],
     localrule: True
     threads: 1
     resources:

@@ -11,7 +11,7 @@ from rtsa.exports import MODULE, public
 __all__, __getattr__, __dir__ = public(__name__, {
     "targets": (MODULE,),
     "measure": ("cohort_table", "edge_diameter", "measure_study"),
-    "statistics": ("auto_agreement_table", "icc_table", "study_statistics", "validation_table"),
+    "statistics": ("auto_agreement_table", "conditions_table", "icc_table", "study_statistics", "validation_table"),
     "autoread": ("AutoreadSettings", "autoread_study"),
     "annotations": ("read_edge_annotation", "write_edge_annotation"),
 })

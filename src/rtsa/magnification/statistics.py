@@ -207,3 +207,62 @@ def auto_agreement_table(per_image: pd.DataFrame, main_observer: str, auto_obser
     cols = ["name", "raters", "n_targets", "n_raters", "icc", "ci_low", "ci_high", "bias", "sd", "loa_low",
             "loa_high", "sentence"]
     return pd.DataFrame(rows).reindex(columns=cols)
+
+
+TILT_BINS_DEG = (0.0, 5.0, 10.0, 15.0, 20.0)
+CONDITIONS = ("field", "photometric", "dose_quanta", "overlap", "tilt", "enhancement", "encoding")
+CONDITION_COLUMNS = ["condition", "level", "n_films", "n_readable", "n_read", "read_fraction", "mean_error_pct",
+                     "mae_pct", "max_abs_error_pct", "n_unreadable", "n_unreadable_refused", "n_refused_without_reason"]
+
+
+def _tilt_level(deg: float) -> str:
+    a = abs(float(deg))
+    for lo, hi in zip(TILT_BINS_DEG[:-1], TILT_BINS_DEG[1:]):
+        if a < hi or hi == TILT_BINS_DEG[-1]:
+            return f"{lo:g}-{hi:g} deg"
+    return f">{TILT_BINS_DEG[-1]:g} deg"
+
+
+def conditions_table(autoread: pd.DataFrame, per_image: pd.DataFrame, truth: pd.DataFrame,
+                     auto_observer: str) -> pd.DataFrame:
+    """The automatic reading by imaging condition (demo only): per level of each condition of the
+    truth (:data:`CONDITIONS`; the in-plane tilt in bins of :data:`TILT_BINS_DEG`) the films the
+    reader was given (``autoread``: every film not flagged in the sheet), the readable ones (truth
+    ``readable``), how many it read (status read and a measured reading of ``auto_observer``), the
+    read fraction, the error of its readings against the truth (percentage points), the films
+    unreadable on purpose and how many of them it refused, and refusals without a reason; one row
+    ``all`` and one per kind of unreadable film (condition ``unreadable``)."""
+    films = truth.drop(columns=[c for c in ("status", "reason") if c in truth.columns])  # the cohort's status is not the reader's
+    d = autoread[["image_id", "status", "reason"]].merge(films, on="image_id", how="left", validate="one_to_one")
+    auto = per_image.loc[per_image.observer == auto_observer, ["image_id", "magnification_pct"]]
+    d = d.merge(auto, on="image_id", how="left", validate="one_to_one")
+    d["read"] = (d["status"] == "read") & d["magnification_pct"].notna()
+    d["error_pct"] = np.where(d["read"], d["magnification_pct"] - d["true_magnification_pct"], np.nan)
+    d["readable"] = d["readable"].astype(str).str.lower().isin(["true", "1", "yes"])
+    d["tilt"] = d["axis_angle_deg"].map(_tilt_level)
+    d["dose_raw"] = d["dose_quanta"].astype(float)
+    d["dose_quanta"] = d["dose_raw"].map(lambda q: f"{q:g} quanta")
+    reason = d["reason"].fillna("").astype(str).str.strip()
+    d["no_reason"] = (d["status"] != "read") & (reason == "")
+
+    def row(condition, level, g):
+        ok = g[g.readable]
+        bad = g[~g.readable]
+        e = ok.loc[ok.read, "error_pct"]
+        return {"condition": condition, "level": level, "n_films": len(g), "n_readable": len(ok),
+                "n_read": int(ok.read.sum()), "read_fraction": ok.read.mean() if len(ok) else np.nan,
+                "mean_error_pct": e.mean() if len(e) else np.nan, "mae_pct": e.abs().mean() if len(e) else np.nan,
+                "max_abs_error_pct": e.abs().max() if len(e) else np.nan, "n_unreadable": len(bad),
+                "n_unreadable_refused": int((~bad.read).sum()), "n_refused_without_reason": int(g.no_reason.sum())}
+
+    order = {"dose_quanta": d["dose_raw"], "tilt": d["axis_angle_deg"].abs()}  # numeric levels in numeric order
+    rows = [row("all", "all", d)]
+    for c in CONDITIONS:
+        key = order.get(c)
+        levels = (d.assign(_k=key).groupby(c)["_k"].min().sort_values().index if key is not None
+                  else sorted(d[c].dropna().unique()))
+        for level in levels:
+            rows.append(row(c, str(level), d[d[c] == level]))
+    for kind, g in d[~d.readable].groupby("unreadable_kind", sort=True):
+        rows.append(row("unreadable", str(kind), g))
+    return pd.DataFrame(rows, columns=CONDITION_COLUMNS)

@@ -14,6 +14,7 @@ ICC = f"{DIR}/icc.tsv"
 STATISTICS = f"{DIR}/statistics.tsv"
 FIT_LINES = f"{DIR}/fit_lines.tsv"
 VALIDATION = f"{DIR}/validation.tsv"
+VALIDATION_CONDITIONS = f"{DIR}/validation_conditions.tsv"  # the automatic reading by imaging condition (demo)
 AUTOREAD = f"{DIR}/autoread.tsv"  # the detector's result per image (read or refused, why)
 AUTO_ANNOTATIONS = f"{DIR}/auto_annotations"  # <image_id>/<auto_observer>.csv of the images read
 AGREEMENT_AUTO = f"{DIR}/agreement_auto.tsv"  # ICC and Bland-Altman of the automatic reading
@@ -43,4 +44,4 @@ def images_root(config, sheet: str, images: str) -> str:
 def outputs(config) -> list[str]:
     """The stage's tables in `all` (the validation against the ground truth on the demo only)."""
     out = [PER_IMAGE, COHORT, EXCLUSIONS, ICC, STATISTICS, AUTOREAD, AGREEMENT_AUTO]
-    return out + ([VALIDATION] if source.uses_demo(config, "magnification") else [])
+    return out + ([VALIDATION, VALIDATION_CONDITIONS] if source.uses_demo(config, "magnification") else [])
