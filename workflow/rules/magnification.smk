@@ -20,8 +20,8 @@ rule magnification_autoread:
         cfg=MAG_CFG,
     threads: 1
     resources:
-        # demo: 259 MB, 39 s for 98 images of 512 x 512; full-size images (2667 x 1945) take 0.5-0.9 s each
-        # (tools/benchmark_autoread.py), so 98 of them about 90 s
+        # demo: 286 MB, 61 s for 95 whole films (2667 x 1945; 0.4 s CPU each to decode and read,
+        # tools/benchmark_autoread.py) on two loaded cores; rtsa.resources gives 1024 MB, 4 min
         mem_mb=1536,
         runtime=5,
     log:
