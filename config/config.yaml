@@ -41,10 +41,29 @@ demo:                            # synthetic demo cohort (used while `data` is e
     bmi_slope_pct_per_kg_m2: 0.2    # rise of magnification with body thickness (BMI)
     n_independent_images: 20     # images read by every independent observer
     n_independent_observers: 5   # independent observers (ICC)
-    rows: 512                    # demo image size (the device's is 2667 x 1945)
-    columns: 512                 # [pixels]
+    rows: 2667                   # film size [pixels]: the device's whole detector (2667 x 1945 at ImagerPixelSpacing 0.143 mm)
+    columns: 1945                # [pixels]
     pixel_spacing_mm: 0.136      # PixelSpacing written to the DICOM files [mm]
     imager_pixel_spacing_mm: 0.143 # ImagerPixelSpacing written [mm]
+    only_images: []              # write only these image ids, with the whole study's cohort, conditions and clicks (fast tests); [] = all
+    films:                       # the films' imaging conditions, each level in equal shares or the given ones (docs/magnification.md, "Demo films")
+      monochrome1_fraction: 0.3  # share of the films written MONOCHROME1 (minimum = white) [-]
+      dose_quanta: [60, 150, 400, 1500]  # dose levels: quanta per pixel behind the arm's soft tissue beside the body [-]
+      enhancement_gain: {none: [0.0, 0.0], moderate: [0.6, 1.0], strong: [1.5, 2.5]}  # edge enhancement levels: range of the unsharp-mask gain (SD 1-3 mm) [-]
+      field: {full: 0.5, collimated: 0.3, cropped: 0.2}  # field of view: the whole detector | collimated around the shoulder | collimated and written as its field only (shares)
+      encodings: {explicit: 0.15, rle: 0.15, jpeg_ls: 0.4, jpeg_lossless: 0.3}  # transfer syntaxes (shares): Explicit VR Little Endian, RLE Lossless, JPEG-LS Lossless, JPEG Lossless SV1
+      unreadable: {off_film: 1, motion_blur: 1, dense_bone: 1}  # films unreadable on purpose (among the included images the independent observers do not read)
+      focal_spot_mm: [0.6, 1.2]  # focal spot size (FWHM) [mm]
+      sid_mm: [1000.0, 1150.0]   # source-image distance (the ground truth's; the magnification is drawn with the cohort) [mm]
+    implant:                     # the SMR Reverse implant's parts on the films (true size; docs/magnification.md, "Demo films", on the sources)
+      body_height_mm: [30.0, 38.0]          # humeral body height, drawn per film [mm] (diameter: magnification.true_diameter_mm)
+      glenosphere_diameters_mm: [36, 40, 44] # glenosphere sizes, one drawn per film [mm]
+      polyethylene_glenosphere_mm: [44]     # sizes made of polyethylene (with a CoCrMo liner); the others CoCrMo (with a polyethylene liner) [mm]
+      stem_diameter_mm: [10.0, 14.0]        # stem diameter below the taper [mm]
+      stem_tip_diameter_mm: [6.0, 9.0]      # stem diameter at its tip [mm]
+      stem_length_mm: [70.0, 120.0]         # stem length below the taper [mm]
+      screws: [2, 4]                        # baseplate screws, fewest and most [-]
+      screw_length_mm: [24.0, 40.0]         # screw length [mm]
   geometry:                      # geometry cohort (thesis 4.2.1, 5.2); see config/schema/demo_geometry.schema.yaml
     anatomy: opensim             # opensim: bones from data.msk.model_dir's humerus/scapula/clavicle.vtp | analytic: primitives (fast tests)
     projection: orthographic     # orthographic: one magnification per film (the thesis's model) | point_source (opensim only)
@@ -140,14 +159,20 @@ magnification:                   # stage 1: radiographic magnification (thesis 4
   auto_observer: auto            # observer name of the automatic reading in per_image.tsv
   autoread:                      # automatic reading of the implant's edges (docs/magnification.md)
     magnification_range_pct: [-5.0, 40.0]  # magnifications the edge pair's width may correspond to [%]
-    coarse_size_px: 512          # the Hough search runs on the image reduced to at most this size [pixels]
+    body_height_mm: [30.0, 38.0] # heights of the humeral body [mm]: the search's band is 0.8 x the lowest, a straight stretch longer than the highest (+5 mm, magnified) is not the body (docs/magnification.md, "Demo films", on the source)
+    search_width_px: 12          # the search runs on the film reduced by block means until the narrowest body is this wide [pixels]
+    search_angle_step_deg: 6.0   # step of the search's orientations [deg] (the full-resolution fit finds the exact one)
+    candidates: 6                # the best bands of the search measured at full resolution, best first [-]
     profile_step_mm: 0.5         # spacing of the edge profiles along the edges [mm]
-    smoothing_px: 1.0            # Gaussian smoothing of each profile [pixels]
-    ransac_residual_px: 0.7      # largest distance of an inlier from the parallel pair [pixels]
+    smoothing_px: 2.0            # Gaussian smoothing of each profile [pixels]
+    ransac_residual_px: 1.0      # largest distance of an inlier from the parallel pair [pixels]
     ransac_trials: 300           # random samples of the parallel-pair RANSAC
-    min_edge_length_mm: 15.0     # shortest straight stretch of each edge [mm]
-    max_rms_px: 0.5              # largest RMS distance of the inliers from their edge line [pixels]
-    min_contrast: 5.0            # smallest step of each edge, in pixel-noise SDs [-]
+    min_edge_length_mm: 20.0     # shortest straight stretch of each edge [mm] (the lowest body is 30 mm)
+    max_edge_gap_mm: 6.0         # an edge's straight stretch ends at a gap between its points longer than this [mm]
+    max_edge_sagitta_px: 0.6     # largest bow of a parabola through an edge's points over its stretch [pixels]; more: a curved edge (a glenosphere, a bone)
+    max_rms_px: 0.8              # largest RMS distance of the inliers from their edge line [pixels]
+    max_edge_blur_mm: 0.5        # largest blur (SD) of the edge-profile model [mm]; above: refused (motion)
+    min_contrast: 1.5            # smallest step of each edge, in pixel-noise SDs [-]
     min_confidence: 0.5          # below it the image is left to the manual readers [-]
 
 plausibility:                    # ranges a clinician accepts; outside them: a recorded exclusion with the value, or an error (docs/reliability.md)

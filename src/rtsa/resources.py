@@ -153,6 +153,8 @@ MEM_XLARGE_MB = 2048
 RUNTIME_SHORT_MIN = MIN_RUNTIME_MIN
 #: the automatic reading of full-size images, the document
 RUNTIME_MEDIUM_MIN = 5
+#: the demo's whole radiographs: drawing, rendering and encoding 98 films of 2667 x 1945
+RUNTIME_DEMO_FILMS_MIN = 8
 #: the muscle models' feasibility study (on demand)
 RUNTIME_FEASIBILITY_MIN = 6
 #: OpenSim's StaticOptimization and JointReaction (on demand)

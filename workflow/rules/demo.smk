@@ -18,8 +18,9 @@ rule demo_magnification:
     localrule: True
     threads: 1
     resources:
-        mem_mb=RES.MEM_SMALL_MB,
-        runtime=RES.RUNTIME_SHORT_MIN,
+        # 98 whole films (2667 x 1945, rendered and encoded): 372 MB, 148 s on two loaded cores
+        mem_mb=RES.MEM_MEDIUM_MB,
+        runtime=RES.RUNTIME_DEMO_FILMS_MIN,
     log:
         "logs/demo/magnification.log",
     benchmark:

@@ -20,8 +20,8 @@ rule magnification_autoread:
         cfg=MAG_CFG,
     threads: 1
     resources:
-        # demo: 259 MB, 39 s for 98 images of 512 x 512; full-size images (2667 x 1945) take 0.5-0.9 s each
-        # (tools/benchmark_autoread.py), so 98 of them about 90 s
+        # demo: 286 MB, 61 s for 95 whole films (2667 x 1945; 0.4 s CPU each to decode and read,
+        # tools/benchmark_autoread.py) on two loaded cores
         mem_mb=RES.MEM_LARGE_MB,
         runtime=RES.RUNTIME_MEDIUM_MIN,
     log:
@@ -138,9 +138,14 @@ rule magnification_statistics:
 rule magnification_validation:
     input:
         per_image=MAG.PER_IMAGE,
+        autoread=MAG.AUTOREAD,
         truth=data_source.DEMO_MAGNIFICATION_TRUTH,
     output:
-        report(MAG.VALIDATION, caption="../report/magnification_validation.rst", category="Validation"),
+        table=report(MAG.VALIDATION, caption="../report/magnification_validation.rst", category="Validation"),
+        conditions=report(MAG.VALIDATION_CONDITIONS, caption="../report/magnification_validation_conditions.rst",
+                          category="Validation"),
+    params:
+        auto_observer=MAG_CFG["auto_observer"],
     localrule: True
     threads: 1
     resources:

@@ -35,6 +35,11 @@ VALIDATION = Table(f"{DIR}/validation.tsv", "demo only: one reading against the 
     "row": STR, "image_id": STR, "observer": STR, "magnification_pct": FLOAT, "true_magnification_pct": FLOAT,
     "error_pct": FLOAT, "n": NUMBER, "mean_error_pct": FLOAT, "sd_error_pct": FLOAT, "mae_pct": FLOAT,
     "max_abs_error_pct": FLOAT})
+VALIDATION_CONDITIONS = Table(f"{DIR}/validation_conditions.tsv", "demo only: the automatic reading at one level of one "
+                              "imaging condition (or all films, or one kind of film unreadable on purpose)", {
+    "condition": STR, "level": STR, "n_films": INT, "n_readable": INT, "n_read": INT, "read_fraction": FLOAT,
+    "mean_error_pct": FLOAT, "mae_pct": FLOAT, "max_abs_error_pct": FLOAT, "n_unreadable": INT,
+    "n_unreadable_refused": INT, "n_refused_without_reason": INT})
 # the detector's result per image (read or refused, why)
 AUTOREAD = Table(f"{DIR}/autoread.tsv", "radiograph the automatic edge reader read or refused (why)", {
     "image_id": STR, "status": STR, "confidence": FLOAT, "diameter_px": FLOAT, "edge_angle_deg": FLOAT, "rms_px": FLOAT,
@@ -71,4 +76,4 @@ def images_root(config, sheet: str, images: str) -> str:
 def outputs(config) -> list[str]:
     """The stage's tables in `all` (the validation against the ground truth on the demo only)."""
     out = [PER_IMAGE, COHORT, EXCLUSIONS, ICC, STATISTICS, AUTOREAD, AGREEMENT_AUTO]
-    return out + ([VALIDATION] if source.uses_demo(config, "magnification") else [])
+    return out + ([VALIDATION, VALIDATION_CONDITIONS] if source.uses_demo(config, "magnification") else [])
