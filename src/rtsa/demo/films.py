@@ -52,6 +52,8 @@ import numpy as np
 import shapely
 from scipy import ndimage
 
+from rtsa.demo.xray import lead_letter
+
 AIM_LAT_SUP_MM = np.array([-25.0, -45.0])  # nominal aim of the central ray / placement, true mm from the head centre
 BONE_VALUES = [900.0, 700.0]  # humerus, clavicle (added to the soft tissue)
 IMPLANT_VALUES = [1800.0, 1800.0, 1500.0, 1800.0]  # glenosphere, body, stem, anchor (Implant.outlines)
@@ -347,19 +349,6 @@ def _logistic(z):
     return 0.5 * (1.0 + np.tanh(0.5 * z))
 
 
-def _marker(x, y, centre, size, letter):
-    """A lead side marker ("L" or "R") drawn from bars: 1 inside, 0 outside."""
-    u, v = (x - centre[0]) / size, (y - centre[1]) / size  # letter box [0, 0.7] x [0, 1]
-    bar = lambda x0, x1, y0, y1: (u >= x0) & (u <= x1) & (v >= y0) & (v <= y1)  # noqa: E731
-    mask = bar(0.0, 0.16, 0.0, 1.0)
-    if letter == "L":
-        mask |= bar(0.0, 0.6, 0.84, 1.0)
-    else:
-        mask |= bar(0.0, 0.6, 0.0, 0.16) | bar(0.44, 0.6, 0.0, 0.5) | bar(0.0, 0.6, 0.42, 0.56)
-        mask |= (np.abs(u - 0.16 - (v - 0.5) * 0.9) < 0.09) & (v >= 0.5) & (v <= 1.0)
-    return mask.astype(np.float32)
-
-
 @functools.lru_cache(maxsize=4)
 def _pixel_axes(rows: int, cols: int) -> tuple[np.ndarray, np.ndarray]:
     """Column x (1, cols) and row y (rows, 1) of ``np.mgrid[0:rows, 0:cols].astype(np.float32)``."""
@@ -467,7 +456,7 @@ def render_radiograph(
     if rng.random() < 0.3:
         size = rng.uniform(0.10, 0.16) * min(rows, cols)
         mc = (rng.uniform(0.05, 0.8) * cols, rng.uniform(0.05, 0.8) * rows)
-        img = np.where(_marker(x, y, mc, size, rng.choice(["L", "R"])) > 0, rng.uniform(3700, 3900), img)
+        img = np.where(lead_letter(x, y, mc, size, rng.choice(["L", "R"])) > 0, rng.uniform(3700, 3900), img)
 
     # focal-spot blur, then quantum (signal-dependent) and electronic noise at the detector
     img = ndimage.gaussian_filter(img, rng.uniform(0.7, 1.6))

@@ -113,19 +113,6 @@ def _rot(v, deg):
     return np.array([[np.cos(r), -np.sin(r)], [np.sin(r), np.cos(r)]]) @ np.asarray(v, float)
 
 
-def _letter(xs, ys, origin, size, letter):
-    """1 inside a blocky letter L or R of height ``size`` px with its top-left corner at ``origin``."""
-    u, v = (xs - origin[0]) / size, (ys - origin[1]) / size
-    bar = lambda x0, x1, y0, y1: (u >= x0) & (u <= x1) & (v >= y0) & (v <= y1)  # noqa: E731
-    m = bar(0.0, 0.16, 0.0, 1.0)
-    if letter == "L":
-        m |= bar(0.0, 0.62, 0.84, 1.0)
-    else:
-        m |= bar(0.0, 0.6, 0.0, 0.16) | bar(0.46, 0.62, 0.0, 0.5) | bar(0.0, 0.6, 0.42, 0.56)
-        m |= (np.abs(u - 0.2 - (v - 0.5) * 0.8) < 0.09) & (v >= 0.5) & (v <= 1.0)
-    return m.astype(np.float32)
-
-
 def _add_solid(grid, kind, mu_per_px, bounds, *args, supersample=1):
     box = grid.box(*bounds, supersample)
     if box is None:
@@ -324,7 +311,7 @@ def render_film(rng: np.random.Generator, *, rows: int, cols: int, spacing_mm: f
     my = float(rng.uniform(40.0, 120.0))
     box = grid.box(mx, mx + size, my, my + size)
     if box is not None:
-        grid.add(box, xray.MU_PER_MM["lead"] * 1.0 * _letter(box[1], box[2], (mx, my), size, side))
+        grid.add(box, xray.MU_PER_MM["lead"] * 1.0 * xray.lead_letter(box[1], box[2], (mx, my), size, side))
 
     # field: the whole detector, or collimated around the shoulder
     field_map, crop = None, (0, 0, rows, cols)
@@ -386,7 +373,7 @@ def render_film(rng: np.random.Generator, *, rows: int, cols: int, spacing_mm: f
     box = grid.box(bx, bx + 0.6 * size, by, by + 0.6 * size)
     if box is not None:
         sl = box[0]
-        stored[sl] = np.where(_letter(box[1][0], box[2][0], (bx, by), 0.6 * size, side) > 0, 4095, stored[sl])
+        stored[sl] = np.where(xray.lead_letter(box[1][0], box[2][0], (bx, by), 0.6 * size, side) > 0, 4095, stored[sl])
     y0, x0, y1, x1 = crop
     stored = stored[y0:y1, x0:x1]
     if cond.photometric == "MONOCHROME1":

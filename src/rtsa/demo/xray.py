@@ -281,3 +281,16 @@ def log_value(quanta_ratio: float, hardening: float) -> float:
     """The processed log value (before latitude compression) of a transmission ``quanta_ratio``."""
     v = -np.log(quanta_ratio)
     return v / (1 + hardening * max(v, 0))
+
+
+def lead_letter(xs, ys, origin, size, letter):
+    """1 inside a blocky letter L or R of height ``size`` px with its top-left corner at ``origin``."""
+    u, v = (xs - origin[0]) / size, (ys - origin[1]) / size
+    bar = lambda x0, x1, y0, y1: (u >= x0) & (u <= x1) & (v >= y0) & (v <= y1)  # noqa: E731
+    m = bar(0.0, 0.16, 0.0, 1.0)
+    if letter == "L":
+        m |= bar(0.0, 0.62, 0.84, 1.0)
+    else:
+        m |= bar(0.0, 0.6, 0.0, 0.16) | bar(0.46, 0.62, 0.0, 0.5) | bar(0.0, 0.6, 0.42, 0.56)
+        m |= (np.abs(u - 0.2 - (v - 0.5) * 0.8) < 0.09) & (v >= 0.5) & (v <= 1.0)
+    return m.astype(np.float32)

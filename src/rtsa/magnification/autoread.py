@@ -497,6 +497,17 @@ def _continuation(img, lat, med, line_a, line_b, inward_a, spacing_mm: float) ->
     return float((max(ends) - outside) / max(inside - outside, 1e-9))
 
 
+def _parallel_and_wide(angle: float, diameter: float, width_px, s: AutoreadSettings) -> str:
+    """Why a pair of edge lines is not the implant's body (not parallel enough, or not the implant's
+    width), or "" when it may be; checked on the search's lines and again on the refined ones."""
+    if angle > s.max_edge_angle_deg:
+        return f"edges {angle:.1f} deg from parallel (at most {s.max_edge_angle_deg:g} deg); {MANUAL}"
+    if not width_px[0] <= diameter <= width_px[1]:
+        return (f"edge distance {diameter:.0f} px outside the implant's {width_px[0]:.0f}-{width_px[1]:.0f} px: "
+                f"check the file's pixel spacing; {MANUAL}")
+    return ""
+
+
 def _measure(img, cand: Candidate, spacing_mm: float, s: AutoreadSettings, width_px, rng):
     """Measure one candidate at full resolution (module doc, steps 2-5): the reading, or the
     refusal with its reason; ``stage`` says how far the candidate got."""
@@ -547,12 +558,9 @@ def _measure(img, cand: Candidate, spacing_mm: float, s: AutoreadSettings, width
     if stretch_mm > max_len_px * spacing_mm:
         return _refused(f"straight parallel edges over {stretch_mm:.0f} mm, longer than a humeral body "
                         f"({max_len_px * spacing_mm:.0f} mm at most): not the implant's body; {MANUAL}", stage=2, **kw)
-    if angle > s.max_edge_angle_deg:
-        return _refused(f"edges {angle:.1f} deg from parallel (at most {s.max_edge_angle_deg:g} deg); {MANUAL}",
-                        stage=2, **kw)
-    if not width_px[0] <= diameter <= width_px[1]:
-        return _refused(f"edge distance {diameter:.0f} px outside the implant's {width_px[0]:.0f}-{width_px[1]:.0f} px: "
-                        f"check the file's pixel spacing; {MANUAL}", stage=2, **kw)
+    why = _parallel_and_wide(angle, diameter, width_px, s)
+    if why:
+        return _refused(why, stage=2, **kw)
     sagitta = max(_sagitta(lat), _sagitta(med))
     if sagitta > s.max_edge_sagitta_px:
         return _refused(f"curved edges (bowing {sagitta:.1f} px over their stretch; at most {s.max_edge_sagitta_px:g} px): "
@@ -611,12 +619,9 @@ def _measure(img, cand: Candidate, spacing_mm: float, s: AutoreadSettings, width
     if rms > s.max_rms_px:
         return _refused(f"edge points {rms:.2f} px RMS from the lines (at most {s.max_rms_px:g} px); {MANUAL}",
                         stage=6, **kw)
-    if angle > s.max_edge_angle_deg:
-        return _refused(f"edges {angle:.1f} deg from parallel (at most {s.max_edge_angle_deg:g} deg); {MANUAL}",
-                        stage=6, **kw)
-    if not width_px[0] <= diameter <= width_px[1]:
-        return _refused(f"edge distance {diameter:.0f} px outside the implant's {width_px[0]:.0f}-{width_px[1]:.0f} px: "
-                        f"check the file's pixel spacing; {MANUAL}", stage=6, **kw)
+    why = _parallel_and_wide(angle, diameter, width_px, s)
+    if why:
+        return _refused(why, stage=6, **kw)
     if confidence < s.min_confidence:
         return _refused(f"confidence {confidence:.2f} below {s.min_confidence:g}; {MANUAL}", stage=6, **kw)
     return EdgeReading(status="read", **kw)
