@@ -161,7 +161,7 @@ def main(argv: list[str]) -> int:
             return 1
         log = logs[-1]
     rows, summary = summarise(workdir, log, record=record)
-    fmt = lambda v: "" if v is None else f"{v:.1f}"
+    fmt = lambda v: "" if v is None else f"{v:.1f}"  # noqa: E731
     print("kind\trule\tjobs\tslurm_id\tn\twall_s\twork_s\toverhead_s\tqueue_s\tin_job_s\tdetect_s")
     for r in sorted(rows, key=lambda r: (r[0], r[1])):
         kind, rule, jid, slurm_id, n, wall, work, over = r[:8]
