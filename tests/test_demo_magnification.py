@@ -8,7 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from conftest import spacing_kw
+from conftest import MIN_EDGE_POINTS, spacing_kw
 from rtsa.demo.cohort import draw_magnification_cohort
 from rtsa.demo.generate import generate_magnification
 from rtsa.io.dicom import read_radiograph
@@ -130,7 +130,7 @@ def test_the_clicks_are_the_earlier_demos_moved_by_whole_pixels(films):
             lat, med = click_edges(rng, width, angle, centre, 0.4 * 512, noise)
             if row.image_id not in FILMS or row.image_id == "R037":
                 continue
-            ann = read_edge_annotation(out / "annotations" / row.image_id / f"{obs}.csv")
+            ann = read_edge_annotation(out / "annotations" / row.image_id / f"{obs}.csv", MIN_EDGE_POINTS)
             got, old = np.vstack([ann.lateral_px, ann.medial_px]), np.vstack([lat, med])
             shift = np.round(got[0] - old[0])
             assert np.allclose(got, np.round(old + shift, 1), atol=1e-6), row.image_id

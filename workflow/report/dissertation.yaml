@@ -75,7 +75,7 @@ chapters:
         where: {row: summary}
         columns: [observer, n, mean_error_pct, sd_error_pct, mae_pct, max_abs_error_pct]
       - title: "Validation of the automatic reading by imaging condition on the demo films: films readable and read, error of the readings [percentage points], films unreadable on purpose and refused"
-        file: results/magnification/validation_conditions.tsv
+        file: magnification.VALIDATION_CONDITIONS
         optional: true
         columns: [condition, level, n_readable, n_read, read_fraction, mean_error_pct, mae_pct, max_abs_error_pct, n_unreadable, n_unreadable_refused, n_refused_without_reason]
 
