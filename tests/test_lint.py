@@ -1,9 +1,7 @@
 """The Python code passes ruff with the project's configuration ([tool.ruff] in pyproject.toml,
-workflow/scripts/ruff.toml for the scripts' `snakemake` object). The rule files are linted by
-Snakemake itself: tests/test_architecture.py, test_lint_reports_only_the_conda_environment.
-
-snakefmt is not applied: its style (directives reordered, black's wrapping) would rewrite most of
-the rule files."""
+workflow/scripts/ruff.toml for the scripts' `snakemake` object); the rule files and the Snakefile
+are formatted as snakefmt formats them ([tool.snakefmt] in pyproject.toml). Snakemake lints them
+itself: tests/test_architecture.py, test_lint_reports_only_the_conda_environment."""
 
 from __future__ import annotations
 
@@ -38,3 +36,11 @@ def test_the_configuration_flags_unused_imports_and_undefined_names():
     assert "F401" in in_package.stdout and "F821" in in_package.stdout, in_package.stdout + in_package.stderr
     in_script = ruff("--stdin-filename", "workflow/scripts/probe.py", "-", stdin=PROBE)
     assert "F401" in in_script.stdout and "F821" not in in_script.stdout, in_script.stdout + in_script.stderr
+
+
+def test_the_rule_files_are_formatted_as_snakefmt_formats_them():
+    # snakefmt is pinned in requirements.txt; --check exits 1 when a file would change, --diff says how
+    run = subprocess.run([sys.executable, "-m", "snakefmt", "--check", "--diff", "workflow/"], cwd=ROOT,
+                         capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, "snakefmt --check workflow/ (run `snakefmt workflow/` to format):\n" + (
+        run.stdout[-4000:] + run.stderr[-2000:])

@@ -9,24 +9,22 @@ rule cohort_statistics:
         cohort=COHORT.INPUT,
     output:
         statistics=report(COHORT.STATISTICS, caption="../report/cohort_statistics.rst", category="5.2 Geometry"),
-        tukey_indication=report(COHORT.TUKEY_INDICATION, caption="../report/cohort_tukey.rst",
-                                category="5.2 Geometry"),
+        tukey_indication=report(COHORT.TUKEY_INDICATION, caption="../report/cohort_tukey.rst", category="5.2 Geometry"),
         tukey_surgeon=report(COHORT.TUKEY_SURGEON, caption="../report/cohort_tukey.rst", category="5.2 Geometry"),
-        correlations=report(COHORT.CORRELATIONS, caption="../report/cohort_correlations.rst",
-                            category="5.2 Geometry"),
+        correlations=report(COHORT.CORRELATIONS, caption="../report/cohort_correlations.rst", category="5.2 Geometry"),
         fit_lines=COHORT.FIT_LINES,
-    params:
-        cfg=config["cohort"],
-    localrule: True
-    priority: RES.PRIORITY_CRITICAL_PATH  # the RTSA stage (surgery_states) reads these statistics
-    threads: 1
-    resources:
-        mem_mb=RES.MEM_MEDIUM_MB,
-        runtime=RES.RUNTIME_SHORT_MIN,
     log:
         "logs/cohort/statistics.log",
     benchmark:
         "benchmarks/cohort/statistics.tsv"
+    priority: RES.PRIORITY_CRITICAL_PATH  # the RTSA stage (surgery_states) reads these statistics
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=RES.MEM_MEDIUM_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
+    params:
+        cfg=config["cohort"],
     script:
         "../scripts/cohort_statistics.py"
 

@@ -22,7 +22,6 @@ from rtsa.uncertainty import targets as uncertainty_targets
 from rtsa.verification import drawn_ids
 from rtsa.verification import targets as verification_targets
 
-
 # How every job that runs the geometry method runs it (stages 2 and 3, the uncertainty refits):
 # built once, passed the same way by every such rule (`**GEOMETRY_RUN.params()`, its statistics input).
 GEOMETRY_RUN = geometry_targets.geometry_run(config)

@@ -10,21 +10,21 @@ rule demo_magnification:
         images=directory(data_source.DEMO_MAGNIFICATION_DICOM),
         annotations=directory(data_source.DEMO_MAGNIFICATION_ANNOTATIONS),
         truth=data_source.DEMO_MAGNIFICATION_TRUTH,
-    params:
-        cfg=config["demo"]["magnification"],
-        seed=config["demo"]["seed"],
-        # the observers' implant-edge clicks are the geometry operators' (one population)
-        edge_click_sd_mm=config["demo"]["geometry"]["edge_click_sd_mm"],
+    log:
+        "logs/demo/magnification.log",
+    benchmark:
+        "benchmarks/demo/magnification.tsv"
     localrule: True
     threads: 1
     resources:
         # 98 whole films (2667 x 1945, rendered and encoded): 372 MB, 148 s on two loaded cores
         mem_mb=RES.MEM_MEDIUM_MB,
         runtime=RES.RUNTIME_DEMO_FILMS_MIN,
-    log:
-        "logs/demo/magnification.log",
-    benchmark:
-        "benchmarks/demo/magnification.tsv"
+    params:
+        cfg=config["demo"]["magnification"],
+        seed=config["demo"]["seed"],
+        # the observers' implant-edge clicks are the geometry operators' (one population)
+        edge_click_sd_mm=config["demo"]["geometry"]["edge_click_sd_mm"],
     script:
         "../scripts/demo_magnification.py"
 
@@ -36,19 +36,19 @@ rule demo_geometry:
         sheet=data_source.DEMO_GEOMETRY_SHEET,
         truth=data_source.DEMO_GEOMETRY_TRUTH,
         shoulders=directory(data_source.DEMO_GEOMETRY_SHOULDERS),
+    log:
+        "logs/demo/geometry.log",
+    benchmark:
+        "benchmarks/demo/geometry.tsv"
+    threads: 1
+    resources:
+        mem_mb=RES.MEM_LARGE_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
     params:
         cfg=config["demo"]["geometry"],
         seed=config["demo"]["seed"],
         outdir=lambda wc, output: str(Path(output.sheet).parent),
         model_dir=config["data"]["msk"]["model_dir"],
         model_file=config["data"]["msk"]["model_file"],
-    threads: 1
-    resources:
-        mem_mb=RES.MEM_LARGE_MB,
-        runtime=RES.RUNTIME_SHORT_MIN,
-    log:
-        "logs/demo/geometry.log",
-    benchmark:
-        "benchmarks/demo/geometry.tsv"
     script:
         "../scripts/demo_geometry.py"

@@ -16,24 +16,28 @@ for _stage, _figs in figure_registry.stage_jobs(FIGURE_LIST).items():
         input:
             **figure_registry.job_inputs(_figs),
         output:
-            **{f.stem: report(figure_registry.files(config, f.stem), caption=f"../../{f.caption}", category=f.category)
-               for f in _figs},
-        params:
-            figures=figure_registry.job_specs(_figs),
-            style=config["figures"],
-        # on a cluster, one job can run several stages' figure jobs (--group-components figures=N)
-        group:
-            RES.GROUP_FIGURES
-        # the jobs of many figures (msk, surgery: about 15 s of CPU each) start first
-        priority: RES.figure_job_priority(len(_figs))
-        threads: 1
-        resources:
-            mem_mb=RES.MEM_LARGE_MB,
-            runtime=RES.runtime_min(RES.FIGURE_S * len(_figs)),
+            **{
+                f.stem: report(
+                    figure_registry.files(config, f.stem), caption=f"../../{f.caption}", category=f.category
+                )
+                for f in _figs
+            },
         log:
             f"logs/figures/{_stage}.log",
         benchmark:
             f"benchmarks/figures/{_stage}.tsv"
+        # the jobs of many figures (msk, surgery: about 15 s of CPU each) start first
+        priority: RES.figure_job_priority(len(_figs))
+        # on a cluster, one job can run several stages' figure jobs (--group-components figures=N)
+        group:
+            RES.GROUP_FIGURES
+        threads: 1
+        resources:
+            mem_mb=RES.MEM_LARGE_MB,
+            runtime=RES.runtime_min(RES.FIGURE_S * len(_figs)),
+        params:
+            figures=figure_registry.job_specs(_figs),
+            style=config["figures"],
         script:
             "../scripts/figure.py"
 

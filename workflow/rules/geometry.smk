@@ -19,18 +19,18 @@ checkpoint geometry_sheet:
         sheet=GEO_SHEET_IN,
     output:
         GEO.SHEET,
-    params:
-        root=lambda wc, input: GEO.sheet_root(config, input.sheet),
-        plausibility=config["plausibility"],
+    log:
+        "logs/geometry/sheet.log",
+    benchmark:
+        "benchmarks/geometry/sheet.tsv"
     localrule: True
     threads: 1
     resources:
         mem_mb=RES.MEM_SMALL_MB,
         runtime=RES.RUNTIME_SHORT_MIN,
-    log:
-        "logs/geometry/sheet.log",
-    benchmark:
-        "benchmarks/geometry/sheet.tsv"
+    params:
+        root=lambda wc, input: GEO.sheet_root(config, input.sheet),
+        plausibility=config["plausibility"],
     script:
         "../scripts/geometry_sheet.py"
 
@@ -41,19 +41,20 @@ rule geometry_shoulder:
     output:
         json=GEO.SHOULDER_JSON,
         stl=GEO.SHOULDER_STL,
-    params:
-        row=shoulder_row,
-        **GEOMETRY_RUN.params(),
-    group: RES.GROUP_SHOULDER
-    priority: RES.PRIORITY_CRITICAL_PATH
-    threads: 1
-    resources:
-        mem_mb=RES.geometry_mem(RES.ct_input),
-        runtime=RES.geometry_runtime(RES.ct_input, RES.GEOMETRY_SHOULDER_S),
     log:
         "logs/geometry/{shoulder}.log",
     benchmark:
         "benchmarks/geometry/{shoulder}.tsv"
+    priority: RES.PRIORITY_CRITICAL_PATH
+    group:
+        RES.GROUP_SHOULDER
+    threads: 1
+    resources:
+        mem_mb=RES.geometry_mem(RES.ct_input),
+        runtime=RES.geometry_runtime(RES.ct_input, RES.GEOMETRY_SHOULDER_S),
+    params:
+        **GEOMETRY_RUN.params(),
+        row=shoulder_row,
     script:
         "../scripts/geometry_shoulder.py"
 
@@ -64,17 +65,17 @@ rule geometry_search_check:
         unpack(shoulder_inputs),
     output:
         report(GEO.SEARCH_CHECK, caption="../report/geometry_search_check.rst", category="Validation"),
-    params:
-        row=shoulder_row,
-        **GEOMETRY_RUN.params(),
-    threads: 1
-    resources:
-        mem_mb=RES.geometry_mem(RES.ct_input),
-        runtime=RES.geometry_runtime(RES.ct_input, RES.GEOMETRY_SEARCH_CHECK_S),
     log:
         "logs/geometry/search_check.log",
     benchmark:
         "benchmarks/geometry/search_check.tsv"
+    threads: 1
+    resources:
+        mem_mb=RES.geometry_mem(RES.ct_input),
+        runtime=RES.geometry_runtime(RES.ct_input, RES.GEOMETRY_SEARCH_CHECK_S),
+    params:
+        **GEOMETRY_RUN.params(),
+        row=shoulder_row,
     script:
         "../scripts/geometry_search_check.py"
 
@@ -86,16 +87,16 @@ rule geometry_cohort:
     output:
         cohort=report(GEO.COHORT, caption="../report/geometry_cohort.rst", category="5.2 Geometry"),
         exclusions=report(GEO.EXCLUSIONS, caption="../report/geometry_exclusions.rst", category="5.2 Geometry"),
-    localrule: True
-    priority: RES.PRIORITY_CRITICAL_PATH
-    threads: 1
-    resources:
-        mem_mb=RES.MEM_MEDIUM_MB,
-        runtime=RES.RUNTIME_SHORT_MIN,
     log:
         "logs/geometry/cohort.log",
     benchmark:
         "benchmarks/geometry/cohort.tsv"
+    priority: RES.PRIORITY_CRITICAL_PATH
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=RES.MEM_MEDIUM_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
     script:
         "../scripts/geometry_cohort.py"
 
@@ -106,15 +107,15 @@ rule geometry_validation:
         truth=data_source.DEMO_GEOMETRY_TRUTH,
     output:
         report(GEO.VALIDATION, caption="../report/geometry_validation.rst", category="Validation"),
+    log:
+        "logs/geometry/validation.log",
+    benchmark:
+        "benchmarks/geometry/validation.tsv"
     localrule: True
     threads: 1
     resources:
         mem_mb=RES.MEM_MEDIUM_MB,
         runtime=RES.RUNTIME_SHORT_MIN,
-    log:
-        "logs/geometry/validation.log",
-    benchmark:
-        "benchmarks/geometry/validation.tsv"
     script:
         "../scripts/geometry_validation.py"
 
@@ -136,19 +137,19 @@ rule geometry_gallery:
             subcategory="Shoulder complex",
         ),
         index=GEO.FIGURE_INDEX,
-    params:
-        stem=lambda wc: GEO.SHOULDER_FIGURE,  # a function: its {shoulder} is not a wildcard of the job
-        style=config["figures"],
+    log:
+        "logs/figures/geometry_gallery.log",
+    benchmark:
+        "benchmarks/figures/geometry_gallery.tsv"
     # no `group:` - behind a checkpoint (rtsa.resources, "groups"); it is one job anyway
     priority: RES.PRIORITY_LONG_FIGURES
     threads: 1
     resources:
         mem_mb=RES.MEM_SMALL_MB,
         runtime=RES.figures_runtime,
-    log:
-        "logs/figures/geometry_gallery.log",
-    benchmark:
-        "benchmarks/figures/geometry_gallery.tsv"
+    params:
+        stem=lambda wc: GEO.SHOULDER_FIGURE,  # a function: its {shoulder} is not a wildcard of the job
+        style=config["figures"],
     script:
         "../scripts/geometry_gallery.py"
 

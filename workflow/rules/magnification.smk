@@ -15,19 +15,19 @@ rule magnification_autoread:
     output:
         table=report(MAG.AUTOREAD, caption="../report/magnification_autoread.rst", category="5.1 Magnification"),
         annotations=directory(MAG.AUTO_ANNOTATIONS),
-    params:
-        images_root=lambda wc, input: MAG.images_root(config, input.sheet, input.images),
-        cfg=MAG_CFG,
+    log:
+        "logs/magnification/autoread.log",
+    benchmark:
+        "benchmarks/magnification/autoread.tsv"
     threads: 1
     resources:
         # demo: 286 MB, 61 s for 95 whole films (2667 x 1945; 0.4 s CPU each to decode and read,
         # tools/benchmark_autoread.py) on two loaded cores
         mem_mb=RES.MEM_LARGE_MB,
         runtime=RES.RUNTIME_MEDIUM_MIN,
-    log:
-        "logs/magnification/autoread.log",
-    benchmark:
-        "benchmarks/magnification/autoread.tsv"
+    params:
+        images_root=lambda wc, input: MAG.images_root(config, input.sheet, input.images),
+        cfg=MAG_CFG,
     script:
         "../scripts/magnification_autoread.py"
 
@@ -42,6 +42,14 @@ rule magnification_measure:
         per_image=MAG.PER_IMAGE,
         exclusions=MAG.EXCLUSIONS,
         cohort=MAG.COHORT,
+    log:
+        "logs/magnification/measure.log",
+    benchmark:
+        "benchmarks/magnification/measure.tsv"
+    threads: 1
+    resources:
+        mem_mb=RES.MEM_SMALL_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
     params:
         # the folder the sheet's file column is relative to (the demo sheet's own folder)
         images_root=lambda wc, input: MAG.images_root(config, input.sheet, input.images),
@@ -55,14 +63,6 @@ rule magnification_measure:
         readings=MAG_CFG["readings"],
         auto_observer=MAG_CFG["auto_observer"],
         plausibility=config["plausibility"],
-    threads: 1
-    resources:
-        mem_mb=RES.MEM_SMALL_MB,
-        runtime=RES.RUNTIME_SHORT_MIN,
-    log:
-        "logs/magnification/measure.log",
-    benchmark:
-        "benchmarks/magnification/measure.tsv"
     script:
         "../scripts/magnification_measure.py"
 
@@ -72,19 +72,19 @@ rule magnification_icc:
         per_image=MAG.PER_IMAGE,
     output:
         report(MAG.ICC, caption="../report/magnification_icc.rst", category="5.1 Magnification"),
-    params:
-        main_observer=MAG_CFG["main_observer"],
-        include_main=MAG_CFG["icc_include_main_observer"],
-        auto_observer=MAG_CFG["auto_observer"],
+    log:
+        "logs/magnification/icc.log",
+    benchmark:
+        "benchmarks/magnification/icc.tsv"
     localrule: True
     threads: 1
     resources:
         mem_mb=RES.MEM_MEDIUM_MB,
         runtime=RES.RUNTIME_SHORT_MIN,
-    log:
-        "logs/magnification/icc.log",
-    benchmark:
-        "benchmarks/magnification/icc.tsv"
+    params:
+        main_observer=MAG_CFG["main_observer"],
+        include_main=MAG_CFG["icc_include_main_observer"],
+        auto_observer=MAG_CFG["auto_observer"],
     script:
         "../scripts/magnification_icc.py"
 
@@ -94,18 +94,18 @@ rule magnification_agreement_auto:
         per_image=MAG.PER_IMAGE,
     output:
         report(MAG.AGREEMENT_AUTO, caption="../report/magnification_agreement_auto.rst", category="5.1 Magnification"),
-    params:
-        main_observer=MAG_CFG["main_observer"],
-        auto_observer=MAG_CFG["auto_observer"],
+    log:
+        "logs/magnification/agreement_auto.log",
+    benchmark:
+        "benchmarks/magnification/agreement_auto.tsv"
     localrule: True
     threads: 1
     resources:
         mem_mb=RES.MEM_MEDIUM_MB,
         runtime=RES.RUNTIME_SHORT_MIN,
-    log:
-        "logs/magnification/agreement_auto.log",
-    benchmark:
-        "benchmarks/magnification/agreement_auto.tsv"
+    params:
+        main_observer=MAG_CFG["main_observer"],
+        auto_observer=MAG_CFG["auto_observer"],
     script:
         "../scripts/magnification_agreement_auto.py"
 
@@ -120,17 +120,17 @@ rule magnification_statistics:
             category="5.1 Magnification",
         ),
         lines=MAG.FIT_LINES,
-    params:
-        alpha=MAG_CFG["alpha"],
+    log:
+        "logs/magnification/statistics.log",
+    benchmark:
+        "benchmarks/magnification/statistics.tsv"
     localrule: True
     threads: 1
     resources:
         mem_mb=RES.MEM_MEDIUM_MB,
         runtime=RES.RUNTIME_SHORT_MIN,
-    log:
-        "logs/magnification/statistics.log",
-    benchmark:
-        "benchmarks/magnification/statistics.tsv"
+    params:
+        alpha=MAG_CFG["alpha"],
     script:
         "../scripts/magnification_statistics.py"
 
@@ -142,19 +142,22 @@ rule magnification_validation:
         truth=data_source.DEMO_MAGNIFICATION_TRUTH,
     output:
         table=report(MAG.VALIDATION, caption="../report/magnification_validation.rst", category="Validation"),
-        conditions=report(MAG.VALIDATION_CONDITIONS, caption="../report/magnification_validation_conditions.rst",
-                          category="Validation"),
-    params:
-        auto_observer=MAG_CFG["auto_observer"],
+        conditions=report(
+            MAG.VALIDATION_CONDITIONS,
+            caption="../report/magnification_validation_conditions.rst",
+            category="Validation",
+        ),
+    log:
+        "logs/magnification/validation.log",
+    benchmark:
+        "benchmarks/magnification/validation.tsv"
     localrule: True
     threads: 1
     resources:
         mem_mb=RES.MEM_MEDIUM_MB,
         runtime=RES.RUNTIME_SHORT_MIN,
-    log:
-        "logs/magnification/validation.log",
-    benchmark:
-        "benchmarks/magnification/validation.tsv"
+    params:
+        auto_observer=MAG_CFG["auto_observer"],
     script:
         "../scripts/magnification_validation.py"
 

@@ -16,9 +16,19 @@ rule msk_geometry:
         trials=lambda w: [MSK.trial_file(config, w.trial)],
     output:
         MSK.GEOMETRY,
+    log:
+        "logs/msk/geometry/{state}/{trial}.log",
+    benchmark:
+        "benchmarks/msk/geometry/{state}/{trial}.tsv"
     wildcard_constraints:
         state="|".join(MSK_CFG["states"]),
         trial="|".join(MSK_TRIALS),
+    group:
+        RES.GROUP_MSK
+    threads: 1
+    resources:
+        mem_mb=RES.MEM_MEDIUM_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
     params:
         jobs=lambda w: [(w.state, w.trial)],  # the script exports a list of (state, trial)
         edits=lambda w: {w.state: MSK_CFG["states"][w.state]},
@@ -27,15 +37,6 @@ rule msk_geometry:
         max_frames=MSK_CFG["max_frames"],
         arm_bodies=MSK_CFG["arm_bodies"],
         coordinate_margin_deg=config["plausibility"]["coordinate_margin_deg"],
-    group: RES.GROUP_MSK
-    threads: 1
-    resources:
-        mem_mb=RES.MEM_MEDIUM_MB,
-        runtime=RES.RUNTIME_SHORT_MIN,
-    log:
-        "logs/msk/geometry/{state}/{trial}.log",
-    benchmark:
-        "benchmarks/msk/geometry/{state}/{trial}.tsv"
     script:
         "../scripts/msk_geometry.py"
 
@@ -49,18 +50,18 @@ rule msk_parameters:
     output:
         muscles=report(MSK.TAB09, caption="../report/msk_tab09.rst", category="4.3 Musculoskeletal model"),
         segments=report(MSK.TAB10, caption="../report/msk_tab10.rst", category="4.3 Musculoskeletal model"),
-    params:
-        muscle_source=MSK_CFG["muscle_parameters"],
-        mass_source=MSK_CFG["segment_masses"],
+    log:
+        "logs/msk/parameters.log",
+    benchmark:
+        "benchmarks/msk/parameters.tsv"
     localrule: True
     threads: 1
     resources:
         mem_mb=RES.MEM_MEDIUM_MB,
         runtime=RES.RUNTIME_SHORT_MIN,
-    log:
-        "logs/msk/parameters.log",
-    benchmark:
-        "benchmarks/msk/parameters.tsv"
+    params:
+        muscle_source=MSK_CFG["muscle_parameters"],
+        mass_source=MSK_CFG["segment_masses"],
     script:
         "../scripts/msk_parameters.py"
 
@@ -71,17 +72,17 @@ rule msk_motions:
         expand(MSK.GEOMETRY, state="anatomical", trial=MSK_TRIALS),
     output:
         report(MSK.TAB08, caption="../report/msk_tab08.rst", category="4.3 Musculoskeletal model"),
-    params:
-        trials=MSK_CFG["trials"],
+    log:
+        "logs/msk/motions.log",
+    benchmark:
+        "benchmarks/msk/motions.tsv"
     localrule: True
     threads: 1
     resources:
         mem_mb=RES.MEM_MEDIUM_MB,
         runtime=RES.RUNTIME_SHORT_MIN,
-    log:
-        "logs/msk/motions.log",
-    benchmark:
-        "benchmarks/msk/motions.tsv"
+    params:
+        trials=MSK_CFG["trials"],
     script:
         "../scripts/msk_motions.py"
 
@@ -92,19 +93,19 @@ rule msk_curves:
         muscles=MSK.TAB09,
     output:
         MSK.CURVES,
-    params:
-        models=list(MSK.CURVE_MODELS),  # Fig. 64-68 show all four, whatever msk.models runs
-        constants=MSK_CFG["muscle_models"],
-        curves=MSK_CFG["curves"],
+    log:
+        "logs/msk/curves.log",
+    benchmark:
+        "benchmarks/msk/curves.tsv"
     localrule: True
     threads: 1
     resources:
         mem_mb=RES.MEM_SMALL_MB,
         runtime=RES.RUNTIME_SHORT_MIN,
-    log:
-        "logs/msk/curves.log",
-    benchmark:
-        "benchmarks/msk/curves.tsv"
+    params:
+        models=list(MSK.CURVE_MODELS),  # Fig. 64-68 show all four, whatever msk.models runs
+        constants=MSK_CFG["muscle_models"],
+        curves=MSK_CFG["curves"],
     script:
         "../scripts/msk_curves.py"
 
@@ -118,23 +119,24 @@ rule msk_load:
         segments=MSK.TAB10,
     output:
         MSK.job_load_tables(MSK.LOAD, [("{state}", "{trial}")], MSK_LOAD_MODELS),
-    wildcard_constraints:
-        state="|".join(MSK_CFG["states"]),
-        trial="|".join(MSK_TRIALS),
-    params:
-        jobs=lambda w: [(w.state, w.trial)],
-        models=MSK_LOAD_MODELS,
-        tables=lambda w: MSK.LOAD,  # a pattern the script fills in (a function: not expanded here)
-        **MSK_SOLVER,
-    group: RES.GROUP_MSK
-    threads: 1
-    resources:
-        mem_mb=RES.MEM_MEDIUM_MB,
-        runtime=RES.RUNTIME_SHORT_MIN,
     log:
         "logs/msk/load/{state}/{trial}.log",
     benchmark:
         "benchmarks/msk/load/{state}/{trial}.tsv"
+    wildcard_constraints:
+        state="|".join(MSK_CFG["states"]),
+        trial="|".join(MSK_TRIALS),
+    group:
+        RES.GROUP_MSK
+    threads: 1
+    resources:
+        mem_mb=RES.MEM_MEDIUM_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
+    params:
+        **MSK_SOLVER,
+        jobs=lambda w: [(w.state, w.trial)],
+        models=MSK_LOAD_MODELS,
+        tables=lambda w: MSK.LOAD,  # a pattern the script fills in (a function: not expanded here)
     script:
         "../scripts/msk_load.py"
 
@@ -145,17 +147,17 @@ rule msk_load_summary:
         MSK.load_tables(config),
     output:
         report(MSK.SUMMARY, caption="../report/msk_load_summary.rst", category="5.3 Joint load"),
-    params:
-        body_mass_kg=MSK_CFG["body_mass_kg"],
+    log:
+        "logs/msk/load_summary.log",
+    benchmark:
+        "benchmarks/msk/load_summary.tsv"
     localrule: True
     threads: 1
     resources:
         mem_mb=RES.MEM_SMALL_MB,
         runtime=RES.RUNTIME_SHORT_MIN,
-    log:
-        "logs/msk/load_summary.log",
-    benchmark:
-        "benchmarks/msk/load_summary.tsv"
+    params:
+        body_mass_kg=MSK_CFG["body_mass_kg"],
     script:
         "../scripts/msk_summary.py"
 
@@ -166,6 +168,15 @@ rule msk_published_comparison:
         MSK.published_inputs(config),
     output:
         report(MSK.PUBLISHED, caption="../report/msk_published_comparison.rst", category="5.3 Joint load"),
+    log:
+        "logs/msk/published_comparison.log",
+    benchmark:
+        "benchmarks/msk/published_comparison.tsv"
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=RES.MEM_SMALL_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
     params:
         published=MSK_CFG["published"],
         body_mass_kg=MSK_CFG["body_mass_kg"],
@@ -174,15 +185,6 @@ rule msk_published_comparison:
         x_axis=MSK_CFG["x_axis"],
         reference_model=MSK_CFG["reference_model"],
         tolerance=MSK_CFG["published"]["angle_tolerance_deg"],
-    localrule: True
-    threads: 1
-    resources:
-        mem_mb=RES.MEM_SMALL_MB,
-        runtime=RES.RUNTIME_SHORT_MIN,
-    log:
-        "logs/msk/published_comparison.log",
-    benchmark:
-        "benchmarks/msk/published_comparison.tsv"
     script:
         "../scripts/msk_published_comparison.py"
 
@@ -201,17 +203,17 @@ rule msk_feasibility:
         segments=MSK.TAB10,
     output:
         report(MSK.FEASIBILITY, caption="../report/msk_feasibility.rst", category="5.3 Joint load"),
-    params:
-        models=MSK_CFG["models"],
-        **MSK_SOLVER,
-    threads: 1
-    resources:
-        mem_mb=RES.MEM_MEDIUM_MB,
-        runtime=RES.RUNTIME_FEASIBILITY_MIN,
     log:
         "logs/msk/feasibility.log",
     benchmark:
         "benchmarks/msk/feasibility.tsv"
+    threads: 1
+    resources:
+        mem_mb=RES.MEM_MEDIUM_MB,
+        runtime=RES.RUNTIME_FEASIBILITY_MIN,
+    params:
+        **MSK_SOLVER,
+        models=MSK_CFG["models"],
     script:
         "../scripts/msk_feasibility.py"
 
@@ -228,23 +230,24 @@ rule msk_opensim_comparison:
         muscles=MSK_CFG["muscle_table"],
         segments=MSK_CFG["segment_table"],
     output:
-        summary=report(MSK.OPENSIM_COMPARISON, caption="../report/msk_opensim_comparison.rst",
-                       category="5.3 Joint load"),
+        summary=report(
+            MSK.OPENSIM_COMPARISON, caption="../report/msk_opensim_comparison.rst", category="5.3 Joint load"
+        ),
         frames=expand(MSK.OPENSIM_FRAMES, trial=MSK_OSIM["trials"]),
+    log:
+        "logs/msk/opensim_comparison.log",
+    benchmark:
+        "benchmarks/msk/opensim_comparison.tsv"
+    threads: 1
+    resources:
+        mem_mb=RES.MEM_XLARGE_MB,
+        runtime=RES.RUNTIME_OPENSIM_MIN,
     params:
+        **MSK_SOLVER,
         trials=MSK_OSIM["trials"],
         model_name=MSK_OSIM["model"],
         convergence=MSK_OSIM["convergence_tolerance"],
         max_frames=MSK_OSIM["max_frames"],
         workdir=MSK.OPENSIM_WORK,
-        **MSK_SOLVER,
-    threads: 1
-    resources:
-        mem_mb=RES.MEM_XLARGE_MB,
-        runtime=RES.RUNTIME_OPENSIM_MIN,
-    log:
-        "logs/msk/opensim_comparison.log",
-    benchmark:
-        "benchmarks/msk/opensim_comparison.tsv"
     script:
         "../scripts/msk_opensim_comparison.py"

@@ -15,18 +15,18 @@ rule report:
         # every raw input file's SHA-256 and size (the document summarises them per folder)
         raw_inputs=REPORT.RAW_INPUTS,
         pdf=REPORT.pdf_outputs(config),
+    log:
+        "logs/report/dissertation.log",
+    benchmark:
+        "benchmarks/report/dissertation.tsv"
+    threads: RES.REPORT_THREADS
+    resources:
+        mem_mb=RES.MEM_XLARGE_MB,
+        runtime=RES.RUNTIME_MEDIUM_MIN,
     params:
         config=config,
         raw=raw_inputs(),
         figures=figure_stems(),
         chapter_figures=REPORT.chapter_figures(config),
-    threads: RES.REPORT_THREADS
-    resources:
-        mem_mb=RES.MEM_XLARGE_MB,
-        runtime=RES.RUNTIME_MEDIUM_MIN,
-    log:
-        "logs/report/dissertation.log",
-    benchmark:
-        "benchmarks/report/dissertation.tsv"
     script:
         "../scripts/report_build.py"

@@ -16,18 +16,18 @@ rule surgery_states:
         statistics=SURG.statistics_input(config),
     output:
         report(SURG.STATES, caption="../report/surgery_states.rst", category="5.5 Virtual RTSA"),
-    params:
-        cfg=SURG.state_config(config),
-    localrule: True
-    priority: RES.PRIORITY_CRITICAL_PATH
-    threads: 1
-    resources:
-        mem_mb=RES.MEM_SMALL_MB,
-        runtime=RES.RUNTIME_SHORT_MIN,
     log:
         "logs/surgery/states.log",
     benchmark:
         "benchmarks/surgery/states.tsv"
+    priority: RES.PRIORITY_CRITICAL_PATH
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=RES.MEM_SMALL_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
+    params:
+        cfg=SURG.state_config(config),
     script:
         "../scripts/surgery_states.py"
 
@@ -41,22 +41,23 @@ rule surgery_geometry:
         states=SURG.STATES,
     output:
         SURG.full_geometry_outputs(config),
-    params:
-        jobs=SURG_FULL_JOBS,
-        **SURG.full_geometry_params(config),
-        max_frames=SURG_MSK_CFG["max_frames"],
-        arm_bodies=SURG_MSK_CFG["arm_bodies"],
-        coordinate_margin_deg=config["plausibility"]["coordinate_margin_deg"],
-    group: RES.GROUP_MSK
-    priority: RES.PRIORITY_CRITICAL_PATH
-    threads: 1
-    resources:
-        mem_mb=RES.MEM_MEDIUM_MB,
-        runtime=RES.runtime_min(RES.MSK_GEOMETRY_S * len(SURG_FULL_JOBS)),
     log:
         "logs/surgery/geometry.log",
     benchmark:
         "benchmarks/surgery/geometry.tsv"
+    priority: RES.PRIORITY_CRITICAL_PATH
+    group:
+        RES.GROUP_MSK
+    threads: 1
+    resources:
+        mem_mb=RES.MEM_MEDIUM_MB,
+        runtime=RES.runtime_min(RES.MSK_GEOMETRY_S * len(SURG_FULL_JOBS)),
+    params:
+        **SURG.full_geometry_params(config),
+        jobs=SURG_FULL_JOBS,
+        max_frames=SURG_MSK_CFG["max_frames"],
+        arm_bodies=SURG_MSK_CFG["arm_bodies"],
+        coordinate_margin_deg=config["plausibility"]["coordinate_margin_deg"],
     script:
         "../scripts/msk_geometry.py"
 
@@ -69,21 +70,22 @@ rule surgery_load:
         segments=SURG.MSK_SEGMENTS,
     output:
         SURG.full_load_outputs(config),
-    params:
-        jobs=SURG_FULL_JOBS,
-        models=[SURG_CFG["model"]],
-        tables=lambda w: SURG.LOAD,  # a pattern the script fills in
-        **SURG.solver_params(config),
-    group: RES.GROUP_MSK
-    priority: RES.PRIORITY_CRITICAL_PATH
-    threads: 1
-    resources:
-        mem_mb=RES.MEM_MEDIUM_MB,
-        runtime=RES.runtime_min(RES.MSK_LOAD_S * len(SURG_FULL_JOBS)),
     log:
         "logs/surgery/load.log",
     benchmark:
         "benchmarks/surgery/load.tsv"
+    priority: RES.PRIORITY_CRITICAL_PATH
+    group:
+        RES.GROUP_MSK
+    threads: 1
+    resources:
+        mem_mb=RES.MEM_MEDIUM_MB,
+        runtime=RES.runtime_min(RES.MSK_LOAD_S * len(SURG_FULL_JOBS)),
+    params:
+        **SURG.solver_params(config),
+        jobs=SURG_FULL_JOBS,
+        models=[SURG_CFG["model"]],
+        tables=lambda w: SURG.LOAD,  # a pattern the script fills in
     script:
         "../scripts/msk_load.py"
 
@@ -101,21 +103,22 @@ for _k, _part in enumerate(SURG.grid_geometry_parts(config, RES.GRID_GEOMETRY_JO
             states=SURG.STATES,
         output:
             SURG.grid_part_outputs(_part),
-        params:
-            jobs=SURG.grid_part_jobs(_part),
-            x_axis=SURG.grid_x_axes(config),
-            arm_bodies=SURG_MSK_CFG["arm_bodies"],
-            **SURG.grid_angles(config),
-        group: RES.GROUP_GRID
-        priority: RES.PRIORITY_CRITICAL_PATH
-        threads: 1
-        resources:
-            mem_mb=RES.MEM_MEDIUM_MB,
-            runtime=RES.runtime_min(RES.GRID_ROW_S * SURG.grid_part_rows(config, _part)),
         log:
             f"logs/surgery/grid/geometry_{_k}.log",
         benchmark:
             f"benchmarks/surgery/grid/geometry_{_k}.tsv"
+        priority: RES.PRIORITY_CRITICAL_PATH
+        group:
+            RES.GROUP_GRID
+        threads: 1
+        resources:
+            mem_mb=RES.MEM_MEDIUM_MB,
+            runtime=RES.runtime_min(RES.GRID_ROW_S * SURG.grid_part_rows(config, _part)),
+        params:
+            **SURG.grid_angles(config),
+            jobs=SURG.grid_part_jobs(_part),
+            x_axis=SURG.grid_x_axes(config),
+            arm_bodies=SURG_MSK_CFG["arm_bodies"],
         script:
             "../scripts/surgery_grid_geometry.py"
 
@@ -129,21 +132,21 @@ rule surgery_grid_load:
         segments=SURG.MSK_SEGMENTS,
     output:
         SURG.GRID_TRIAL_LOAD,
+    log:
+        "logs/surgery/grid_load_{gtrial}.log",
+    benchmark:
+        "benchmarks/surgery/grid_load_{gtrial}.tsv"
     wildcard_constraints:
         gtrial="|".join(SURG.grid_trials(config)),
-    params:
-        model=SURG_CFG["model"],
-        motions=SURG_MSK_CFG["trials"],
-        **SURG.solver_params(config),
     priority: RES.PRIORITY_CRITICAL_PATH
     threads: 1
     resources:
         mem_mb=RES.MEM_SMALL_MB,
         runtime=RES.RUNTIME_SHORT_MIN,
-    log:
-        "logs/surgery/grid_load_{gtrial}.log",
-    benchmark:
-        "benchmarks/surgery/grid_load_{gtrial}.tsv"
+    params:
+        **SURG.solver_params(config),
+        model=SURG_CFG["model"],
+        motions=SURG_MSK_CFG["trials"],
     script:
         "../scripts/surgery_grid_load.py"
 
@@ -156,15 +159,15 @@ rule surgery_safe_zone:
     output:
         grid=report(SURG.GRID_LOAD, caption="../report/surgery_grid_load.rst", category="5.6 Safe zone"),
         safe_zone=report(SURG.SAFE_ZONE, caption="../report/surgery_safe_zone.rst", category="5.6 Safe zone"),
+    log:
+        "logs/surgery/safe_zone.log",
+    benchmark:
+        "benchmarks/surgery/safe_zone.tsv"
     localrule: True
     threads: 1
     resources:
         mem_mb=RES.MEM_SMALL_MB,
         runtime=RES.RUNTIME_SHORT_MIN,
-    log:
-        "logs/surgery/safe_zone.log",
-    benchmark:
-        "benchmarks/surgery/safe_zone.tsv"
     script:
         "../scripts/surgery_safe_zone.py"
 
@@ -177,24 +180,23 @@ rule surgery_comparison:
         no_rc=SURG.comparison_loads(config, "no_rc"),
         rtsa=SURG.comparison_loads(config, "rtsa"),
     output:
-        no_rc=report(SURG.comparison("no_rc"), caption="../report/surgery_comparison.rst",
-                     category="5.5 Virtual RTSA"),
-        rtsa=report(SURG.comparison("rtsa"), caption="../report/surgery_comparison.rst",
-                    category="5.5 Virtual RTSA"),
-        summary=report(SURG.COMPARISON_SUMMARY, caption="../report/surgery_comparison_summary.rst",
-                       category="5.5 Virtual RTSA"),
-    params:
-        motions=SURG_MSK_CFG["trials"],
-        **SURG.grid_angles(config),
+        no_rc=report(SURG.comparison("no_rc"), caption="../report/surgery_comparison.rst", category="5.5 Virtual RTSA"),
+        rtsa=report(SURG.comparison("rtsa"), caption="../report/surgery_comparison.rst", category="5.5 Virtual RTSA"),
+        summary=report(
+            SURG.COMPARISON_SUMMARY, caption="../report/surgery_comparison_summary.rst", category="5.5 Virtual RTSA"
+        ),
+    log:
+        "logs/surgery/comparison.log",
+    benchmark:
+        "benchmarks/surgery/comparison.tsv"
     localrule: True
     threads: 1
     resources:
         mem_mb=RES.MEM_SMALL_MB,
         runtime=RES.RUNTIME_SHORT_MIN,
-    log:
-        "logs/surgery/comparison.log",
-    benchmark:
-        "benchmarks/surgery/comparison.tsv"
+    params:
+        **SURG.grid_angles(config),
+        motions=SURG_MSK_CFG["trials"],
     script:
         "../scripts/surgery_comparison.py"
 
@@ -205,18 +207,18 @@ rule surgery_published_comparison:
         **SURG.published_inputs(config),
     output:
         report(SURG.PUBLISHED, caption="../report/surgery_published_comparison.rst", category="5.5 Virtual RTSA"),
-    params:
-        published=SURG_MSK_CFG["published"],
-        body_mass_kg=SURG_MSK_CFG["body_mass_kg"],
+    log:
+        "logs/surgery/published_comparison.log",
+    benchmark:
+        "benchmarks/surgery/published_comparison.tsv"
     localrule: True
     threads: 1
     resources:
         mem_mb=RES.MEM_SMALL_MB,
         runtime=RES.RUNTIME_SHORT_MIN,
-    log:
-        "logs/surgery/published_comparison.log",
-    benchmark:
-        "benchmarks/surgery/published_comparison.tsv"
+    params:
+        published=SURG_MSK_CFG["published"],
+        body_mass_kg=SURG_MSK_CFG["body_mass_kg"],
     script:
         "../scripts/surgery_published_comparison.py"
 

@@ -12,17 +12,17 @@ rule uncertainty_edge_noise:
         **UNC.edge_noise_inputs(config),
     output:
         report(UNC.EDGE_NOISE, caption="../report/uncertainty_edge_noise.rst", category="Uncertainty"),
-    params:
-        **UNC.edge_noise_params(config),
+    log:
+        "logs/uncertainty/edge_noise.log",
+    benchmark:
+        "benchmarks/uncertainty/edge_noise.tsv"
     localrule: True
     threads: 1
     resources:
         mem_mb=RES.MEM_SMALL_MB,
         runtime=RES.RUNTIME_SHORT_MIN,
-    log:
-        "logs/uncertainty/edge_noise.log",
-    benchmark:
-        "benchmarks/uncertainty/edge_noise.tsv"
+    params:
+        **UNC.edge_noise_params(config),
     script:
         "../scripts/uncertainty_edge_noise.py"
 
@@ -34,18 +34,18 @@ rule uncertainty_shoulder:
         edge_noise=UNC.EDGE_NOISE,
     output:
         UNC.SHOULDER_JSON,
-    params:
-        row=shoulder_row,
-        cfg=UNC.shoulder_config(config),
-        **GEOMETRY_RUN.params(),
-    threads: 1
-    resources:
-        mem_mb=RES.geometry_mem(RES.ct_input),
-        runtime=RES.geometry_runtime(RES.ct_input, UNC.shoulder_seconds(config)),
     log:
         "logs/uncertainty/{shoulder}.log",
     benchmark:
         "benchmarks/uncertainty/{shoulder}.tsv"
+    threads: 1
+    resources:
+        mem_mb=RES.geometry_mem(RES.ct_input),
+        runtime=RES.geometry_runtime(RES.ct_input, UNC.shoulder_seconds(config)),
+    params:
+        **GEOMETRY_RUN.params(),
+        row=shoulder_row,
+        cfg=UNC.shoulder_config(config),
     script:
         "../scripts/uncertainty_shoulder.py"
 
@@ -57,19 +57,19 @@ rule uncertainty_method_error:
         **UNC.method_error_inputs(config),
     output:
         report(UNC.METHOD_ERROR, caption="../report/uncertainty_method_error.rst", category="Uncertainty"),
-    params:
-        components=UNC_CFG["components"],
-        kind=UNC_CFG["method_error"],
-        analyses=UNC_CFG["method_error_analyses"],
+    log:
+        "logs/uncertainty/method_error.log",
+    benchmark:
+        "benchmarks/uncertainty/method_error.tsv"
     localrule: True
     threads: 1
     resources:
         mem_mb=RES.MEM_SMALL_MB,
         runtime=RES.RUNTIME_SHORT_MIN,
-    log:
-        "logs/uncertainty/method_error.log",
-    benchmark:
-        "benchmarks/uncertainty/method_error.tsv"
+    params:
+        components=UNC_CFG["components"],
+        kind=UNC_CFG["method_error"],
+        analyses=UNC_CFG["method_error_analyses"],
     script:
         "../scripts/uncertainty_method_error.py"
 
@@ -83,20 +83,20 @@ rule uncertainty_cohort:
         cohort=report(UNC.COHORT, caption="../report/uncertainty_cohort.rst", category="Uncertainty"),
         summary=report(UNC.SUMMARY, caption="../report/uncertainty_summary.rst", category="Uncertainty"),
         statistics=report(UNC.STATISTICS, caption="../report/uncertainty_statistics.rst", category="Uncertainty"),
-    params:
-        components=UNC_CFG["components"],
-        level=UNC_CFG["level"],
-        coverage_factor=UNC_CFG["coverage_factor"],
-        cohort=config["cohort"],
+    log:
+        "logs/uncertainty/cohort.log",
+    benchmark:
+        "benchmarks/uncertainty/cohort.tsv"
     localrule: True
     threads: 1
     resources:
         mem_mb=RES.MEM_MEDIUM_MB,
         runtime=RES.RUNTIME_SHORT_MIN,
-    log:
-        "logs/uncertainty/cohort.log",
-    benchmark:
-        "benchmarks/uncertainty/cohort.tsv"
+    params:
+        components=UNC_CFG["components"],
+        level=UNC_CFG["level"],
+        coverage_factor=UNC_CFG["coverage_factor"],
+        cohort=config["cohort"],
     script:
         "../scripts/uncertainty_cohort.py"
 
@@ -108,19 +108,19 @@ rule uncertainty_validation:
         truth=data_source.DEMO_GEOMETRY_TRUTH,
     output:
         report(UNC.COVERAGE, caption="../report/uncertainty_coverage.rst", category="Validation"),
-    params:
-        components=UNC_CFG["components"],
-        level=UNC_CFG["level"],
-        coverage_factor=UNC_CFG["coverage_factor"],
+    log:
+        "logs/uncertainty/validation.log",
+    benchmark:
+        "benchmarks/uncertainty/validation.tsv"
     localrule: True
     threads: 1
     resources:
         mem_mb=RES.MEM_MEDIUM_MB,
         runtime=RES.RUNTIME_SHORT_MIN,
-    log:
-        "logs/uncertainty/validation.log",
-    benchmark:
-        "benchmarks/uncertainty/validation.tsv"
+    params:
+        components=UNC_CFG["components"],
+        level=UNC_CFG["level"],
+        coverage_factor=UNC_CFG["coverage_factor"],
     script:
         "../scripts/uncertainty_validation.py"
 

@@ -19,18 +19,18 @@ checkpoint verification_selection:
         sheet=VER.GEOMETRY_SHEET,
     output:
         VER.VER_SELECTION,
-    params:
-        n=config["verification"]["n_shoulders"],
-        seed=config["verification"]["seed"],
+    log:
+        "logs/verification/selection.log",
+    benchmark:
+        "benchmarks/verification/selection.tsv"
     localrule: True
     threads: 1
     resources:
         mem_mb=RES.MEM_MEDIUM_MB,
         runtime=RES.RUNTIME_SHORT_MIN,
-    log:
-        "logs/verification/selection.log",
-    benchmark:
-        "benchmarks/verification/selection.tsv"
+    params:
+        n=config["verification"]["n_shoulders"],
+        seed=config["verification"]["seed"],
     script:
         "../scripts/verification_select.py"
 
@@ -41,18 +41,18 @@ checkpoint sensitivity_selection:
         sheet=VER.GEOMETRY_SHEET,
     output:
         VER.SENS_SELECTION,
-    params:
-        n=SENS_CFG["n_shoulders"],
-        seed=SENS_CFG["seed"],
+    log:
+        "logs/sensitivity/selection.log",
+    benchmark:
+        "benchmarks/sensitivity/selection.tsv"
     localrule: True
     threads: 1
     resources:
         mem_mb=RES.MEM_MEDIUM_MB,
         runtime=RES.RUNTIME_SHORT_MIN,
-    log:
-        "logs/sensitivity/selection.log",
-    benchmark:
-        "benchmarks/sensitivity/selection.tsv"
+    params:
+        n=SENS_CFG["n_shoulders"],
+        seed=SENS_CFG["seed"],
     script:
         "../scripts/verification_select.py"
 
@@ -66,17 +66,17 @@ rule verification_shoulder:
         files=lambda w: sheet_files(checkpoints.geometry_sheet.get().output[0], w.shoulder),
     output:
         VER.VER_SHOULDER,
-    params:
-        **GEOMETRY_RUN.params(),
-        cut=VER.virtual_cut(config),
-    threads: 1
-    resources:
-        mem_mb=RES.geometry_mem(RES.sheet_ct),
-        runtime=RES.geometry_runtime(RES.sheet_ct, RES.VERIFICATION_SHOULDER_S),
     log:
         "logs/verification/shoulders/{shoulder}.log",
     benchmark:
         "benchmarks/verification/shoulders/{shoulder}.tsv"
+    threads: 1
+    resources:
+        mem_mb=RES.geometry_mem(RES.sheet_ct),
+        runtime=RES.geometry_runtime(RES.sheet_ct, RES.VERIFICATION_SHOULDER_S),
+    params:
+        **GEOMETRY_RUN.params(),
+        cut=VER.virtual_cut(config),
     script:
         "../scripts/verification_shoulder.py"
 
@@ -85,17 +85,20 @@ rule verification_table:
     input:
         shoulders=lambda w: expand(VER.VER_SHOULDER, shoulder=drawn(checkpoints.verification_selection)),
     output:
-        report(VER.VIRTUAL_SURGERY, caption="../report/verification_virtual_surgery.rst",
-               category="4.2 Verification and sensitivity"),
+        report(
+            VER.VIRTUAL_SURGERY,
+            caption="../report/verification_virtual_surgery.rst",
+            category="4.2 Verification and sensitivity",
+        ),
+    log:
+        "logs/verification/virtual_surgery.log",
+    benchmark:
+        "benchmarks/verification/virtual_surgery.tsv"
     localrule: True
     threads: 1
     resources:
         mem_mb=RES.MEM_SMALL_MB,
         runtime=RES.RUNTIME_SHORT_MIN,
-    log:
-        "logs/verification/virtual_surgery.log",
-    benchmark:
-        "benchmarks/verification/virtual_surgery.tsv"
     script:
         "../scripts/verification_table.py"
 
@@ -107,8 +110,9 @@ rule verification_table:
 # scans and clavicle fit the cells share are made once (rtsa.verification.sensitivity.shoulder_job);
 # a cell is the same whichever job computes it (the scan cache returns copies of results from
 # byte-identical inputs). One cells file per analysis.
-for _k, _part in enumerate(RES.sensitivity_parts(VER.analyses(config), SENS_CFG["grids"],
-                                                 RES.SENSITIVITY_JOBS_PER_SHOULDER), start=1):
+for _k, _part in enumerate(
+    RES.sensitivity_parts(VER.analyses(config), SENS_CFG["grids"], RES.SENSITIVITY_JOBS_PER_SHOULDER), start=1
+):
 
     rule:
         name:
@@ -120,20 +124,20 @@ for _k, _part in enumerate(RES.sensitivity_parts(VER.analyses(config), SENS_CFG[
             default=VER.GEOMETRY_SHOULDER,
         output:
             expand(VER.SENS_CELLS, analysis=_part, allow_missing=True),
-        params:
-            analyses=_part,
-            grids=VER.cells_grids(config, _part),
-            cache=SENS_CFG["cache_scans"],
-            **GEOMETRY_RUN.params(),
+        log:
+            f"logs/sensitivity/cells/{{shoulder}}.{_k}.log",
+        benchmark:
+            f"benchmarks/sensitivity/cells/{{shoulder}}.{_k}.tsv"
         priority: RES.PRIORITY_LONG_JOBS
         threads: 1
         resources:
             mem_mb=RES.geometry_mem(RES.sheet_ct),
             runtime=RES.sensitivity_cells_runtime(_part, SENS_CFG["grids"]),
-        log:
-            f"logs/sensitivity/cells/{{shoulder}}.{_k}.log",
-        benchmark:
-            f"benchmarks/sensitivity/cells/{{shoulder}}.{_k}.tsv"
+        params:
+            **GEOMETRY_RUN.params(),
+            analyses=_part,
+            grids=VER.cells_grids(config, _part),
+            cache=SENS_CFG["cache_scans"],
         script:
             "../scripts/sensitivity_cells.py"
 
@@ -145,20 +149,20 @@ if VER.on_demand_analyses(config):
     use rule sensitivity_cells_1 as sensitivity_cells_on_demand with:
         output:
             VER.SENS_CELLS,
-        wildcard_constraints:
-            analysis="|".join(VER.on_demand_analyses(config)),
-        params:
-            analyses=lambda wc: [wc.analysis],
-            grids=lambda wc: VER.cells_grids(config, [wc.analysis]),
-            cache=SENS_CFG["cache_scans"],
-            **GEOMETRY_RUN.params(),
-        resources:
-            mem_mb=RES.geometry_mem(RES.sheet_ct),
-            runtime=RES.sensitivity_cells_runtime(None, SENS_CFG["grids"]),
         log:
             "logs/sensitivity/cells/{analysis}/{shoulder}.log",
         benchmark:
             "benchmarks/sensitivity/cells/{analysis}/{shoulder}.tsv"
+        wildcard_constraints:
+            analysis="|".join(VER.on_demand_analyses(config)),
+        resources:
+            mem_mb=RES.geometry_mem(RES.sheet_ct),
+            runtime=RES.sensitivity_cells_runtime(None, SENS_CFG["grids"]),
+        params:
+            **GEOMETRY_RUN.params(),
+            analyses=lambda wc: [wc.analysis],
+            grids=lambda wc: VER.cells_grids(config, [wc.analysis]),
+            cache=SENS_CFG["cache_scans"],
 
 
 rule sensitivity_table:
@@ -166,20 +170,21 @@ rule sensitivity_table:
         cells=lambda w: expand(VER.SENS_CELLS, analysis=w.analysis, shoulder=drawn(checkpoints.sensitivity_selection)),
         selection=VER.SENS_SELECTION,
     output:
-        long=report(VER.SENS_LONG, caption="../report/sensitivity_table.rst",
-                    category="4.2 Verification and sensitivity"),
+        long=report(
+            VER.SENS_LONG, caption="../report/sensitivity_table.rst", category="4.2 Verification and sensitivity"
+        ),
         printed=VER.SENS_TABLE,
-    params:
-        values=lambda w: SENS_CFG["grids"][w.analysis],
+    log:
+        "logs/sensitivity/{analysis}.log",
+    benchmark:
+        "benchmarks/sensitivity/{analysis}.tsv"
     localrule: True
     threads: 1
     resources:
         mem_mb=RES.MEM_SMALL_MB,
         runtime=RES.RUNTIME_SHORT_MIN,
-    log:
-        "logs/sensitivity/{analysis}.log",
-    benchmark:
-        "benchmarks/sensitivity/{analysis}.tsv"
+    params:
+        values=lambda w: SENS_CFG["grids"][w.analysis],
     script:
         "../scripts/sensitivity_table.py"
 
@@ -193,22 +198,23 @@ rule sensitivity_cache_check:
         selection=VER.SENS_SELECTION,
         statistics=GEOMETRY_RUN.statistics_inputs,
         defaults=lambda w: expand(VER.GEOMETRY_SHOULDER, shoulder=drawn(checkpoints.sensitivity_selection)[:1]),
-        cells=lambda w: expand(VER.SENS_CELLS, analysis=VER.CACHE_CHECK_ANALYSES,
-                               shoulder=drawn(checkpoints.sensitivity_selection)[:1]),
+        cells=lambda w: expand(
+            VER.SENS_CELLS, analysis=VER.CACHE_CHECK_ANALYSES, shoulder=drawn(checkpoints.sensitivity_selection)[:1]
+        ),
     output:
         VER.CACHE_CHECK,
-    params:
-        analyses=VER.CACHE_CHECK_ANALYSES,
-        grids=SENS_CFG["grids"],
-        **GEOMETRY_RUN.params(),
-    threads: 1
-    resources:
-        mem_mb=RES.geometry_mem(RES.largest_sheet_ct),
-        runtime=RES.geometry_runtime(RES.largest_sheet_ct, RES.SENSITIVITY_CACHE_CHECK_S),
     log:
         "logs/sensitivity/cache_check.log",
     benchmark:
         "benchmarks/sensitivity/cache_check.tsv"
+    threads: 1
+    resources:
+        mem_mb=RES.geometry_mem(RES.largest_sheet_ct),
+        runtime=RES.geometry_runtime(RES.largest_sheet_ct, RES.SENSITIVITY_CACHE_CHECK_S),
+    params:
+        **GEOMETRY_RUN.params(),
+        analyses=VER.CACHE_CHECK_ANALYSES,
+        grids=SENS_CFG["grids"],
     script:
         "../scripts/sensitivity_cache_check.py"
 
@@ -230,22 +236,22 @@ rule centring_shoulder:
         bones=lambda wc: demo_targets.geometry_bones(config),
     output:
         VER.CENTRING_SHOULDER,
+    log:
+        "logs/sensitivity/centring/{shoulder}.log",
+    benchmark:
+        "benchmarks/sensitivity/centring/{shoulder}.tsv"
+    threads: 1
+    resources:
+        mem_mb=RES.MEM_XLARGE_MB,
+        runtime=RES.centring_shoulder_runtime_min(len(SENS_CFG["grids"]["centring"])),
     params:
+        **GEOMETRY_RUN.params(),
         demo=config["demo"]["geometry"],
         seed=config["demo"]["seed"],
         grid=SENS_CFG["grids"]["centring"],
         direction=SENS_CFG["centring_direction"],
         model_dir=config["data"]["msk"]["model_dir"],
         model_file=config["data"]["msk"]["model_file"],
-        **GEOMETRY_RUN.params(),
-    threads: 1
-    resources:
-        mem_mb=RES.MEM_XLARGE_MB,
-        runtime=RES.centring_shoulder_runtime_min(len(SENS_CFG["grids"]["centring"])),
-    log:
-        "logs/sensitivity/centring/{shoulder}.log",
-    benchmark:
-        "benchmarks/sensitivity/centring/{shoulder}.tsv"
     script:
         "../scripts/centring_shoulder.py"
 
@@ -254,18 +260,21 @@ rule centring_table:
     input:
         shoulders=lambda w: expand(VER.CENTRING_SHOULDER, shoulder=drawn(checkpoints.sensitivity_selection)),
     output:
-        long=report(VER.CENTRING_LONG, caption="../report/sensitivity_centring.rst",
-                    category="4.2 Verification and sensitivity"),
+        long=report(
+            VER.CENTRING_LONG,
+            caption="../report/sensitivity_centring.rst",
+            category="4.2 Verification and sensitivity",
+        ),
         table=VER.CENTRING_TABLE,
+    log:
+        "logs/sensitivity/centring_table.log",
+    benchmark:
+        "benchmarks/sensitivity/centring_table.tsv"
     localrule: True
     threads: 1
     resources:
         mem_mb=RES.MEM_SMALL_MB,
         runtime=RES.RUNTIME_SHORT_MIN,
-    log:
-        "logs/sensitivity/centring_table.log",
-    benchmark:
-        "benchmarks/sensitivity/centring_table.tsv"
     script:
         "../scripts/centring_table.py"
 
