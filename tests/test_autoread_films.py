@@ -1,6 +1,6 @@
 """The automatic edge reader on films whose edges another model draws than the demo's renderer
 (rtsa.demo.xray / shoulder_film): a second, simpler renderer here, with its own object profiles,
-blur kernels, noise and display (issue 27: the reader's edge model must not be derived from the
+blur kernels, noise and display (the reader's edge model must not be derived from the
 demo's physics).
 
 The renderer draws the humeral body as a band of the true width between two straight edges,

@@ -1,4 +1,4 @@
-"""The speed-ups of the demo generator and the automatic reading (issue 15) give the bytes and
+"""The speed-ups of the demo generator and the automatic reading (docs/performance.md) give the bytes and
 numbers of the code they replace: the CT series written from one encoded slice, the cortical
 shell without the distance map, the cut loops followed without networkx's search, the film's
 outlines filled in their pixel box and the edge model's blur weights shared between evaluations."""

@@ -1,4 +1,4 @@
-"""The robust articular sphere and the resected postoperative model (issue 11): a humerus whose
+"""The robust articular sphere and the resected postoperative model: a humerus whose
 greater tuberosity reaches within 2 mm of the head's apex, built here with a known sphere."""
 
 from __future__ import annotations

@@ -1,5 +1,5 @@
 """The automatic edge reading on the whole default demo (98 whole films) against the truth, by
-condition: issue 27's criteria (docs/magnification.md, "Automatic reading"). Minutes: not in the
+condition: the criteria of docs/magnification.md, "Automatic reading". Minutes: not in the
 default run (``pytest -m validation -k magnification``)."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""The speed-ups of issue 15 give the same numbers as the code paths they replace: the IoU of the
+"""The speed-ups (docs/performance.md) give the same numbers as the code paths they replace: the IoU of the
 overlap fits without shapely's Python wrappers, one CT surface decimated per node count, and the
 sensitivity analyses of a shoulder run in one job with the clavicle fit cached.
 Oracle: _reference_iou is a frozen copy of the code before the speed-up, kept only to compare with."""

@@ -1,5 +1,5 @@
-"""End to end: the coverage of the reported uncertainty intervals on the whole demo cohort (issue 16's
-"interval coverage on the demo within a stated tolerance", docs/uncertainty.md "Coverage on the demo").
+"""End to end: the coverage of the reported uncertainty intervals on the whole demo cohort,
+within the tolerance docs/uncertainty.md "Coverage on the demo" states.
 
 The demo geometry is built here (no other test builds the whole 32-shoulder cohort with its
 OpenSim anatomy), with the configuration as committed except the number of draws: 5 draws per

@@ -1,5 +1,5 @@
 """Parallax between the clavicle plane and the joint plane of point-source films (beyond the
-thesis; issue 11; docs/geometry.md "Parallax correction").
+thesis; docs/geometry.md "Parallax correction").
 
 The thesis's method treats a radiograph as an orthographic projection with one magnification:
 the clavicle, which lies anterior of the glenohumeral joint (towards the source of an AP film),

@@ -309,7 +309,7 @@ def export_state_trial(model_path: str | Path, state: ModelState, mot_path: str 
                        x_axis: str, step: float, at=None, arm_bodies,
                        assemble: bool = True, max_frames: int | None = None,
                        timing: dict | None = None, coordinate_margin_deg: float | None = None) -> Geometry:
-    """The entry point for every model state (anatomical now; the RTSA states of issue 6).
+    """The entry point for every model state (the anatomical one and the RTSA states, rtsa.surgery).
 
     Builds the model of ``state`` (the model file plus the state's edits, states.py), then
     exports the trial's geometry on it. Write it with ``rtsa.msk.io.save_geometry``; the

@@ -1,4 +1,4 @@
-"""Sensitivity of the geometry method to the films' centring difference (issue 11; beside
+"""Sensitivity of the geometry method to the films' centring difference (beside
 Tab. 3-7 of thesis 4.2.12; docs/verification.md "Centring").
 
 The thesis's stated limitation: the glenohumeral joint is not always directly under the X-ray
