@@ -15,7 +15,7 @@ Search (``search``):
 * ``"pruned"`` (default): (A) every view at the middle magnification, both orientations, a
   short Nelder-Mead; (B) the ``keep_views`` best views and their neighbours, every
   magnification, warm-started along the magnification scan; (C) the best pair polished to
-  tight tolerances. tests/test_geometry_unit.py and ``rtsa.geometry.pipeline.compare_search`` (rule
+  tight tolerances. tests/test_geometry_method_parts.py and ``rtsa.geometry.pipeline.compare_search`` (rule
   geometry_search_check, results/geometry/search_check.tsv) show that
   it finds the same optimum as the exhaustive search.
 
@@ -23,7 +23,7 @@ A fit "converges" when Nelder-Mead reports success and the IoU reaches ``min_iou
 
 Caches (the one cache of the method's fits, at two levels; both deterministic, keyed by the exact
 bytes of the inputs, a repeat returns a copy, a block inside another of its kind uses the outer
-block's cache; the results are those without them, tests/test_fit_equivalence.py):
+block's cache; the results are those without them, tests/test_fast_fits_give_the_same_numbers.py):
 
 * :func:`shared_fits` - single contour fits (``Moving.fit``), in force inside every
   ``measure_shoulder`` call; a caller may hold one block around several shoulders' fits (the
@@ -71,7 +71,7 @@ def shared_fits():
     """Within the block, a fit (:meth:`Moving.fit <rtsa.geometry.overlap.Moving.fit>`) of the same
     outline onto the same outline at the same scale from the same starts with the same options is
     run once, and a repeat gets a copy of its result. The fit is deterministic, so the results are
-    the same as without the block (tests/test_perf_equivalence.py); the humerus scans of one
+    the same as without the block (tests/test_speedups_give_the_same_numbers.py); the humerus scans of one
     shoulder repeat many fits (the postoperative scan over every view repeats the windowed one's
     views; the joint view choice repeats the preoperative scan's views near the postoperative
     view). The keys are the exact bytes of the inputs. A block inside another uses the outer

@@ -153,7 +153,7 @@ class Moving:
     def iou(self, x: np.ndarray, scale: float, target: Target) -> float:
         # the optimisers' inner loop (tens of thousands of calls per shoulder): shapely's C
         # functions without their Python wrappers (shapely.Polygon(q), shapely.intersection,
-        # shapely.area give the same polygon and the same numbers, tests/test_geometry_unit.py)
+        # shapely.area give the same polygon and the same numbers, tests/test_geometry_method_parts.py)
         q = scale * self.centred @ _rot(x[2]).T + x[:2]
         poly = _polygon(q)
         area = scale * scale * self.area
@@ -189,7 +189,7 @@ class Moving:
             step_deg: float = 3.0, xatol: float = 0.02, fatol: float = 1e-6, maxiter: int = 400) -> Fit:
         """Nelder-Mead from the best of ``starts`` (judged by their IoU): :func:`nelder_mead`,
         which takes the steps of ``scipy.optimize.minimize(method="Nelder-Mead")`` with this
-        initial simplex and these tolerances (tests/test_fit_equivalence.py)."""
+        initial simplex and these tolerances (tests/test_fast_fits_give_the_same_numbers.py)."""
         scores = [self.iou(s, scale, target) for s in starts]
         problem = self._problem(scores, starts, step_mm, step_deg, xatol, fatol, maxiter)
         return self._result(nelder_mead(self.objective(scale, target), problem[0], xatol=xatol, fatol=fatol,
@@ -227,7 +227,7 @@ class Moving:
         """``[self.iou(x, s, t) for x, s, t in zip(xs, scales, targets)]``: every pose placed at once
         (the same elementwise products, rotations and matrix products as :meth:`iou`, stacked), the
         polygons, intersections and areas made by one call of each of shapely's array functions (the
-        same GEOS operation on each, so the same numbers; tests/test_fit_equivalence.py)."""
+        same GEOS operation on each, so the same numbers; tests/test_fast_fits_give_the_same_numbers.py)."""
         q = self._placed(xs, scales)
         polys = _polygons(q)
         inter = _area(_intersection(polys, np.array([t.polygon for t in targets], dtype=object)))
@@ -248,7 +248,7 @@ class Moving:
     def _placed(self, xs: list, scales: list) -> np.ndarray:
         """``np.array([scale * self.centred @ _rot(x[2]).T + x[:2] for x, scale in zip(xs, scales)])``
         computed as one stack: each pose's rotation from the same cos and sin of the same radians,
-        each product the same matrix product (tests/test_fit_equivalence.py checks it bit for bit)."""
+        each product the same matrix product (tests/test_fast_fits_give_the_same_numbers.py checks it bit for bit)."""
         x = np.array(xs, float)
         a = np.deg2rad(x[:, 2])
         c, s = np.cos(a), np.sin(a)

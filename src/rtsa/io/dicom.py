@@ -487,7 +487,7 @@ class EncodedFile:
     that differ from it in a few elements without pydicom's per-file cost: :meth:`with_values`
     re-encodes only the given elements (with pydicom's own element writer, VR as written here)
     and the file-meta group length, so a file's bytes are those ``save_as`` writes for the
-    dataset with those values (tests/test_demo_speed.py checks this)."""
+    dataset with those values (tests/test_demo_speedups_give_the_same_bytes.py checks this)."""
 
     def __init__(self, ds: pydicom.Dataset):
         buf = DicomBytesIO()

@@ -31,7 +31,7 @@ The detector (:func:`read_edges`):
    each edge's mean profile over its inliers is fitted by background + slope + a(1 - exp(-kappa
    sqrt(s - e))) blurred by a Gaussian of SD sigma (least squares), and the points move to ``e``.
    The model is the geometry of a cylinder, not of the demo's renderer: tests read films whose
-   edges another model draws (tests/test_autoread_films.py). A blur sigma above
+   edges another model draws (tests/test_autoread_on_a_second_renderer.py). A blur sigma above
    ``max_edge_blur_mm`` (motion) is a refusal.
 6. **Confidence** = inlier fraction on the common stretch x min(1, stretch / 2 ``min_edge_length_mm``)
    x (1 - (RMS / ``max_rms_px``)^2); RMS at most ``max_rms_px``; below ``min_confidence`` refused.

@@ -46,7 +46,7 @@ their inputs for the job - the clavicle fit is the same in every cell but the ra
 the preoperative scan the same in every ratio cell - and :func:`shared_cell_fits` shares the
 single contour fits among the cells of an analysis (the rotation grids' views are views of the
 finest grid). The results are identical by construction
-(tests/test_sensitivity_unit.py, tests/test_sensitivity_shared_fits.py check it; rule
+(tests/test_sensitivity_analyses.py, tests/test_sensitivity_shared_fits.py check it; rule
 sensitivity_cache_check compares with a run without the caches). Searches warm-started from the
 default fit were tried and not kept: they change printed digits of Tab. 6-7 (docs/verification.md).
 """

@@ -1,5 +1,5 @@
 """Virtual surgery (thesis 4.2.11, Tab. 2) on small synthetic shoulders (built by the helpers in
-conftest.py, also used by tests/test_sensitivity_unit.py and tests/test_verification_workflow.py)."""
+conftest.py, also used by tests/test_sensitivity_analyses.py and tests/test_verification_workflow.py)."""
 
 from __future__ import annotations
 
