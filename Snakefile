@@ -6,12 +6,26 @@ from pathlib import Path
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import min_version
 
+from rtsa import source as data_source
 from rtsa.configcheck import ConfigError, check_config
 
 min_version("9.0")
 
 
-configfile: "config/config.yaml"
+# The defaults: config/config.yaml of the checkout (the folder of this file), also when the run's
+# working directory is a study folder (`snakemake --directory <study>`, docs/own-study.md).
+configfile: data_source.checkout_path(workflow.basedir, "config/config.yaml")
+
+
+# A study folder: its study.yaml is merged over the defaults (its relative paths are the study
+# folder's; the defaults' own files, e.g. the OpenSim model, stay the checkout's), and a stage
+# whose data it does not configure is absent, not run on the demo (rtsa.source.in_study).
+if Path(data_source.STUDY_FILE).is_file():
+    data_source.resolve_checkout_defaults(config, workflow.basedir)
+
+    configfile: data_source.STUDY_FILE
+
+    config["study"]["active"] = True
 
 
 # The config is checked before any rule is read, with one concise line per problem (key, value,

@@ -14,6 +14,7 @@ data:                            # raw data; empty paths select the generated de
     sheet: ""            # radiographs.tsv of a real study; empty = generated demo
     images_dir: ""       # folder the sheet's `file` column is relative to (empty = the sheet's folder)
     annotations_dir: ""  # folder with <image_id>/<observer>.csv (empty = <sheet folder>/annotations)
+    demo: false          # a study folder (study.yaml) without a sheet: true runs this stage on the generated demo; false = absent (outside a study an empty sheet always selects the demo)
   msk:                   # OpenSim model and trials (third-party, CC BY 4.0: data/thoracoscapular/README.md)
     model_dir: data/thoracoscapular          # relative to the working directory; empty = no msk and surgery stages
     model_file: TSM_subject_noWeight.osim    # inside model_dir
@@ -21,6 +22,7 @@ data:                            # raw data; empty paths select the generated de
   geometry:                      # stage 2 (thesis 4.2)
     sheet: ""            # shoulders.tsv of a real study; empty = generated demo (docs/geometry.md)
     root: ""             # folder the sheet's file columns are relative to (empty = the sheet's folder)
+    demo: false          # a study folder without a sheet: true runs this stage (and verification, cohort, uncertainty) on the demo; false = absent
 
 demo:                            # synthetic demo cohort (used while `data` is empty)
   seed: 20191204                 # seed of every random draw of the demo generator
@@ -174,6 +176,7 @@ magnification:                   # stage 1: radiographic magnification (thesis 4
     max_edge_blur_mm: 0.5        # largest blur (SD) of the edge-profile model [mm]; above: refused (motion)
     min_contrast: 1.5            # smallest step of each edge, in pixel-noise SDs [-]
     min_confidence: 0.5          # below it the image is left to the manual readers [-]
+    enabled: true                # false: the automatic reader does not run (readings must be manual): no autoread.tsv readings, its agreement "not computable" and Fig. 108 says so
 
 plausibility:                    # ranges a clinician accepts; outside them: a recorded exclusion with the value, or an error (docs/reliability.md)
   magnification_pct: [-5.0, 40.0]  # one reading's magnification [%]; outside = reading excluded (e.g. points in mm)
@@ -426,3 +429,6 @@ uncertainty:                     # on demand (target `uncertainty`): each should
   method_error: virtual_surgery  # none: intervals of the annotation noise only | virtual_surgery: + the RMS of the converged virtual surgeries' apparent displacement (results/verification/virtual_surgery.tsv) | sensitivity: + the spread of method_error_analyses about each patient's default (results/sensitivity/<analysis>.tsv) [docs/uncertainty.md]
   coverage_factor: welch_satterthwaite  # k of the reported interval value +- k sqrt(SD_draws^2 + SD_method^2): welch_satterthwaite = Student t at the Welch-Satterthwaite effective degrees of freedom (GUM, JCGM 100:2008, G.4; draws - 1 and the method error's dof) | normal = the normal quantile z [docs/uncertainty.md]
   method_error_analyses: [rotation, nodes]  # with method_error: sensitivity: the analyses whose spread is the method error: settings the method could equally run with (the view grid, the mesh density); not magnification / ratio (forced off the fit) nor sphere_area (bands up to 100 mm, past the head) [-]
+
+study:                           # a study folder's run (docs/own-study.md)
+  active: false                  # true: a stage whose data are not configured is absent from the run and the document, not run on the demo (data.<section>.demo: true asks for the demo); set by the workflow when the working directory holds study.yaml

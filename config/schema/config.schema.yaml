@@ -8,7 +8,7 @@ description: >
 type: object
 additionalProperties: false
 required: [data, demo, magnification, plausibility, figures, geometry, cohort, verification, sensitivity, msk,
-           surgery, report, uncertainty]
+           surgery, report, uncertainty, study]
 properties:
   data:
     type: object
@@ -19,8 +19,9 @@ properties:
       magnification:
         type: object
         additionalProperties: false
-        required: [sheet, images_dir, annotations_dir]
+        required: [sheet, images_dir, annotations_dir, demo]
         properties:
+          demo: {type: boolean, description: "In a study folder (study.yaml) with no sheet: true runs the stage on the generated demo, false leaves it out of the run and the document. Outside a study an empty sheet always selects the demo."}
           sheet:
             type: string
             description: Path of radiographs.tsv (image_id, patient_id, sex, age, height_cm, weight_kg, file, exclude, exclusion_reason); empty = demo.
@@ -159,7 +160,8 @@ properties:
         description: Automatic reading of the implant's edges (rtsa.magnification.autoread, docs/magnification.md).
         required: [magnification_range_pct, body_height_mm, search_width_px, search_angle_step_deg, candidates,
                    profile_step_mm, smoothing_px, ransac_residual_px, ransac_trials, min_edge_length_mm,
-                   max_edge_gap_mm, max_edge_sagitta_px, max_rms_px, max_edge_blur_mm, min_contrast, min_confidence]
+                   max_edge_gap_mm, max_edge_sagitta_px, max_rms_px, max_edge_blur_mm, min_contrast, min_confidence,
+                   enabled]
         properties:
           magnification_range_pct: {type: array, items: {type: number}, minItems: 2, maxItems: 2, description: "Magnifications [%] the width of a candidate edge pair may correspond to."}
           body_height_mm: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 2, maxItems: 2, description: "Lowest and highest humeral body [mm]: the search's band is 0.8 x the lowest; a straight stretch longer than the highest (+5 mm, magnified) is not the body."}
@@ -177,6 +179,7 @@ properties:
           max_edge_blur_mm: {type: number, exclusiveMinimum: 0, description: "Largest blur (SD) of the edge-profile model [mm]; above it the image is refused."}
           min_contrast: {type: number, minimum: 0, description: "Smallest step of each edge in pixel-noise SDs [-]."}
           min_confidence: {type: number, minimum: 0, maximum: 1, description: "Smallest confidence of a reading; below it the image is refused [-]."}
+          enabled: {type: boolean, description: "Run the automatic edge reader. false: no automatic readings (magnification.readings must be manual); its agreement table says 'not computable' and Fig. 108 says so."}
   figures:
     type: object
     additionalProperties: false
@@ -208,6 +211,6 @@ properties:
         items: {type: string, pattern: "^#[0-9a-fA-F]{6}$"}
         description: Colour cycle of the figures' lines and groups (hex RGB).
 patternProperties:
-  "^(plausibility|geometry|cohort|verification|sensitivity|msk|surgery|report|uncertainty)$":
+  "^(plausibility|geometry|cohort|verification|sensitivity|msk|surgery|report|uncertainty|study)$":
     type: object
     description: Section of a later stage, validated by config/schema/<section>.schema.yaml.

@@ -3,7 +3,7 @@ title: data.geometry
 description: Raw data of a real geometry study; an empty sheet selects the generated demo cohort.
 type: object
 additionalProperties: false
-required: [sheet, root]
+required: [sheet, root, demo]
 properties:
   sheet:
     type: string
@@ -11,3 +11,6 @@ properties:
   root:
     type: string
     description: "Folder the sheet's file columns are relative to; empty = the sheet's folder."
+  demo:
+    type: boolean
+    description: "In a study folder (study.yaml) with no sheet: true runs this stage (and verification, cohort statistics, uncertainty) on the generated demo, false leaves them out of the run and the document. Outside a study an empty sheet always selects the demo."

@@ -11,6 +11,8 @@ top and may import any stage).
 
 from __future__ import annotations
 
+from pathlib import Path
+
 DEMO = "results/demo"
 DEMO_MAGNIFICATION = f"{DEMO}/magnification"
 DEMO_MAGNIFICATION_SHEET = f"{DEMO_MAGNIFICATION}/radiographs.tsv"
@@ -31,3 +33,72 @@ def data_path(config, section: str, key: str) -> str:
 def uses_demo(config, section: str) -> bool:
     """The stage reads the generated demo when its real-data sheet is not configured."""
     return data_path(config, section, "sheet") == ""
+
+
+# --------------------------------------------------------------------------- a study folder
+#: the config overlay of a study folder (docs/own-study.md): the Snakefile merges it over
+#: config/config.yaml when the working directory (``--directory``) holds one
+STUDY_FILE = "study.yaml"
+#: stage (= the document's chapter) -> the data section it reads (directly or through the stage below)
+STAGE_DATA = {"magnification": "magnification", "geometry": "geometry", "verification": "geometry",
+              "cohort": "geometry", "uncertainty": "geometry", "centring": "geometry"}
+
+
+def in_study(config) -> bool:
+    """The run is a study's (config study.active, set when the working directory holds study.yaml):
+    a stage without configured data is absent instead of running on the demo."""
+    return bool(config["study"]["active"])
+
+
+def demo_asked(config, section: str) -> bool:
+    """``data.<section>.demo``: the study runs this stage on the generated demo (no data of its own)."""
+    return bool(config["data"][section].get("demo", False))
+
+
+def section_runs(config, section: str) -> bool:
+    """The stage of a data section runs: on its configured data, or on the demo (outside a study
+    always, inside one only with ``data.<section>.demo: true``)."""
+    return not uses_demo(config, section) or not in_study(config) or demo_asked(config, section)
+
+
+def stage_runs(config, stage: str) -> bool:
+    """A stage (chapter id) runs with this configuration as far as its data go (:data:`STAGE_DATA`;
+    stages not listed depend on no demo data: True)."""
+    section = STAGE_DATA.get(stage)
+    return section is None or section_runs(config, section)
+
+
+def absent_stages(config) -> dict[str, str]:
+    """Chapter id -> why it is not in this study (empty outside a study): its data section has
+    no sheet configured and no ``demo: true``."""
+    out = {}
+    for stage, section in STAGE_DATA.items():
+        if not section_runs(config, section):
+            own = f"no data configured (data.{section}.sheet is empty)"
+            out[stage] = own if stage == section else f"it needs the {section} stage, which has {own}"
+    return out
+
+
+def checkout_path(checkout, rel: str) -> str:
+    """A file of the checkout (the workflow's own: config, schemas, captions, the vendored OpenSim
+    data) for the rules: ``rel`` unchanged when the working directory is the checkout (the demo's
+    paths as ever), else the absolute path (a study folder run with ``--directory``)."""
+    checkout = Path(checkout).resolve()
+    if Path.cwd().resolve() == checkout or Path(rel).is_absolute():
+        return str(rel)
+    return str(checkout / rel)
+
+
+#: the defaults of config/config.yaml that name files of the checkout (made absolute in a study folder)
+CHECKOUT_KEYS = (("data", "msk", "model_dir"), ("msk", "muscle_table"), ("msk", "segment_table"))
+
+
+def resolve_checkout_defaults(config, checkout) -> None:
+    """Make the defaults' relative paths of checkout files (:data:`CHECKOUT_KEYS`) absolute, before a
+    study's overlay is merged (whose own relative paths stay relative to the study folder)."""
+    for keys in CHECKOUT_KEYS:
+        node = config
+        for k in keys[:-1]:
+            node = node[k]
+        if node[keys[-1]]:
+            node[keys[-1]] = checkout_path(checkout, node[keys[-1]])

@@ -31,4 +31,6 @@ rule cohort_statistics:
         "../scripts/cohort_statistics.py"
 
 
-register(outputs=COHORT.outputs(config))
+# a study without geometry data (and no data.geometry.demo) leaves the stage out (rtsa.source)
+if data_source.stage_runs(config, "cohort"):
+    register(outputs=COHORT.outputs(config))

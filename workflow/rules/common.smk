@@ -23,6 +23,12 @@ from rtsa.verification import drawn_ids
 from rtsa.verification import targets as verification_targets
 
 
+def checkout(rel):
+    """A file of the checkout (config, schemas, captions, texts): as written in the checkout, absolute
+    when the working directory is a study folder (`--directory`; rtsa.source.checkout_path)."""
+    return data_source.checkout_path(workflow.basedir, rel)
+
+
 # How every job that runs the geometry method runs it (stages 2 and 3, the uncertainty refits):
 # built once, passed the same way by every such rule (`**GEOMETRY_RUN.params()`, its statistics input).
 GEOMETRY_RUN = geometry_targets.geometry_run(config)

@@ -153,4 +153,6 @@ rule geometry_gallery:
         "../scripts/geometry_gallery.py"
 
 
-register(outputs=GEO.outputs(config), raw=GEO.raw_inputs(config))
+# a study without geometry data (and no data.geometry.demo) leaves the stage out (rtsa.source)
+if data_source.stage_runs(config, "geometry"):
+    register(outputs=GEO.outputs(config), raw=GEO.raw_inputs(config))

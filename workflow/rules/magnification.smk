@@ -37,7 +37,8 @@ rule magnification_measure:
         sheet=MAG_IN["sheet"],
         images=MAG_IN["images"],
         annotations=MAG_IN["annotations"],
-        auto_annotations=MAG.AUTO_ANNOTATIONS,
+        # the automatic reader's annotations, unless it is switched off (magnification.autoread.enabled)
+        **MAG.auto_inputs(config),
     output:
         per_image=MAG.PER_IMAGE,
         exclusions=MAG.EXCLUSIONS,
@@ -97,6 +98,7 @@ rule magnification_agreement_auto:
     params:
         main_observer=MAG_CFG["main_observer"],
         auto_observer=MAG_CFG["auto_observer"],
+        auto_enabled=MAG.autoread_enabled(config),
     localrule: True
     threads: 1
     resources:
@@ -159,7 +161,9 @@ rule magnification_validation:
         "../scripts/magnification_validation.py"
 
 
-register(
-    outputs=MAG.outputs(config),
-    raw=[MAG_IN["sheet"], MAG_IN["images"], MAG_IN["annotations"]],
-)
+# a study without magnification data (and no data.magnification.demo) leaves the stage out
+if data_source.stage_runs(config, "magnification"):
+    register(
+        outputs=MAG.outputs(config),
+        raw=[MAG_IN["sheet"], MAG_IN["images"], MAG_IN["annotations"]],
+    )

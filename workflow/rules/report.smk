@@ -6,10 +6,10 @@ REPORT = report_targets
 rule report:
     input:
         outputs=stage_outputs(),
-        spec=REPORT.SPEC,
+        spec=checkout(REPORT.SPEC),
         # the page layout lives in the installed package; a change to it rebuilds the document
         template=REPORT.TEMPLATE,
-        captions=REPORT.captions(),
+        captions=REPORT.captions(checkout(".")),
     output:
         html=REPORT.HTML,
         # every raw input file's SHA-256 and size (the document summarises them per folder)
@@ -20,6 +20,12 @@ rule report:
         raw=raw_inputs(),
         figures=figure_stems(),
         chapter_figures=REPORT.chapter_figures(config),
+        # the workflow's own files (a study folder's run reads them from the checkout)
+        report_dir=checkout(figure_registry.CAPTIONS),
+        schema_dir=checkout("config/schema"),
+        checkout=checkout("."),
+        # a study's stages without data: chapter id -> why it is not in this study
+        absent=data_source.absent_stages(config),
     threads: RES.REPORT_THREADS
     resources:
         mem_mb=RES.MEM_XLARGE_MB,

@@ -125,4 +125,6 @@ rule uncertainty_validation:
         "../scripts/uncertainty_validation.py"
 
 
-register(outputs=UNC.all_outputs(config))
+# a study without geometry data (and no data.geometry.demo) leaves the stage out (rtsa.source)
+if data_source.stage_runs(config, "uncertainty"):
+    register(outputs=UNC.all_outputs(config))

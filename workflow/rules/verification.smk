@@ -270,4 +270,6 @@ rule centring_table:
         "../scripts/centring_table.py"
 
 
-register(outputs=VER.all_outputs(config))
+# a study without geometry data (and no data.geometry.demo) leaves the stage out (rtsa.source)
+if data_source.stage_runs(config, "verification"):
+    register(outputs=VER.all_outputs(config))

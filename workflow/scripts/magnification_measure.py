@@ -6,7 +6,7 @@ with logged(snakemake.log[0]) as log:
     sheet, per_image, exclusions = measure_study(
         snakemake.input.sheet,
         p.images_root,
-        [snakemake.input.annotations, snakemake.input.auto_annotations],
+        [snakemake.input.annotations, *([snakemake.input.auto_annotations] if "auto_annotations" in snakemake.input.keys() else [])],
         true_diameter_mm=p.true_diameter_mm,
         spacing_tag=p.spacing_tag,
         spacing_fallback=p.spacing_fallback,

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import textwrap
+
 import numpy as np
 import pandas as pd
 from scipy import stats
@@ -62,7 +64,14 @@ def fig72_regression(cohort: pd.DataFrame, statistics: pd.DataFrame, lines: pd.D
 def fig108_auto_bland_altman(per_image: pd.DataFrame, agreement: pd.DataFrame, main_observer: str,
                              auto_observer: str, stem, style=None):
     """Bland-Altman plots of the automatic reading: against the main observer (every image both
-    read) and against the independent observers' mean (the images they all read)."""
+    read) and against the independent observers' mean (the images they all read). Without an
+    agreement (the table's one row says why it is not computable): a figure that says so."""
+    if "bland_altman_auto_main" not in set(agreement["name"]):
+        fig, ax = new_figure(style, 1, 1, aspect=0.25)
+        why = str(agreement["sentence"].iloc[0]) if len(agreement) else "Agreement of the automatic reading not computable."
+        ax.text(0.5, 0.5, "\n".join(textwrap.wrap(why, 90)), ha="center", va="center", transform=ax.transAxes)
+        ax.set_axis_off()
+        return save(fig, stem, style)
     fig, axes = new_figure(style, 1, 2, aspect=0.42, sharey=True)
     wide = per_image.pivot_table(index="image_id", columns="observer", values="magnification_pct")
     independent = [o for o in wide.columns if o not in (main_observer, auto_observer)]

@@ -23,8 +23,9 @@ from __future__ import annotations
 
 import importlib
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
+from rtsa import source
 from rtsa.cohort import targets as cohort
 from rtsa.io import Table
 from rtsa.magnification import targets as magnification
@@ -190,6 +191,8 @@ def figures(config) -> list[Figure]:
     numbers = [f.number for f in out]
     if len(set(numbers)) != len(numbers):
         raise ValueError(f"figure numbers declared twice: {sorted({n for n in numbers if numbers.count(n) > 1})}")
+    # a study's stage without data (rtsa.source.stage_runs) has no figures in `all`
+    out = [f if source.stage_runs(config, f.stage) else replace(f, enabled=False) for f in out]
     return sorted(out, key=lambda f: f.number)
 
 

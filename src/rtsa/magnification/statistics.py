@@ -121,8 +121,23 @@ def icc_table(per_image: pd.DataFrame, main_observer: str, include_main: bool,
     data = per_image[per_image.image_id.isin(subset)]
     if not include_main:
         data = data[data.observer != main_observer]
-    res = icc21(data, "image_id", "observer", "magnification_pct")
     who = "including" if include_main else "not including"
+    cols = ["name", "icc", "ci_low", "ci_high", "F", "df1", "df2", "p", "n_targets", "n_raters", "raters",
+            "main_observer_included", "sentence"]
+    raters = sorted(data["observer"].unique())
+    reason = (f"fewer than two observers read the same radiographs (observers {who} the main observer: "
+              f"{', '.join(raters) or 'none'})") if len(raters) < 2 else ""
+    if not reason:
+        try:
+            res = icc21(data, "image_id", "observer", "magnification_pct")
+        except ValueError as exc:  # too few radiographs read by every observer
+            reason = str(exc)
+    if reason:
+        return pd.DataFrame([{"name": "icc_2_1", "n_targets": int(data["image_id"].nunique()),
+                              "n_raters": len(raters), "raters": ",".join(raters),
+                              "main_observer_included": bool(include_main),
+                              "sentence": f"Inter-observer agreement (ICC(2,1)) not computable: {reason}."}]
+                            ).reindex(columns=cols)
     res.update({
         "name": "icc_2_1",
         "main_observer_included": bool(include_main),
@@ -131,8 +146,6 @@ def icc_table(per_image: pd.DataFrame, main_observer: str, include_main: bool,
                     f"confidence interval {s.num(res['ci_low'], 3)}-{s.num(res['ci_high'], 3)}; "
                     f"{res['n_raters']} observers, {who} the main observer, {res['n_targets']} radiographs).",
     })
-    cols = ["name", "icc", "ci_low", "ci_high", "F", "df1", "df2", "p", "n_targets", "n_raters", "raters",
-            "main_observer_included", "sentence"]
     return pd.DataFrame([res])[cols]
 
 
@@ -163,12 +176,15 @@ def bland_altman(a, b) -> dict:
     return {"n_targets": len(d), "bias": bias, "sd": sd, "loa_low": bias - 1.96 * sd, "loa_high": bias + 1.96 * sd}
 
 
-def auto_agreement_table(per_image: pd.DataFrame, main_observer: str, auto_observer: str) -> pd.DataFrame:
+def auto_agreement_table(per_image: pd.DataFrame, main_observer: str, auto_observer: str,
+                         auto_enabled: bool = True) -> pd.DataFrame:
     """Agreement of the automatic reading with the observers, in percentage points of M.
 
     Rows: ICC(2,1) of main and auto (every image both read); ICC(2,1) of the independent
     observers without and with auto as one more rater (the images all of them read);
-    Bland-Altman of auto - main and of auto - the independent observers' mean."""
+    Bland-Altman of auto - main and of auto - the independent observers' mean. Without automatic
+    readings (the reader switched off, ``auto_enabled`` false, or no film read) or without the main
+    observer's, one row ``auto_agreement`` whose sentence says why it is not computable."""
     wide = per_image.pivot_table(index="image_id", columns="observer", values="magnification_pct")
     independent = sorted(o for o in wide.columns if o not in (main_observer, auto_observer))
     rows = []
@@ -192,8 +208,20 @@ def auto_agreement_table(per_image: pd.DataFrame, main_observer: str, auto_obser
                                  f"points on average (limits of agreement {s.num(r['loa_low'], 3)} to "
                                  f"{s.num(r['loa_high'], 3)}, n = {r['n_targets']})."})
 
-    if auto_observer not in wide.columns:
-        raise ValueError(f"no reading of the automatic observer '{auto_observer}' in the per-image table")
+    cols = ["name", "raters", "n_targets", "n_raters", "icc", "ci_low", "ci_high", "bias", "sd", "loa_low",
+            "loa_high", "sentence"]
+    both = (wide[[auto_observer, main_observer]].dropna() if {auto_observer, main_observer} <= set(wide.columns)
+            else wide.iloc[:0])
+    reason = ("the automatic reader is switched off (magnification.autoread.enabled: false)" if not auto_enabled
+              else f"the automatic reader read none of the films ('{auto_observer}' has no reading; "
+                   f"results/magnification/autoread.tsv gives each refusal's reason)" if auto_observer not in wide.columns
+              else f"the main observer '{main_observer}' has no reading" if main_observer not in wide.columns
+              else f"fewer than two radiographs read by both the automatic reader and the main observer "
+                   f"({len(both)})" if len(both) < 2 else "")
+    if reason:
+        return pd.DataFrame([{"name": "auto_agreement", "raters": f"{auto_observer},{main_observer}",
+                              "n_targets": len(both), "sentence": f"Agreement of the automatic reading not "
+                                                                  f"computable: {reason}."}]).reindex(columns=cols)
     icc_row("icc_auto_main", [main_observer, auto_observer], "between the automatic reading and the main observer")
     if len(independent) >= 2:
         icc_row("icc_independent", independent, "between the independent observers")
@@ -205,8 +233,6 @@ def auto_agreement_table(per_image: pd.DataFrame, main_observer: str, auto_obser
         mean_ind = wide[independent].dropna().mean(axis=1).reindex(wide.index)
         ba_row("bland_altman_auto_independent", wide[auto_observer], mean_ind,
                (f"{auto_observer}-mean({','.join(independent)})", "the independent observers' mean"))
-    cols = ["name", "raters", "n_targets", "n_raters", "icc", "ci_low", "ci_high", "bias", "sd", "loa_low",
-            "loa_high", "sentence"]
     return pd.DataFrame(rows).reindex(columns=cols)
 
 

@@ -73,7 +73,28 @@ def images_root(config, sheet: str, images: str) -> str:
     return str(Path(sheet).parent) if source.uses_demo(config, "magnification") else images
 
 
+def autoread_enabled(config) -> bool:
+    """The automatic edge reader runs (magnification.autoread.enabled)."""
+    return bool(config["magnification"]["autoread"]["enabled"])
+
+
+def auto_inputs(config) -> dict[str, str]:
+    """The measure rule's automatic annotations: none while the reader is switched off."""
+    return {"auto_annotations": AUTO_ANNOTATIONS} if autoread_enabled(config) else {}
+
+
+def config_problems(config) -> list[str]:
+    """Settings of the stage that cannot work together (rtsa.configcheck)."""
+    m = config["magnification"]
+    if not autoread_enabled(config) and m["readings"] != "manual":
+        return [f"config magnification.readings = {m['readings']!r} needs the automatic reader, but "
+                f"magnification.autoread.enabled is false (set readings: manual, or enabled: true)"]
+    return []
+
+
 def outputs(config) -> list[str]:
-    """The stage's tables in `all` (the validation against the ground truth on the demo only)."""
-    out = [PER_IMAGE, COHORT, EXCLUSIONS, ICC, STATISTICS, AUTOREAD, AGREEMENT_AUTO]
+    """The stage's tables in `all` (the validation against the ground truth on the demo only; the
+    automatic reader's table only while it runs)."""
+    out = [PER_IMAGE, COHORT, EXCLUSIONS, ICC, STATISTICS] + ([AUTOREAD] if autoread_enabled(config) else []) \
+        + [AGREEMENT_AUTO]
     return out + ([VALIDATION, VALIDATION_CONDITIONS] if source.uses_demo(config, "magnification") else [])

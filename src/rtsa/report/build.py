@@ -15,11 +15,13 @@ from rtsa.report.document import ImageCopies, build_page, render, table_html
 
 
 def collect_provenance(config: Mapping, *, root: str | Path, raw_inputs: Iterable[str | Path],
-                       depth: int, benchmarks: str | Path = "benchmarks", inputs_link: str = "") -> dict:
+                       depth: int, benchmarks: str | Path = "benchmarks", inputs_link: str = "",
+                       checkout: str | Path | None = None) -> dict:
     """Provenance of the build. The raw inputs are shown per folder (``depth`` levels below each
     registered raw-input folder, config ``report.raw_inputs_depth``; files, size, combined
     digest); the per-file list is ``inputs_table``, written beside the document
-    (``inputs_link``, relative to it)."""
+    (``inputs_link``, relative to it). The commit is the ``checkout``'s (default ``root``: a study
+    folder's run gives the checkout it ran from)."""
     root = Path(root)
     inputs = prov.raw_input_checksums(raw_inputs, root=root, depth=depth)
     folders = prov.summarise_by_folder(inputs)
@@ -28,7 +30,7 @@ def collect_provenance(config: Mapping, *, root: str | Path, raw_inputs: Iterabl
                 if len(times) else times)
     total = float(times["seconds"].sum()) if len(times) else 0.0
     return {
-        "git": prov.git_state(root),
+        "git": prov.git_state(checkout or root),
         "config_sha256": prov.config_hash(config),
         "date": prov.now_utc(),
         "run_time": f"{total:.1f} s summed over {len(times)} jobs (benchmark files); wall time is lower with parallel jobs",
@@ -47,14 +49,16 @@ def build_report(spec_path: str | Path, config: Mapping, *, root: str | Path, re
                  schema_dir: str | Path, raw_inputs: Iterable[str | Path], html_path: str | Path,
                  inputs_tsv: str | Path, pdf_path: str | Path | None = None, expected_figures: Iterable[str] | None = None,
                  registered: Iterable[str] | None = None, chapter_figures: Mapping | None = None,
-                 workers: int = 1, log=None) -> list[str]:
+                 workers: int = 1, log=None, checkout: str | Path | None = None,
+                 absent: Mapping | None = None) -> list[str]:
     start = time.perf_counter()
     spec = yaml.safe_load(Path(spec_path).read_text())
     html_path = Path(html_path)
 
     def provenance() -> dict:
         out = collect_provenance(config, root=root, raw_inputs=raw_inputs, depth=int(config["report"]["raw_inputs_depth"]),
-                                 inputs_link=Path(os.path.relpath(inputs_tsv, html_path.parent)).as_posix())
+                                 inputs_link=Path(os.path.relpath(inputs_tsv, html_path.parent)).as_posix(),
+                                 checkout=checkout)
         # the per-file checksums: the reproducibility record (the document shows them per folder)
         targets.RAW_INPUTS.write(out["inputs_table"], inputs_tsv)
         return out
@@ -65,7 +69,7 @@ def build_report(spec_path: str | Path, config: Mapping, *, root: str | Path, re
     try:
         page, _ = build_page(spec, config, root=root, report_dir=report_dir, schema_dir=schema_dir,
                              provenance=provenance, expected_figures=expected_figures, registered=registered,
-                             chapter_figures=chapter_figures, copies=copies)
+                             chapter_figures=chapter_figures, copies=copies, absent=absent)
         # the PDF is written inside render (while the HTML's image copies are made)
         page = render(page, copies, pdf_path=pdf_path)
     finally:

@@ -521,6 +521,13 @@ def flow_block(ctx: Context, spec: Mapping) -> dict:
     return out
 
 
+def absent_block(chapter: Mapping, why: str) -> dict:
+    """A chapter of a stage that is not in this study: its title and why (no data configured)."""
+    return {"id": chapter["id"], "title": chapter["title"], "thesis": chapter.get("thesis", ""),
+            "missing": f"Not in this study: {why}.", "method": "", "parameters": [], "flows": [], "sentences": [],
+            "tables": [], "figures": [], "gallery": []}
+
+
 def chapter_block(ctx: Context, chapter: Mapping, figures_dir: str) -> dict:
     out = {"id": chapter["id"], "title": chapter["title"], "thesis": chapter.get("thesis", ""), "missing": None,
            "method": "", "parameters": [], "flows": [], "sentences": [], "tables": [], "figures": [], "gallery": []}
@@ -598,7 +605,8 @@ def build_html(spec: Mapping, config: Mapping, *, workers: int = 1, **kw) -> str
 def build_page(spec: Mapping, config: Mapping, *, root: str | Path, report_dir: str | Path,
                schema_dir: str | Path, provenance, figures_dir: str = figure_registry.FIGURES,
                expected_figures=None, registered=None, chapter_figures=None,
-               copies: ImageCopies | None = None, tables: Mapping | None = None) -> tuple[str, list]:
+               copies: ImageCopies | None = None, tables: Mapping | None = None,
+               absent: Mapping | None = None) -> tuple[str, list]:
     """The document, its images as placeholders, and the images' (PNG, width) list
     (:func:`render` fills them in). A chapter's figures are
     ``chapter_figures[chapter id]`` (the figure registry's stems of that stage), else the
@@ -606,7 +614,8 @@ def build_page(spec: Mapping, config: Mapping, *, root: str | Path, report_dir: 
     returns it (called once the chapters are built, so its work overlaps the image copies');
     ``copies``: an empty :class:`ImageCopies`, fed the page's images as they are met; ``tables``:
     the table names of the spec (name -> :class:`rtsa.io.Table`, default every stage's,
-    :func:`rtsa.report.tables.contracts`)."""
+    :func:`rtsa.report.tables.contracts`); ``absent``: chapter id -> why the stage is not in this
+    study (rtsa.source.absent_stages), stated in place of the chapter."""
     if copies is not None and copies.items:
         raise ValueError("build_page: the ImageCopies given already hold images")
     ctx = Context(config=config, root=Path(root), report_dir=Path(report_dir), schema_dir=Path(schema_dir),
@@ -615,7 +624,9 @@ def build_page(spec: Mapping, config: Mapping, *, root: str | Path, report_dir: 
                   registered=None if registered is None else {Path(r).as_posix() for r in registered})
     chapter_figures = dict(chapter_figures or {})
     # a chapter with `when: <config key>` is in the document only while that setting is true
-    chapters = [chapter_block(ctx, {**ch, "figures": chapter_figures.get(ch["id"], ch.get("figures", []))}, figures_dir)
+    absent = dict(absent or {})
+    chapters = [absent_block(ch, absent[ch["id"]]) if ch["id"] in absent else
+                chapter_block(ctx, {**ch, "figures": chapter_figures.get(ch["id"], ch.get("figures", []))}, figures_dir)
                 for ch in spec["chapters"] if not ch.get("when") or cfg_value(config, ch["when"])]
     # every figure the workflow made appears: those no chapter lists go to a last chapter
     made = sorted({p.stem for p in ctx.path(figures_dir).glob("*.png")}) if ctx.path(figures_dir).is_dir() else []

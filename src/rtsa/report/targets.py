@@ -31,11 +31,12 @@ TEMPLATES = Path(__file__).with_name("templates")
 TEMPLATE = str(TEMPLATES / "dissertation.html.j2")
 
 
-def captions() -> list[str]:
-    """Every caption file of the figures and tables (rtsa.figures.registry.CAPTIONS), sorted."""
+def captions(checkout: str | Path = ".") -> list[str]:
+    """Every caption file of the figures and tables (rtsa.figures.registry.CAPTIONS below the
+    ``checkout``, as given: relative in the checkout, absolute from a study folder), sorted."""
     from rtsa.figures import registry
 
-    return sorted(str(p) for p in Path(registry.CAPTIONS).glob("*.rst"))
+    return sorted(str(p) for p in (Path(checkout) / registry.CAPTIONS).glob("*.rst"))
 
 
 def chapter_figures(config) -> dict[str, list[str]]:

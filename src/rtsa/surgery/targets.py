@@ -6,6 +6,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from rtsa import source
 from rtsa.io import BOOL, BOOL_OR_BLANK, FLOAT, INT, NUMBER, STR, Table
 from rtsa.cohort import targets as cohort_targets
 from rtsa.msk import ABDUCTION, ACTIVE, MODES
@@ -92,7 +93,8 @@ def statistics_input(config) -> list[str]:
     if par["source"] == "fixed":
         return []
     path = par["statistics"]
-    if par["source"] == "cohort" or path == cohort_targets.STATISTICS or Path(path).exists():
+    cohort_runs = source.stage_runs(config, "cohort")  # a study without geometry data: no cohort stage
+    if par["source"] == "cohort" or (path == cohort_targets.STATISTICS and cohort_runs) or Path(path).exists():
         return [path]
     return []
 
