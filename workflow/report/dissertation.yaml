@@ -31,9 +31,10 @@ chapters:
       ``{{ cfg("magnification.spacing_tag") }}``, and the magnification factor computed as
       M = (measured / true - 1) x 100 %. Edges more than {{ cfg("magnification.max_edge_angle_deg") }} deg
       from parallel, or with fewer than {{ cfg("magnification.min_points_per_edge") }} points, were
-      excluded. Inter-observer agreement is the ICC(2,1) over the
+      excluded. {% set icc = value("magnification.ICC", "icc", name="icc_2_1") %}{% if icc == icc %}Inter-observer agreement is the ICC(2,1) over the
       {{ value("magnification.ICC", "n_targets", name="icc_2_1") }} radiographs read by
-      {{ value("magnification.ICC", "n_raters", name="icc_2_1") }} observers. The cohort
+      {{ value("magnification.ICC", "n_raters", name="icc_2_1") }} observers.{% else %}Inter-observer
+      agreement (ICC(2,1)) was not computable (the agreement table says why).{% endif %} The cohort
       analysis uses the main observer's readings; tests at alpha = {{ cfg("magnification.alpha") }}.
     parameters:
       - magnification.true_diameter_mm
@@ -75,7 +76,7 @@ chapters:
         where: {row: summary}
         columns: [observer, n, mean_error_pct, sd_error_pct, mae_pct, max_abs_error_pct]
       - title: "Validation of the automatic reading by imaging condition on the demo films: films readable and read, error of the readings [percentage points], films unreadable on purpose and refused"
-        file: results/magnification/validation_conditions.tsv
+        file: magnification.VALIDATION_CONDITIONS
         optional: true
         columns: [condition, level, n_readable, n_read, read_fraction, mean_error_pct, mae_pct, max_abs_error_pct, n_unreadable, n_unreadable_refused, n_refused_without_reason]
 

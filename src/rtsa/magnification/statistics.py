@@ -125,8 +125,10 @@ def icc_table(per_image: pd.DataFrame, main_observer: str, include_main: bool,
     cols = ["name", "icc", "ci_low", "ci_high", "F", "df1", "df2", "p", "n_targets", "n_raters", "raters",
             "main_observer_included", "sentence"]
     raters = sorted(data["observer"].unique())
-    reason = (f"fewer than two observers read the same radiographs (observers {who} the main observer: "
-              f"{', '.join(raters) or 'none'})") if len(raters) < 2 else ""
+    reason = (f"fewer than two observers read the same radiographs (observers besides the main observer "
+              f"'{main_observer}': {', '.join(sorted(others['observer'].unique())) or 'none'}; the main observer "
+              f"{'joins' if include_main else 'does not join'} the ICC, magnification.icc_include_main_observer)"
+              ) if len(raters) < 2 else ""
     if not reason:
         try:
             res = icc21(data, "image_id", "observer", "magnification_pct")

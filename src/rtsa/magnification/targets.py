@@ -43,8 +43,8 @@ VALIDATION_CONDITIONS = Table(f"{DIR}/validation_conditions.tsv", "demo only: th
 # the detector's result per image (read or refused, why)
 AUTOREAD = Table(f"{DIR}/autoread.tsv", "radiograph the automatic edge reader read or refused (why)", {
     "image_id": STR, "status": STR, "confidence": FLOAT, "diameter_px": FLOAT, "edge_angle_deg": FLOAT, "rms_px": FLOAT,
-    "stretch_mm": FLOAT, "inlier_fraction": FLOAT, "n_lateral": INT, "n_medial": INT, "n_candidates": INT,
-    "profile_model": BOOL, "seconds": FLOAT, "reason": STR})
+    "stretch_mm": FLOAT, "inlier_fraction": FLOAT, "contrast": FLOAT, "edge_blur_mm": FLOAT, "n_lateral": INT,
+    "n_medial": INT, "n_candidates": INT, "candidate": INT, "profile_model": BOOL, "seconds": FLOAT, "reason": STR})
 AUTO_ANNOTATIONS = f"{DIR}/auto_annotations"  # <image_id>/<auto_observer>.csv of the images read
 # ICC and Bland-Altman of the automatic reading
 AGREEMENT_AUTO = Table(f"{DIR}/agreement_auto.tsv", "agreement of the automatic reading with the observers (ICC or "
