@@ -17,11 +17,15 @@ min_version("9.0")
 configfile: data_source.checkout_path(workflow.basedir, "config/config.yaml")
 
 
+# The defaults' files of the checkout (the OpenSim model, Tab. 9 and 10) stay the checkout's when
+# the working directory is another folder (unchanged in the checkout).
+data_source.resolve_checkout_defaults(config, workflow.basedir)
+
+
 # A study folder: its study.yaml is merged over the defaults (its relative paths are the study
-# folder's; the defaults' own files, e.g. the OpenSim model, stay the checkout's), and a stage
-# whose data it does not configure is absent, not run on the demo (rtsa.source.in_study).
+# folder's), and a stage whose data it does not configure is absent, not run on the demo
+# (rtsa.source.in_study).
 if Path(data_source.STUDY_FILE).is_file():
-    data_source.resolve_checkout_defaults(config, workflow.basedir)
 
     configfile: data_source.STUDY_FILE
 
@@ -80,3 +84,14 @@ rule centring:
 rule uncertainty:
     input:
         figure_registry.on_demand_target(config, "uncertainty", uncertainty_targets.outputs(config)),
+
+
+# the data checked, no analysis: the config check (at start), then the magnification readings and
+# their exclusions and the checked geometry sheet, of the stages this configuration runs
+# (docs/own-study.md: a study's first command)
+rule check:
+    input:
+        [magnification_targets.PER_IMAGE, magnification_targets.EXCLUSIONS]
+        if data_source.stage_runs(config, "magnification")
+        else [],
+        [geometry_targets.SHEET] if data_source.stage_runs(config, "geometry") else [],

@@ -21,9 +21,8 @@ rule report:
         figures=figure_stems(),
         chapter_figures=REPORT.chapter_figures(config),
         # the workflow's own files (a study folder's run reads them from the checkout)
-        report_dir=checkout(figure_registry.CAPTIONS),
+        report_dir=lambda wc, input: str(Path(input.spec).parent),  # the captions' folder
         schema_dir=checkout("config/schema"),
-        checkout=checkout("."),
         # a study's stages without data: chapter id -> why it is not in this study
         absent=data_source.absent_stages(config),
     threads: RES.REPORT_THREADS

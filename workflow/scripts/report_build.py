@@ -1,3 +1,5 @@
+from pathlib import Path
+
 from rtsa.report import build_report
 from rtsa.runlog import logged
 
@@ -8,7 +10,7 @@ with logged(snakemake.log[0]) as log:
         root=".",
         report_dir=snakemake.params.report_dir,
         schema_dir=snakemake.params.schema_dir,
-        checkout=snakemake.params.checkout,
+        checkout=Path(snakemake.scriptdir).parents[1],  # the commit of the checkout, also from a study folder
         absent=snakemake.params.absent,
         raw_inputs=snakemake.params.raw,
         html_path=snakemake.output.html,

@@ -36,18 +36,20 @@ def patient_labels(n: int) -> list[str]:
     return out
 
 
-def choose_shoulders(sheet: pd.DataFrame, n: int, seed: int, *, path=None) -> pd.DataFrame:
+def choose_shoulders(sheet: pd.DataFrame, n: int, seed: int, *, path=None, key: str = "") -> pd.DataFrame:
     """Seeded draw of ``n`` included shoulders of the geometry sheet (see module doc).
 
     ``sheet`` is :func:`rtsa.geometry.pipeline.read_shoulder_sheet`'s frame (column ``excluded``);
-    a sheet without that column counts every row as included.
+    a sheet without that column counts every row as included. ``key``: the config key of ``n``,
+    named by the error of too small a sheet.
     """
     if n < 1:
         raise ValueError(f"number of shoulders to draw must be >= 1, got {n}")
     inc = sheet[~sheet["excluded"].astype(bool)] if "excluded" in sheet else sheet
     inc = inc.sort_values("shoulder_id", kind="stable").reset_index(drop=True)
     if len(inc) < n:
-        raise InputDataError(path, f"{len(inc)} included shoulder(s) in the sheet, {n} needed for the draw")
+        where = f" (config {key} = {n}: at most {len(inc)} with this sheet)" if key else ""
+        raise InputDataError(path, f"{len(inc)} included shoulder(s) in the sheet, {n} needed for the draw{where}")
     idx = np.random.default_rng(int(seed)).choice(len(inc), size=int(n), replace=False)
     chosen = inc.iloc[idx].reset_index(drop=True)
     out = pd.DataFrame({
@@ -68,8 +70,8 @@ def read_sheet(path):
     return read_shoulder_sheet(path)
 
 
-def select_job(sheet_path, n: int, seed: int) -> pd.DataFrame:
-    return choose_shoulders(read_sheet(sheet_path), int(n), int(seed), path=sheet_path)
+def select_job(sheet_path, n: int, seed: int, key: str = "") -> pd.DataFrame:
+    return choose_shoulders(read_sheet(sheet_path), int(n), int(seed), path=sheet_path, key=key)
 
 
 def sheet_row(sheet_path, shoulder_id: str) -> dict:

@@ -119,3 +119,28 @@ def all_outputs(config) -> list[str]:
     """What `all` builds of this stage: :func:`outputs`, and the centring analysis's tables with
     sensitivity.centring_in_document (on the demo)."""
     return outputs(config) + (centring_outputs(config) if centring_in_document(config) else [])
+
+
+def config_problems(config) -> list[str]:
+    """The seeded draws against the configured geometry sheet, at start (rtsa.configcheck): a draw
+    larger than the sheet's included shoulders (rows not marked ``exclude``) names its config key.
+    The demo's sheet is written by the run, and an unreadable sheet is the geometry stage's error."""
+    if source.uses_demo(config, "geometry") or not source.section_runs(config, "geometry"):
+        return []
+    from pathlib import Path
+
+    from rtsa.geometry import read_shoulder_sheet
+
+    sheet = source.data_path(config, "geometry", "sheet")
+    if not Path(sheet).is_file():
+        return []
+    try:
+        df = read_shoulder_sheet(sheet)
+    except Exception:  # noqa: BLE001 - the geometry stage reports a bad sheet with its own message
+        return []
+    included = int((~df["excluded"].astype(bool)).sum()) if "excluded" in df else len(df)
+    draws = [("verification.n_shoulders", config["verification"]["n_shoulders"])]
+    if analyses(config):
+        draws.append(("sensitivity.n_shoulders", config["sensitivity"]["n_shoulders"]))
+    return [f"config {key} = {n}: the geometry sheet {sheet} has {included} included shoulder(s); the draw "
+            f"needs at most that many (set {key}: {included} or fewer)" for key, n in draws if n > included]
