@@ -102,3 +102,14 @@ def raw_inputs(config) -> list[str]:
 def gallery_patterns(config) -> list[str]:
     """The gallery's files in `snakemake --report`: one per shoulder and format (config figures.formats)."""
     return [f"{{shoulder}}.{fmt}" for fmt in config["figures"]["formats"]]
+
+
+def config_problems(config) -> list[str]:
+    """A study's geometry stage without its magnification stage needs its own scan range
+    (geometry.magnification_range_pct): the empty default takes the magnification study's observed
+    range, which such a study does not have (and the demo's is not the study's)."""
+    if (source.section_runs(config, "geometry") and not source.section_runs(config, "magnification")
+            and not config["geometry"]["magnification_range_pct"]):
+        return ["config geometry.magnification_range_pct = []: the observed range of the magnification stage, "
+                "which this study does not run (no data.magnification.sheet): set the scan range, e.g. [5.0, 21.0]"]
+    return []
