@@ -23,7 +23,7 @@ TESTS = ROOT / "tests"
 SCHEMA_DIR = ROOT / "config" / "schema"
 # Target rules that only collect the outputs of other rules: no job runs for them, so they have
 # no log and no benchmark. Any other rule without shell/script/run must be listed here.
-COLLECTORS = {"all", "figures", "uncertainty", "centring"}
+COLLECTORS = {"all", "figures", "uncertainty", "centring", "check"}
 # The one lint the project accepts: a pinned pip environment replaces per-rule conda
 # environments (README "Conventions").
 CONDA_LINT = "Specify a conda environment or container for each rule."
