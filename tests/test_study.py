@@ -10,13 +10,14 @@ import shutil
 import subprocess
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import pytest
 import yaml
 
 from conftest import ROOT, SNAKEMAKE, load_config
 from rtsa import source
-from rtsa.magnification.statistics import auto_agreement_table, icc_table
+from rtsa.magnification.statistics import auto_agreement_table, icc_table, study_statistics
 
 TEMPLATE = "studies/template"
 
@@ -135,6 +136,42 @@ def test_the_document_states_an_absent_stage():
                          "no data configured (data.geometry.sheet is empty)")
     assert block["missing"] == "Not in this study: no data configured (data.geometry.sheet is empty)."
     assert not block["tables"] and not block["figures"]
+
+
+# --------------------------------------------------------------------------- small samples
+def test_shapiro_wilk_words_no_evidence_not_normality():
+    from rtsa.stats import shapiro_wilk
+    from rtsa.stats.sentences import normality
+
+    words = normality(shapiro_wilk([10.1, 11.9, 12.4, 13.0]), 0.05)
+    assert words.startswith("showed no evidence against normality (Shapiro-Wilk W = ") and words.endswith("n = 4)")
+    assert "normally distributed" not in words
+    assert normality(shapiro_wilk([1.0, 2.0]), 0.05) == ("was not tested for normality (Shapiro-Wilk needs at "
+                                                         "least 3 values, n = 2)")
+
+
+def test_a_constant_predictor_is_not_tested():
+    from rtsa.cohort.statistics import pearson_rows
+
+    cfg = load_config()["cohort"]
+    cohort = pd.DataFrame({"age_years": [70.0] * 4, "prolongation_axial_mm": [10.0, 12.0, 15.0, 11.0]})
+    row = pearson_rows(cohort, "prolongation_axial_mm", ["age_years"], cfg)[0]
+    assert "not tested: age is constant" in row["sentence"]
+    assert not np.isinf(row.get("statistic", np.nan)) and pd.isna(row.get("p", np.nan))
+
+
+def test_the_magnification_statistics_of_a_constant_weight_say_not_tested():
+    cohort = pd.DataFrame({"image_id": list("abcde"), "patient_id": list("abcde"), "sex": list("FFMMF"),
+                           "age": 70, "height_cm": [160.0, 170.0, 175.0, 180.0, 165.0], "weight_kg": 80.0,
+                           "diameter_mm": 40.0, "magnification_pct": [10.0, 12.0, 13.0, 15.0, 11.0]})
+    try:
+        table, _ = study_statistics(cohort, 0.05)
+    except Exception as exc:  # the regression of a constant weight is singular: say so, not inf
+        pytest.fail(f"study_statistics failed on a constant weight: {exc}")
+    row = table[table["name"] == "pearson_weight"].iloc[0]
+    assert "not tested: weight is constant" in row["sentence"]
+    ols_rows = table[table["name"] == "ols_weight_height"]
+    assert len(ols_rows) == 1 and "not fitted: weight is constant" in ols_rows.iloc[0]["sentence"]
 
 
 # --------------------------------------------------------------------------- the template, end to end

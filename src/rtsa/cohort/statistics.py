@@ -118,15 +118,10 @@ def descriptive_rows(cohort: pd.DataFrame, variables: list[str], alpha: float) -
         })
     for col in variables:
         sw = shapiro_wilk(cohort[col])
-        if math.isnan(sw["p"]):
-            words = "could not be tested for normality (fewer than 3 values)"
-        else:
-            words = "normally distributed" if sw["p"] >= alpha else "not normally distributed"
         rows.append({
             "name": "shapiro_wilk", "groups": "all", "variable": col, "n": sw["n"], "statistic": sw["statistic"],
             "p": sw["p"],
-            "sentence": f"The {label(col)} was {words} among patients (Shapiro-Wilk normality test "
-                        f"W = {s.num(sw['statistic'], 5)}, {s.pval(sw['p'])}).",
+            "sentence": f"Among patients, the {label(col)} {s.normality(sw, alpha, 5)}.",
         })
     return rows
 
@@ -217,6 +212,14 @@ def pearson_rows(cohort: pd.DataFrame, outcome: str, predictors: list[str], cfg:
     rows = []
     for var in predictors:
         r = pearson(cohort[var], cohort[outcome], alpha)
+        why = s.constant_predictor(cohort[var], cohort[outcome], (label(var), label(outcome)))
+        if why:  # no r, so no t (not +-inf) and no words of its size
+            rows.append({
+                "name": f"pearson_{var}", "groups": f"{outcome}~{var}", "variable": outcome, "n": r["n"],
+                "df1": r["df"], "effect_size_type": "pearson_r",
+                "sentence": f"The correlation between {label(outcome)} and {label(var)} was not tested: {why}.",
+            })
+            continue
         t = r["estimate"] * math.sqrt(r["df"] / (1 - r["estimate"] ** 2)) if abs(r["estimate"]) < 1 else math.inf
         size = s.magnitude(r["estimate"], cfg["effect_sizes"]["r"], ("very small", "small", "moderate", "large"))
         rows.append({

@@ -54,7 +54,8 @@ def fig72_regression(cohort: pd.DataFrame, statistics: pd.DataFrame, lines: pd.D
         ax.plot(band["x"], band["fit"], color="#1f4e79")
         r = _stat(statistics, f"pearson_{label}", "all")
         p = "p < 0.001" if r["p"] < 0.001 else f"p = {r['p']:.3f}"
-        ax.text(0.03, 0.96, f"r = {r['estimate']:.2f}, {p}", transform=ax.transAxes, va="top")
+        text = f"r = {r['estimate']:.2f}, {p}" if r["estimate"] == r["estimate"] else "r not tested"
+        ax.text(0.03, 0.96, text, transform=ax.transAxes, va="top")
         ax.set_xlabel(f"Patient {label} [{unit}]")
     axes[0].set_ylabel("Radiographic magnification M [%]")
     axes[1].legend(loc="lower right")

@@ -48,11 +48,9 @@ def study_statistics(cohort: pd.DataFrame, alpha: float) -> tuple[pd.DataFrame, 
                                  f"{_pct(desc['min'])}-{_pct(desc['max'])}, n = {desc['n']})."})
     for g, d in groups.items():
         sw = shapiro_wilk(d["magnification_pct"])
-        normal = "normally distributed" if sw["p"] >= alpha else "not normally distributed"
         who = "" if g == "all" else f" in {SEX_WORDS[g]}"
         rows.append({"name": "shapiro_wilk", "group": g, **sw,
-                     "sentence": f"The magnification factor{who} was {normal} (Shapiro-Wilk normality "
-                                 f"test W = {s.num(sw['statistic'], 3)}, {s.pval(sw['p'])})."})
+                     "sentence": f"The magnification factor{who} {s.normality(sw, alpha, 3)}."})
 
     t = welch_ttest(groups["M"]["magnification_pct"], groups["F"]["magnification_pct"], alpha)
     higher = "higher" if t["estimate"] > 0 else "lower"
@@ -68,8 +66,18 @@ def study_statistics(cohort: pd.DataFrame, alpha: float) -> tuple[pd.DataFrame, 
                     f"Cohen's d = {s.num(t['cohen_d'])}).",
     })
 
-    _, coef = ols(cohort, "magnification_pct ~ weight_kg + height_cm", alpha)
-    model = coef[-1]
+    # a constant weight or height (or too few images for two predictors): no regression (its
+    # coefficients would be arbitrary), one model row that says why
+    why = next((w for w in (s.constant_predictor(cohort[v], m, (lab, "the magnification"))
+                            for v, lab in (("weight_kg", "weight"), ("height_cm", "height"))) if w), "")
+    n_pairs = int((cohort[["weight_kg", "height_cm"]].notna().all(axis=1) & np.isfinite(m)).sum())
+    why = why or (f"fewer than 4 images with weight and height ({n_pairs})" if n_pairs < 4 else "")
+    coef = [] if why else ols(cohort, "magnification_pct ~ weight_kg + height_cm", alpha)[1]
+    if why:
+        rows.append({"name": "ols_weight_height", "group": "model", "n": n_pairs,
+                     "sentence": f"The linear model of radiographic magnification on height and weight was not "
+                                 f"fitted: {why}."})
+    model = coef[-1] if coef else None
     effects = []
     for r in coef[:-1]:
         term = r["group"]
@@ -83,22 +91,26 @@ def study_statistics(cohort: pd.DataFrame, alpha: float) -> tuple[pd.DataFrame, 
         if term != "Intercept":
             effects.append(sentence)
         rows.append({"name": "ols_weight_height", "group": label, **r2, "sentence": sentence})
-    rows.append({
-        "name": "ols_weight_height", "group": "model", "n": model["n"], "statistic": model["statistic"],
-        "df": model["df"], "df2": model["df2"], "p": model["p"], "estimate": model["estimate"],
-        "sentence": f"A linear model was fitted to predict radiographic magnification with patients' height "
-                    f"and weight. The model's explanatory power is {s.r2_power(model['estimate'])} "
-                    f"(R2 = {s.num(model['estimate'])}, R = {s.num(model['r'])}, F({s.num(model['df'], 0)}, "
-                    f"{s.num(model['df2'], 0)}) = {s.num(model['statistic'])}, {s.pval(model['p'])}). "
-                    + " ".join(effects),
-    })
+    if model is not None:
+        rows.append({
+            "name": "ols_weight_height", "group": "model", "n": model["n"], "statistic": model["statistic"],
+            "df": model["df"], "df2": model["df2"], "p": model["p"], "estimate": model["estimate"],
+            "sentence": f"A linear model was fitted to predict radiographic magnification with patients' height "
+                        f"and weight. The model's explanatory power is {s.r2_power(model['estimate'])} "
+                        f"(R2 = {s.num(model['estimate'])}, R = {s.num(model['r'])}, F({s.num(model['df'], 0)}, "
+                        f"{s.num(model['df2'], 0)}) = {s.num(model['statistic'])}, {s.pval(model['p'])}). "
+                        + " ".join(effects),
+        })
 
     lines = []
     for var, label, unit in (("weight_kg", "weight", "kg"), ("height_cm", "height", "cm")):
         r = pearson(cohort[var], m, alpha)
+        why = s.constant_predictor(cohort[var], m, (label, "the magnification"))
         rows.append({
             "name": f"pearson_{label}", "group": "all", **r,
-            "sentence": f"Between radiographic magnification and {label} was a {s.direction(r['estimate'])} "
+            "sentence": f"The correlation between radiographic magnification and {label} was not tested: {why}."
+                        if why else
+                        f"Between radiographic magnification and {label} was a {s.direction(r['estimate'])} "
                         f"correlation, r({r['df']}) = {s.num(r['estimate'])}, {s.ci(r['ci_low'], r['ci_high'], level=level)}, "
                         f"{s.pval(r['p'])}.",
         })

@@ -78,9 +78,13 @@ def welch_ttest(a, b, alpha: float) -> dict:
 
 
 def pearson(x, y, alpha: float) -> dict:
-    """Pearson r with df = n - 2, p and the Fisher-z CI (scipy)."""
+    """Pearson r with df = n - 2, p and the Fisher-z CI (scipy). A constant ``x`` or ``y`` (or fewer
+    than 3 pairs) is not tested: r, p and the CI are NaN (no t is derived from them)."""
     xs, ys = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
     ok = np.isfinite(xs) & np.isfinite(ys)
+    if ok.sum() < 3 or np.ptp(xs[ok]) == 0 or np.ptp(ys[ok]) == 0:
+        return {"n": int(ok.sum()), "estimate": np.nan, "df": int(ok.sum() - 2), "p": np.nan, "ci_low": np.nan,
+                "ci_high": np.nan}
     res = stats.pearsonr(xs[ok], ys[ok])
     ci = res.confidence_interval(confidence_level=1 - alpha)
     return {

@@ -61,3 +61,24 @@ def magnitude(value: float, thresholds, labels=("very small", "small", "medium",
         if a < cut:
             return label
     return labels[-1]
+
+
+def normality(sw: dict, alpha: float, digits: int = 3) -> str:
+    """The words of a Shapiro-Wilk result (``shapiro_wilk``'s n, statistic, p) after "<variable> ...":
+    no test below 3 values; p >= alpha is no evidence against normality (not a proof of it)."""
+    if sw["n"] < 3 or sw["p"] != sw["p"]:
+        return f"was not tested for normality (Shapiro-Wilk needs at least 3 values, n = {sw['n']})"
+    words = "showed no evidence against normality" if sw["p"] >= alpha else "deviated from normality"
+    return f"{words} (Shapiro-Wilk W = {num(sw['statistic'], digits)}, {pval(sw['p'])}, n = {sw['n']})"
+
+
+def constant_predictor(x, y, names: tuple[str, str]) -> str:
+    """"<name> is constant" for the first of ``x``, ``y`` whose finite pairs do not vary, else ""."""
+    import numpy as np
+
+    xs, ys = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    ok = np.isfinite(xs) & np.isfinite(ys)
+    for a, name in ((xs[ok], names[0]), (ys[ok], names[1])):
+        if a.size and np.ptp(a) == 0:
+            return f"{name} is constant"
+    return f"fewer than 3 values ({int(ok.sum())})" if ok.sum() < 3 else ""
