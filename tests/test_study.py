@@ -240,3 +240,38 @@ def test_a_study_plans_the_demo_only_when_it_asks(tmp_path):
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
     assert "demo_geometry" in proc.stdout and "demo_magnification" not in proc.stdout
     assert "magnification_statistics" not in proc.stdout
+
+
+@pytest.mark.workflow
+def test_a_study_with_shoulders_checks_its_draws_at_start(tmp_path):
+    """A study with its own geometry sheet (two demo-made shoulders written into the folder): the
+    check at start names verification.n_shoulders when the draw exceeds the included shoulders;
+    with draws that fit, the target `check` writes the checked sheet."""
+    from rtsa.demo.generate import generate_geometry
+
+    cfg = load_config()
+    demo = {**cfg["demo"]["geometry"], "anatomy": "analytic", "only_shoulders": ["G02", "G04"]}
+    study = tmp_path / "study"
+    generate_geometry(demo, cfg["demo"]["seed"], study / "data")
+    (study / "data" / "ground_truth.tsv").unlink()  # a study has no truth
+    overlay = {"data": {"geometry": {"sheet": "data/shoulders.tsv"}, "msk": {"model_dir": ""}},
+               "geometry": {"magnification_range_pct": [5.0, 21.0]}}
+    (study / "study.yaml").write_text(yaml.safe_dump(overlay))
+    env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
+
+    def snakemake(*args):
+        return subprocess.run([SNAKEMAKE, "--cores", "2", "--directory", str(study), *args, "--quiet", "rules"],
+                              cwd=ROOT, env=env, capture_output=True, text=True)
+
+    proc = snakemake("-n")
+    out = proc.stdout + proc.stderr
+    assert proc.returncode != 0
+    assert "config verification.n_shoulders = 5: the geometry sheet data/shoulders.tsv has 2 included" in out
+    assert "config sensitivity.n_shoulders = 3" in out
+    overlay.update(verification={"n_shoulders": 2}, sensitivity={"n_shoulders": 2})
+    (study / "study.yaml").write_text(yaml.safe_dump(overlay))
+    proc = snakemake("check")
+    assert proc.returncode == 0, (proc.stdout + proc.stderr)[-3000:]
+    checked = pd.read_csv(study / "results/geometry/shoulders.tsv", sep="\t", dtype=str)
+    assert sorted(checked["shoulder_id"]) == ["G02", "G04"]
+    assert not (study / "results/demo").exists() and not (study / "results/magnification").exists()
