@@ -200,23 +200,46 @@ def test_the_template_study_builds_its_document_without_the_demo(tmp_path):
         return proc.stdout + proc.stderr
 
     plan = snakemake("-n")
-    assert "demo_" not in plan and "geometry_" not in plan and "msk_" not in plan
+    assert "demo_" not in plan and "msk_" not in plan and "geometry_sheet" in plan
     snakemake("check")
     study = repo / TEMPLATE
     assert (study / "results/magnification/per_image.tsv").is_file()
+    assert (study / "results/geometry/shoulders.tsv").is_file() and not (study / "results/cohort").exists()
     snakemake()
     html = (study / "results/report/dissertation.html").read_text()
-    assert "Not in this study: no data configured (data.geometry.sheet is empty)." in html
     assert "Inter-observer agreement (ICC(2,1)) not computable" in html
-    assert (study / "results/figures/fig71_magnification_histogram.png").is_file()
+    assert "Not in this study" not in html  # both data stages configured; msk switched off by data.msk.model_dir
+    for fig in ("fig71_magnification_histogram", "fig72_magnification_regression", "fig73_cor_shift_histogram"):
+        assert (study / f"results/figures/{fig}.png").is_file(), fig
+    cohort = pd.read_csv(study / "results/geometry/cohort.tsv", sep="\t", dtype=str)
+    shoulders = pd.read_csv(study / "shoulders.tsv", sep="\t", dtype=str)
+    assert sorted(cohort["shoulder_id"]) == sorted(shoulders["shoulder_id"])
     # no demo: nothing generated, no demo file among the raw inputs, nothing written into the checkout
     assert not (study / "results/demo").exists() and not (repo / "results").exists()
     raw = pd.read_csv(study / "results/report/raw_inputs.tsv", sep="\t")
     assert len(raw) and not raw["file"].str.contains("results/demo").any()
+    assert raw["file"].str.contains("humerus.stl").sum() == len(shoulders)
     assert "Validation on the demo cohort" not in html
+    assert not (study / "results/geometry/validation.tsv").exists()
     per_image = pd.read_csv(study / "results/magnification/per_image.tsv", sep="\t", dtype=str)
     sheet = pd.read_csv(study / "radiographs.tsv", sep="\t", dtype=str)
     assert set(per_image["image_id"]) <= set(sheet["image_id"])
+
+    # the same radiographs without the shoulders: the geometry chapters say they are not in the study
+    mag_only = repo / "studies" / "magnification-only"
+    mag_only.mkdir()
+    for name in ("radiographs.tsv", "dicom", "annotations"):
+        (shutil.copytree if (study / name).is_dir() else shutil.copy2)(study / name, mag_only / name)
+    overlay = yaml.safe_load((study / "study.yaml").read_text())
+    del overlay["data"]["geometry"]
+    (mag_only / "study.yaml").write_text(yaml.safe_dump(overlay))
+    proc = subprocess.run([SNAKEMAKE, "--cores", "2", "--directory", "studies/magnification-only", "--quiet", "rules"],
+                          cwd=repo, env=env, capture_output=True, text=True)
+    assert proc.returncode == 0, (proc.stdout + proc.stderr)[-4000:]
+    html = (mag_only / "results/report/dissertation.html").read_text()
+    assert "Not in this study: no data configured (data.geometry.sheet is empty)." in html
+    assert "Not in this study: it needs the geometry stage" in html
+    assert not (mag_only / "results/geometry").exists() and not (mag_only / "results/demo").exists()
 
 
 @pytest.mark.workflow

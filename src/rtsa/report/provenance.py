@@ -61,6 +61,10 @@ def sha256_file(path: str | Path, chunk: int = 1 << 20) -> str:
     return h.hexdigest()
 
 
+#: the folders a run writes below its working directory (never raw input)
+WORKFLOW_FOLDERS = ("results", "logs", "benchmarks", ".snakemake")
+
+
 def raw_input_checksums(paths: Iterable[str | Path], root: str | Path = ".", *, depth: int | None = None) -> pd.DataFrame:
     """SHA-256 and size of every file under the given files/folders (sorted by the path shown).
 
@@ -72,7 +76,11 @@ def raw_input_checksums(paths: Iterable[str | Path], root: str | Path = ".", *, 
     With ``depth``, a column ``folder`` names the folder each file is summarised under
     (:func:`summarise_by_folder`): the file's own folder, cut off ``depth`` levels below the
     given folder it was found in (the most specific one); a file given by itself is
-    summarised under its own folder. ``depth`` 0 gives one row per given folder."""
+    summarised under its own folder. ``depth`` 0 gives one row per given folder.
+
+    A given folder that is ``root`` itself (a study folder whose sheet lies at its top) is walked
+    without the workflow's own folders (:data:`WORKFLOW_FOLDERS`: the results, logs, benchmarks and
+    Snakemake's state are no raw input)."""
     roots = {Path(os.path.abspath(root)), Path(root).resolve()}
     # resolved file -> (the file's absolute path as found, the given folder's absolute path or None)
     found: dict[Path, tuple[Path, Path | None]] = {}
@@ -80,7 +88,10 @@ def raw_input_checksums(paths: Iterable[str | Path], root: str | Path = ".", *, 
         p = Path(p)
         if p.is_dir():
             given = Path(os.path.abspath(p))
+            at_root = p.resolve() in roots
             for f in p.rglob("*"):
+                if at_root and f.relative_to(p).parts[0] in WORKFLOW_FOLDERS:
+                    continue
                 if f.is_file():
                     key = f.resolve()
                     held = found.get(key)
