@@ -76,14 +76,22 @@ rule figures:
 # sensitivity.centring_in_document
 rule centring:
     input:
-        figure_registry.on_demand_target(config, "centring", verification_targets.centring_outputs(config)),
+        figure_registry.on_demand_target(
+            config,
+            "centring",
+            (verification_targets.centring_outputs(config) if data_source.stage_runs(config, "centring") else []),
+        ),
 
 
 # on demand: each shoulder's measurement uncertainty (docs/uncertainty.md), its tables and Fig. 110;
 # in `all` only with uncertainty.in_document
 rule uncertainty:
     input:
-        figure_registry.on_demand_target(config, "uncertainty", uncertainty_targets.outputs(config)),
+        figure_registry.on_demand_target(
+            config,
+            "uncertainty",
+            (uncertainty_targets.outputs(config) if data_source.stage_runs(config, "uncertainty") else []),
+        ),
 
 
 # the data checked, no analysis: the config check (at start), then the magnification readings and

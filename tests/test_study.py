@@ -51,6 +51,7 @@ def test_a_study_asks_for_the_demo_explicitly():
     cfg = _study(geometry={"demo": True})
     assert source.stage_runs(cfg, "cohort") and "cohort" not in source.absent_stages(cfg)
     assert "magnification" in source.absent_stages(cfg)
+    assert "needs the magnification stage" in source.absent_stages(cfg)["uncertainty"]  # its click noise
 
 
 def test_checkout_paths_are_unchanged_in_the_checkout(monkeypatch, tmp_path):

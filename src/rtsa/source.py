@@ -39,9 +39,10 @@ def uses_demo(config, section: str) -> bool:
 #: the config overlay of a study folder (docs/own-study.md): the Snakefile merges it over
 #: config/config.yaml when the working directory (``--directory``) holds one
 STUDY_FILE = "study.yaml"
-#: stage (= the document's chapter) -> the data section it reads (directly or through the stage below)
-STAGE_DATA = {"magnification": "magnification", "geometry": "geometry", "verification": "geometry",
-              "cohort": "geometry", "uncertainty": "geometry", "centring": "geometry"}
+#: stage (= the document's chapter) -> the data sections it reads (directly or through the stages below;
+#: the uncertainty's click noise is the magnification observers')
+STAGE_DATA = {"magnification": ("magnification",), "geometry": ("geometry",), "verification": ("geometry",),
+              "cohort": ("geometry",), "uncertainty": ("geometry", "magnification"), "centring": ("geometry",)}
 
 
 def in_study(config) -> bool:
@@ -64,16 +65,16 @@ def section_runs(config, section: str) -> bool:
 def stage_runs(config, stage: str) -> bool:
     """A stage (chapter id) runs with this configuration as far as its data go (:data:`STAGE_DATA`;
     stages not listed depend on no demo data: True)."""
-    section = STAGE_DATA.get(stage)
-    return section is None or section_runs(config, section)
+    return all(section_runs(config, section) for section in STAGE_DATA.get(stage, ()))
 
 
 def absent_stages(config) -> dict[str, str]:
     """Chapter id -> why it is not in this study (empty outside a study): its data section has
     no sheet configured and no ``demo: true``."""
     out = {}
-    for stage, section in STAGE_DATA.items():
-        if not section_runs(config, section):
+    for stage, sections in STAGE_DATA.items():
+        section = next((s for s in sections if not section_runs(config, s)), None)
+        if section is not None:
             own = f"no data configured (data.{section}.sheet is empty)"
             out[stage] = own if stage == section else f"it needs the {section} stage, which has {own}"
     return out
