@@ -54,6 +54,18 @@ def test_a_study_asks_for_the_demo_explicitly():
     assert "needs the magnification stage" in source.absent_stages(cfg)["uncertainty"]  # its click noise
 
 
+def test_the_demo_beside_own_data_is_named_in_the_document():
+    assert source.demo_notices(load_config()) == {}  # the demo alone
+    cfg = load_config()
+    cfg["data"]["magnification"]["sheet"] = "radiographs.tsv"  # --configfile with one sheet, outside a study
+    notices = source.demo_notices(cfg)
+    assert "magnification" not in notices and "data.geometry.sheet is empty" in notices["cohort"]
+    assert "synthetic demo" in notices["geometry"]
+    study = _study(magnification={"sheet": "radiographs.tsv"}, geometry={"demo": True})
+    assert "data.geometry.demo: true" in source.demo_notices(study)["geometry"]
+    assert source.demo_notices(_study(magnification={"sheet": "r.tsv"}, geometry={"sheet": "s.tsv"})) == {}
+
+
 def test_checkout_paths_are_unchanged_in_the_checkout(monkeypatch, tmp_path):
     monkeypatch.chdir(ROOT)
     assert source.checkout_path(ROOT, "config/config.yaml") == "config/config.yaml"

@@ -103,3 +103,21 @@ def resolve_checkout_defaults(config, checkout) -> None:
             node = node[k]
         if node[keys[-1]]:
             node[keys[-1]] = checkout_path(checkout, node[keys[-1]])
+
+
+def demo_notices(config) -> dict[str, str]:
+    """Chapter id -> a notice that the stage ran on the generated demo although the run has data of
+    its own (a study's ``data.<section>.demo: true``, or a config naming some sheets but not
+    this one): the document must not pass the demo's numbers off as the study's. Empty for the
+    demo alone (no sheet configured) and for a run on data only."""
+    configured = [s for s in ("magnification", "geometry") if not uses_demo(config, s)]
+    if not configured and not in_study(config):
+        return {}
+    out = {}
+    for stage, sections in STAGE_DATA.items():
+        demo = [s for s in sections if uses_demo(config, s) and section_runs(config, s)]
+        if demo:
+            why = "data.{0}.demo: true".format(demo[0]) if in_study(config) else f"data.{demo[0]}.sheet is empty"
+            out[stage] = (f"On the generated demo cohort, not the study's data ({why}): the numbers of this "
+                          f"chapter are the synthetic demo's.")
+    return out

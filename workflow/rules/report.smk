@@ -25,6 +25,8 @@ rule report:
         schema_dir=checkout("config/schema"),
         # a study's stages without data: chapter id -> why it is not in this study
         absent=data_source.absent_stages(config),
+        # stages on the demo beside the run's own data: the document says so in their chapters
+        demo_notices=data_source.demo_notices(config),
     threads: RES.REPORT_THREADS
     resources:
         mem_mb=RES.MEM_XLARGE_MB,

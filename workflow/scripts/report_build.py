@@ -12,6 +12,7 @@ with logged(snakemake.log[0]) as log:
         schema_dir=snakemake.params.schema_dir,
         checkout=Path(snakemake.scriptdir).parents[1],  # the commit of the checkout, also from a study folder
         absent=snakemake.params.absent,
+        demo_notices=snakemake.params.demo_notices,
         raw_inputs=snakemake.params.raw,
         html_path=snakemake.output.html,
         inputs_tsv=snakemake.output.raw_inputs,

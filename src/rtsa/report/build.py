@@ -50,7 +50,7 @@ def build_report(spec_path: str | Path, config: Mapping, *, root: str | Path, re
                  inputs_tsv: str | Path, pdf_path: str | Path | None = None, expected_figures: Iterable[str] | None = None,
                  registered: Iterable[str] | None = None, chapter_figures: Mapping | None = None,
                  workers: int = 1, log=None, checkout: str | Path | None = None,
-                 absent: Mapping | None = None) -> list[str]:
+                 absent: Mapping | None = None, demo_notices: Mapping | None = None) -> list[str]:
     start = time.perf_counter()
     spec = yaml.safe_load(Path(spec_path).read_text())
     html_path = Path(html_path)
@@ -69,7 +69,8 @@ def build_report(spec_path: str | Path, config: Mapping, *, root: str | Path, re
     try:
         page, _ = build_page(spec, config, root=root, report_dir=report_dir, schema_dir=schema_dir,
                              provenance=provenance, expected_figures=expected_figures, registered=registered,
-                             chapter_figures=chapter_figures, copies=copies, absent=absent)
+                             chapter_figures=chapter_figures, copies=copies, absent=absent,
+                             demo_notices=demo_notices)
         # the PDF is written inside render (while the HTML's image copies are made)
         page = render(page, copies, pdf_path=pdf_path)
     finally:

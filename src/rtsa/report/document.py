@@ -606,7 +606,7 @@ def build_page(spec: Mapping, config: Mapping, *, root: str | Path, report_dir: 
                schema_dir: str | Path, provenance, figures_dir: str = figure_registry.FIGURES,
                expected_figures=None, registered=None, chapter_figures=None,
                copies: ImageCopies | None = None, tables: Mapping | None = None,
-               absent: Mapping | None = None) -> tuple[str, list]:
+               absent: Mapping | None = None, demo_notices: Mapping | None = None) -> tuple[str, list]:
     """The document, its images as placeholders, and the images' (PNG, width) list
     (:func:`render` fills them in). A chapter's figures are
     ``chapter_figures[chapter id]`` (the figure registry's stems of that stage), else the
@@ -615,7 +615,8 @@ def build_page(spec: Mapping, config: Mapping, *, root: str | Path, report_dir: 
     ``copies``: an empty :class:`ImageCopies`, fed the page's images as they are met; ``tables``:
     the table names of the spec (name -> :class:`rtsa.io.Table`, default every stage's,
     :func:`rtsa.report.tables.contracts`); ``absent``: chapter id -> why the stage is not in this
-    study (rtsa.source.absent_stages), stated in place of the chapter."""
+    study (rtsa.source.absent_stages), stated in place of the chapter; ``demo_notices``: chapter id
+    -> the notice that it ran on the demo beside the study's own data (rtsa.source.demo_notices)."""
     if copies is not None and copies.items:
         raise ValueError("build_page: the ImageCopies given already hold images")
     ctx = Context(config=config, root=Path(root), report_dir=Path(report_dir), schema_dir=Path(schema_dir),
@@ -624,9 +625,10 @@ def build_page(spec: Mapping, config: Mapping, *, root: str | Path, report_dir: 
                   registered=None if registered is None else {Path(r).as_posix() for r in registered})
     chapter_figures = dict(chapter_figures or {})
     # a chapter with `when: <config key>` is in the document only while that setting is true
-    absent = dict(absent or {})
+    absent, notices = dict(absent or {}), dict(demo_notices or {})
     chapters = [absent_block(ch, absent[ch["id"]]) if ch["id"] in absent else
-                chapter_block(ctx, {**ch, "figures": chapter_figures.get(ch["id"], ch.get("figures", []))}, figures_dir)
+                {**chapter_block(ctx, {**ch, "figures": chapter_figures.get(ch["id"], ch.get("figures", []))},
+                                 figures_dir), "demo_notice": notices.get(ch["id"], "")}
                 for ch in spec["chapters"] if not ch.get("when") or cfg_value(config, ch["when"])]
     # every figure the workflow made appears: those no chapter lists go to a last chapter
     made = sorted({p.stem for p in ctx.path(figures_dir).glob("*.png")}) if ctx.path(figures_dir).is_dir() else []
