@@ -6,12 +6,30 @@ from pathlib import Path
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import min_version
 
+from rtsa import source as data_source
 from rtsa.configcheck import ConfigError, check_config
 
 min_version("9.0")
 
 
-configfile: "config/config.yaml"
+# The defaults: config/config.yaml of the checkout (the folder of this file), also when the run's
+# working directory is a study folder (`snakemake --directory <study>`, docs/own-study.md).
+configfile: data_source.checkout_path(workflow.basedir, "config/config.yaml")
+
+
+# The defaults' files of the checkout (the OpenSim model, Tab. 9 and 10) stay the checkout's when
+# the working directory is another folder (unchanged in the checkout).
+data_source.resolve_checkout_defaults(config, workflow.basedir)
+
+
+# A study folder: its study.yaml is merged over the defaults (its relative paths are the study
+# folder's), and a stage whose data it does not configure is absent, not run on the demo
+# (rtsa.source.in_study).
+if Path(data_source.STUDY_FILE).is_file():
+
+    configfile: data_source.STUDY_FILE
+
+    config["study"]["active"] = True
 
 
 # The config is checked before any rule is read, with one concise line per problem (key, value,
@@ -58,11 +76,30 @@ rule figures:
 # sensitivity.centring_in_document
 rule centring:
     input:
-        figure_registry.on_demand_target(config, "centring", verification_targets.centring_outputs(config)),
+        figure_registry.on_demand_target(
+            config,
+            "centring",
+            (verification_targets.centring_outputs(config) if data_source.stage_runs(config, "centring") else []),
+        ),
 
 
 # on demand: each shoulder's measurement uncertainty (docs/uncertainty.md), its tables and Fig. 110;
 # in `all` only with uncertainty.in_document
 rule uncertainty:
     input:
-        figure_registry.on_demand_target(config, "uncertainty", uncertainty_targets.outputs(config)),
+        figure_registry.on_demand_target(
+            config,
+            "uncertainty",
+            (uncertainty_targets.outputs(config) if data_source.stage_runs(config, "uncertainty") else []),
+        ),
+
+
+# the data checked, no analysis: the config check (at start), then the magnification readings and
+# their exclusions and the checked geometry sheet, of the stages this configuration runs
+# (docs/own-study.md: a study's first command)
+rule check:
+    input:
+        [magnification_targets.PER_IMAGE, magnification_targets.EXCLUSIONS]
+        if data_source.stage_runs(config, "magnification")
+        else [],
+        [geometry_targets.SHEET] if data_source.stage_runs(config, "geometry") else [],

@@ -1,3 +1,5 @@
+from pathlib import Path
+
 from rtsa.report import build_report
 from rtsa.runlog import logged
 
@@ -6,8 +8,11 @@ with logged(snakemake.log[0]) as log:
         snakemake.input.spec,
         snakemake.params.config,
         root=".",
-        report_dir="workflow/report",
-        schema_dir="config/schema",
+        report_dir=snakemake.params.report_dir,
+        schema_dir=snakemake.params.schema_dir,
+        checkout=Path(snakemake.scriptdir).parents[1],  # the commit of the checkout, also from a study folder
+        absent=snakemake.params.absent,
+        demo_notices=snakemake.params.demo_notices,
         raw_inputs=snakemake.params.raw,
         html_path=snakemake.output.html,
         inputs_tsv=snakemake.output.raw_inputs,

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import textwrap
+
 import numpy as np
 import pandas as pd
 from scipy import stats
@@ -52,7 +54,8 @@ def fig72_regression(cohort: pd.DataFrame, statistics: pd.DataFrame, lines: pd.D
         ax.plot(band["x"], band["fit"], color="#1f4e79")
         r = _stat(statistics, f"pearson_{label}", "all")
         p = "p < 0.001" if r["p"] < 0.001 else f"p = {r['p']:.3f}"
-        ax.text(0.03, 0.96, f"r = {r['estimate']:.2f}, {p}", transform=ax.transAxes, va="top")
+        text = f"r = {r['estimate']:.2f}, {p}" if r["estimate"] == r["estimate"] else "r not tested"
+        ax.text(0.03, 0.96, text, transform=ax.transAxes, va="top")
         ax.set_xlabel(f"Patient {label} [{unit}]")
     axes[0].set_ylabel("Radiographic magnification M [%]")
     axes[1].legend(loc="lower right")
@@ -62,7 +65,14 @@ def fig72_regression(cohort: pd.DataFrame, statistics: pd.DataFrame, lines: pd.D
 def fig108_auto_bland_altman(per_image: pd.DataFrame, agreement: pd.DataFrame, main_observer: str,
                              auto_observer: str, stem, style=None):
     """Bland-Altman plots of the automatic reading: against the main observer (every image both
-    read) and against the independent observers' mean (the images they all read)."""
+    read) and against the independent observers' mean (the images they all read). Without an
+    agreement (the table's one row says why it is not computable): a figure that says so."""
+    if "bland_altman_auto_main" not in set(agreement["name"]):
+        fig, ax = new_figure(style, 1, 1, aspect=0.25)
+        why = str(agreement["sentence"].iloc[0]) if len(agreement) else "Agreement of the automatic reading not computable."
+        ax.text(0.5, 0.5, "\n".join(textwrap.wrap(why, 90)), ha="center", va="center", transform=ax.transAxes)
+        ax.set_axis_off()
+        return save(fig, stem, style)
     fig, axes = new_figure(style, 1, 2, aspect=0.42, sharey=True)
     wide = per_image.pivot_table(index="image_id", columns="observer", values="magnification_pct")
     independent = [o for o in wide.columns if o not in (main_observer, auto_observer)]

@@ -48,11 +48,9 @@ def study_statistics(cohort: pd.DataFrame, alpha: float) -> tuple[pd.DataFrame, 
                                  f"{_pct(desc['min'])}-{_pct(desc['max'])}, n = {desc['n']})."})
     for g, d in groups.items():
         sw = shapiro_wilk(d["magnification_pct"])
-        normal = "normally distributed" if sw["p"] >= alpha else "not normally distributed"
         who = "" if g == "all" else f" in {SEX_WORDS[g]}"
         rows.append({"name": "shapiro_wilk", "group": g, **sw,
-                     "sentence": f"The magnification factor{who} was {normal} (Shapiro-Wilk normality "
-                                 f"test W = {s.num(sw['statistic'], 3)}, {s.pval(sw['p'])})."})
+                     "sentence": f"The magnification factor{who} {s.normality(sw, alpha, 3)}."})
 
     t = welch_ttest(groups["M"]["magnification_pct"], groups["F"]["magnification_pct"], alpha)
     higher = "higher" if t["estimate"] > 0 else "lower"
@@ -68,8 +66,18 @@ def study_statistics(cohort: pd.DataFrame, alpha: float) -> tuple[pd.DataFrame, 
                     f"Cohen's d = {s.num(t['cohen_d'])}).",
     })
 
-    _, coef = ols(cohort, "magnification_pct ~ weight_kg + height_cm", alpha)
-    model = coef[-1]
+    # a constant weight or height (or too few images for two predictors): no regression (its
+    # coefficients would be arbitrary), one model row that says why
+    why = next((w for w in (s.constant_predictor(cohort[v], m, (lab, "the magnification"))
+                            for v, lab in (("weight_kg", "weight"), ("height_cm", "height"))) if w), "")
+    n_pairs = int((cohort[["weight_kg", "height_cm"]].notna().all(axis=1) & np.isfinite(m)).sum())
+    why = why or (f"fewer than 4 images with weight and height ({n_pairs})" if n_pairs < 4 else "")
+    coef = [] if why else ols(cohort, "magnification_pct ~ weight_kg + height_cm", alpha)[1]
+    if why:
+        rows.append({"name": "ols_weight_height", "group": "model", "n": n_pairs,
+                     "sentence": f"The linear model of radiographic magnification on height and weight was not "
+                                 f"fitted: {why}."})
+    model = coef[-1] if coef else None
     effects = []
     for r in coef[:-1]:
         term = r["group"]
@@ -83,22 +91,26 @@ def study_statistics(cohort: pd.DataFrame, alpha: float) -> tuple[pd.DataFrame, 
         if term != "Intercept":
             effects.append(sentence)
         rows.append({"name": "ols_weight_height", "group": label, **r2, "sentence": sentence})
-    rows.append({
-        "name": "ols_weight_height", "group": "model", "n": model["n"], "statistic": model["statistic"],
-        "df": model["df"], "df2": model["df2"], "p": model["p"], "estimate": model["estimate"],
-        "sentence": f"A linear model was fitted to predict radiographic magnification with patients' height "
-                    f"and weight. The model's explanatory power is {s.r2_power(model['estimate'])} "
-                    f"(R2 = {s.num(model['estimate'])}, R = {s.num(model['r'])}, F({s.num(model['df'], 0)}, "
-                    f"{s.num(model['df2'], 0)}) = {s.num(model['statistic'])}, {s.pval(model['p'])}). "
-                    + " ".join(effects),
-    })
+    if model is not None:
+        rows.append({
+            "name": "ols_weight_height", "group": "model", "n": model["n"], "statistic": model["statistic"],
+            "df": model["df"], "df2": model["df2"], "p": model["p"], "estimate": model["estimate"],
+            "sentence": f"A linear model was fitted to predict radiographic magnification with patients' height "
+                        f"and weight. The model's explanatory power is {s.r2_power(model['estimate'])} "
+                        f"(R2 = {s.num(model['estimate'])}, R = {s.num(model['r'])}, F({s.num(model['df'], 0)}, "
+                        f"{s.num(model['df2'], 0)}) = {s.num(model['statistic'])}, {s.pval(model['p'])}). "
+                        + " ".join(effects),
+        })
 
     lines = []
     for var, label, unit in (("weight_kg", "weight", "kg"), ("height_cm", "height", "cm")):
         r = pearson(cohort[var], m, alpha)
+        why = s.constant_predictor(cohort[var], m, (label, "the magnification"))
         rows.append({
             "name": f"pearson_{label}", "group": "all", **r,
-            "sentence": f"Between radiographic magnification and {label} was a {s.direction(r['estimate'])} "
+            "sentence": f"The correlation between radiographic magnification and {label} was not tested: {why}."
+                        if why else
+                        f"Between radiographic magnification and {label} was a {s.direction(r['estimate'])} "
                         f"correlation, r({r['df']}) = {s.num(r['estimate'])}, {s.ci(r['ci_low'], r['ci_high'], level=level)}, "
                         f"{s.pval(r['p'])}.",
         })
@@ -121,8 +133,25 @@ def icc_table(per_image: pd.DataFrame, main_observer: str, include_main: bool,
     data = per_image[per_image.image_id.isin(subset)]
     if not include_main:
         data = data[data.observer != main_observer]
-    res = icc21(data, "image_id", "observer", "magnification_pct")
     who = "including" if include_main else "not including"
+    cols = ["name", "icc", "ci_low", "ci_high", "F", "df1", "df2", "p", "n_targets", "n_raters", "raters",
+            "main_observer_included", "sentence"]
+    raters = sorted(data["observer"].unique())
+    reason = (f"fewer than two observers read the same radiographs (observers besides the main observer "
+              f"'{main_observer}': {', '.join(sorted(others['observer'].unique())) or 'none'}; the main observer "
+              f"{'joins' if include_main else 'does not join'} the ICC, magnification.icc_include_main_observer)"
+              ) if len(raters) < 2 else ""
+    if not reason:
+        try:
+            res = icc21(data, "image_id", "observer", "magnification_pct")
+        except ValueError as exc:  # too few radiographs read by every observer
+            reason = str(exc)
+    if reason:
+        return pd.DataFrame([{"name": "icc_2_1", "n_targets": int(data["image_id"].nunique()),
+                              "n_raters": len(raters), "raters": ",".join(raters),
+                              "main_observer_included": bool(include_main),
+                              "sentence": f"Inter-observer agreement (ICC(2,1)) not computable: {reason}."}]
+                            ).reindex(columns=cols)
     res.update({
         "name": "icc_2_1",
         "main_observer_included": bool(include_main),
@@ -131,8 +160,6 @@ def icc_table(per_image: pd.DataFrame, main_observer: str, include_main: bool,
                     f"confidence interval {s.num(res['ci_low'], 3)}-{s.num(res['ci_high'], 3)}; "
                     f"{res['n_raters']} observers, {who} the main observer, {res['n_targets']} radiographs).",
     })
-    cols = ["name", "icc", "ci_low", "ci_high", "F", "df1", "df2", "p", "n_targets", "n_raters", "raters",
-            "main_observer_included", "sentence"]
     return pd.DataFrame([res])[cols]
 
 
@@ -163,12 +190,15 @@ def bland_altman(a, b) -> dict:
     return {"n_targets": len(d), "bias": bias, "sd": sd, "loa_low": bias - 1.96 * sd, "loa_high": bias + 1.96 * sd}
 
 
-def auto_agreement_table(per_image: pd.DataFrame, main_observer: str, auto_observer: str) -> pd.DataFrame:
+def auto_agreement_table(per_image: pd.DataFrame, main_observer: str, auto_observer: str,
+                         auto_enabled: bool = True) -> pd.DataFrame:
     """Agreement of the automatic reading with the observers, in percentage points of M.
 
     Rows: ICC(2,1) of main and auto (every image both read); ICC(2,1) of the independent
     observers without and with auto as one more rater (the images all of them read);
-    Bland-Altman of auto - main and of auto - the independent observers' mean."""
+    Bland-Altman of auto - main and of auto - the independent observers' mean. Without automatic
+    readings (the reader switched off, ``auto_enabled`` false, or no film read) or without the main
+    observer's, one row ``auto_agreement`` whose sentence says why it is not computable."""
     wide = per_image.pivot_table(index="image_id", columns="observer", values="magnification_pct")
     independent = sorted(o for o in wide.columns if o not in (main_observer, auto_observer))
     rows = []
@@ -192,8 +222,20 @@ def auto_agreement_table(per_image: pd.DataFrame, main_observer: str, auto_obser
                                  f"points on average (limits of agreement {s.num(r['loa_low'], 3)} to "
                                  f"{s.num(r['loa_high'], 3)}, n = {r['n_targets']})."})
 
-    if auto_observer not in wide.columns:
-        raise ValueError(f"no reading of the automatic observer '{auto_observer}' in the per-image table")
+    cols = ["name", "raters", "n_targets", "n_raters", "icc", "ci_low", "ci_high", "bias", "sd", "loa_low",
+            "loa_high", "sentence"]
+    both = (wide[[auto_observer, main_observer]].dropna() if {auto_observer, main_observer} <= set(wide.columns)
+            else wide.iloc[:0])
+    reason = ("the automatic reader is switched off (magnification.autoread.enabled: false)" if not auto_enabled
+              else f"the automatic reader read none of the films ('{auto_observer}' has no reading; "
+                   f"results/magnification/autoread.tsv gives each refusal's reason)" if auto_observer not in wide.columns
+              else f"the main observer '{main_observer}' has no reading" if main_observer not in wide.columns
+              else f"fewer than two radiographs read by both the automatic reader and the main observer "
+                   f"({len(both)})" if len(both) < 2 else "")
+    if reason:
+        return pd.DataFrame([{"name": "auto_agreement", "raters": f"{auto_observer},{main_observer}",
+                              "n_targets": len(both), "sentence": f"Agreement of the automatic reading not "
+                                                                  f"computable: {reason}."}]).reindex(columns=cols)
     icc_row("icc_auto_main", [main_observer, auto_observer], "between the automatic reading and the main observer")
     if len(independent) >= 2:
         icc_row("icc_independent", independent, "between the independent observers")
@@ -205,8 +247,6 @@ def auto_agreement_table(per_image: pd.DataFrame, main_observer: str, auto_obser
         mean_ind = wide[independent].dropna().mean(axis=1).reindex(wide.index)
         ba_row("bland_altman_auto_independent", wide[auto_observer], mean_ind,
                (f"{auto_observer}-mean({','.join(independent)})", "the independent observers' mean"))
-    cols = ["name", "raters", "n_targets", "n_raters", "icc", "ci_low", "ci_high", "bias", "sd", "loa_low",
-            "loa_high", "sentence"]
     return pd.DataFrame(rows).reindex(columns=cols)
 
 
