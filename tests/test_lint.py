@@ -40,7 +40,7 @@ def test_the_configuration_flags_unused_imports_and_undefined_names():
 
 def test_the_rule_files_are_formatted_as_snakefmt_formats_them():
     # snakefmt is pinned in requirements.txt; --check exits 1 when a file would change, --diff says how
-    run = subprocess.run([sys.executable, "-m", "snakefmt", "--check", "--diff", "workflow/"], cwd=ROOT,
+    run = subprocess.run([sys.executable, "-m", "snakefmt", "--check", "--diff", "Snakefile", "workflow/"], cwd=ROOT,
                          capture_output=True, text=True, timeout=300)
-    assert run.returncode == 0, "snakefmt --check workflow/ (run `snakefmt workflow/` to format):\n" + (
+    assert run.returncode == 0, "snakefmt --check Snakefile workflow/ (run `snakefmt Snakefile workflow/` to format):\n" + (
         run.stdout[-4000:] + run.stderr[-2000:])
