@@ -27,7 +27,7 @@ rule magnification_autoread:
         runtime=RES.RUNTIME_MEDIUM_MIN,
     params:
         images_root=lambda wc, input: MAG.images_root(config, input.sheet, input.images),
-        cfg=MAG_CFG,
+        cfg=MAG.autoread_params(config),  # its own settings only: another key's change does not re-run it
     script:
         "../scripts/magnification_autoread.py"
 

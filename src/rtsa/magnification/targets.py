@@ -73,6 +73,25 @@ def images_root(config, sheet: str, images: str) -> str:
     return str(Path(sheet).parent) if source.uses_demo(config, "magnification") else images
 
 
+def _sorted(value):
+    """``value`` with every mapping's keys in sorted order: a job's params then do not depend on the
+    order in which a config or an overlay writes its keys (Snakemake compares params as written)."""
+    if isinstance(value, dict):
+        return {k: _sorted(value[k]) for k in sorted(value)}
+    return [_sorted(v) for v in value] if isinstance(value, list) else value
+
+
+def autoread_params(config) -> dict:
+    """What the automatic reader's job uses of config ``magnification``, and nothing else: its
+    ``autoread`` settings, the implant's true diameter and the edges' angle limit (its
+    :class:`rtsa.magnification.AutoreadSettings`), the observer name it writes, and the pixel-spacing
+    reading. A change of any other setting (the ICC's, the statistics') does not re-run it."""
+    m = config["magnification"]
+    keys = ("autoread", "true_diameter_mm", "max_edge_angle_deg", "auto_observer", "spacing_tag",
+            "spacing_fallback", "device_correction")
+    return _sorted({k: m[k] for k in keys})
+
+
 def autoread_enabled(config) -> bool:
     """The automatic edge reader runs (magnification.autoread.enabled)."""
     return bool(config["magnification"]["autoread"]["enabled"])
