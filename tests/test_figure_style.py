@@ -118,3 +118,26 @@ def test_png_of_an_unexpected_canvas_size_is_matplotlibs_own(tmp_path, monkeypat
     style.save(fig, tmp_path / "fig", {**STYLE, "formats": ["png"]})
     image = Image.open(tmp_path / "fig.png")
     assert image.mode == "RGBA" and image.info["Software"] == "rtsa"
+
+
+def _complex(converged: bool) -> dict:
+    ring = [[np.cos(a) * 20, np.sin(a) * 20] for a in np.linspace(0, 2 * np.pi, 12)]
+    outlines = {k: ring for k in ("preop_clavicle", "postop_clavicle", "preop_humerus", "preop_model",
+                                  "postop_humerus", "postop_model")}
+    points = {"cor_preop": [0.0, 0.0], "cor_postop": [-20.0, -5.0], "head_centre_postop": [-15.0, -20.0]}
+    res = {"cor_medial_mm": 20.0, "cor_inferior_mm": 5.0, "prolongation_axial_mm": 15.0, "prolongation_lateral_mm": 2.0}
+    return {"shoulder_id": "S1", "side": "R", "glenosphere": "36", "outlines_mm": outlines, "points_mm": points,
+            "results": res, "converged": converged,
+            "not_converged": [] if converged else ["postop IoU"],
+            "not_converged_detail": [] if converged else ["postoperative IoU 0.70 below 0.85"]}
+
+
+def test_the_gallery_marks_a_shoulder_the_cohort_excludes(tmp_path, monkeypatch):
+    from rtsa.figures import geometry as geo_figs
+
+    titles = {}
+    monkeypatch.setattr(geo_figs, "save", lambda fig, stem, style: titles.setdefault(stem, fig.axes[0].get_title()))
+    geo_figs.shoulder_complex(_complex(True), "ok", None)
+    geo_figs.shoulder_complex(_complex(False), "bad", None)
+    assert titles["ok"].startswith("S1 (R, 36): COR 20.0 mm medial")
+    assert titles["bad"].startswith("EXCLUDED, fit did not converge (postoperative IoU 0.70 below 0.85) - not a result")

@@ -129,3 +129,44 @@ def test_files_outside_the_checkout_are_shown_from_their_data_root_never_absolut
         prefix = "study" if given == study else "linked"
         assert set(files["file"]) == {f"{prefix}/images/R001.dcm", f"{prefix}/radiographs.tsv"}
         assert set(files["folder"]) == {prefix}
+
+
+def test_the_settings_that_differ_from_the_defaults_are_listed_whatever_the_key_order():
+    defaults = {"magnification": {"alpha": 0.05, "autoread": {"enabled": True, "candidates": 4}}, "data": {"sheet": ""}}
+    run = {"data": {"sheet": "sheet.tsv"}, "magnification": {"autoread": {"candidates": 4, "enabled": False},
+                                                              "alpha": 0.05}, "study": {"active": True}}
+    diff = prov.config_differences(run, defaults).set_index("setting")
+    assert list(diff.index) == ["data.sheet", "magnification.autoread.enabled", "study.active"]
+    assert diff.loc["data.sheet", "default"] == '""' and diff.loc["data.sheet", "this run"] == '"sheet.tsv"'
+    assert diff.loc["study.active", "default"] == "(not set)"
+    assert prov.config_differences(defaults, defaults).empty
+
+
+def test_the_document_records_each_config_file_with_its_hash_and_an_overlay_with_its_text(tmp_path):
+    from conftest import ROOT
+    from rtsa.report.build import build_report
+
+    checkout = tmp_path / "checkout"
+    (checkout / "config").mkdir(parents=True)
+    default = checkout / "config" / "config.yaml"
+    default.write_text("report: {pdf: false, raw_inputs_depth: 2}\nalpha: 0.05\n")
+    study = tmp_path / "study"
+    (study / "raw").mkdir(parents=True)
+    (study / "raw" / "a.txt").write_text("a")
+    overlay = study / "study.yaml"
+    overlay.write_text("alpha: 0.01\n")
+    spec = study / "spec.yaml"
+    spec.write_text("title: T\nchapters: []\n")
+    (study / "captions").mkdir()
+    out = study / "results" / "report"
+    build_report(spec, {"report": {"pdf": False, "raw_inputs_depth": 2}, "alpha": 0.01}, root=study,
+                 report_dir=study / "captions", schema_dir=ROOT / "config" / "schema", raw_inputs=[study / "raw"],
+                 html_path=out / "d.html", inputs_tsv=out / "raw_inputs.tsv", checkout=checkout,
+                 config_files=[str(default), str(overlay)],
+                 defaults={"report": {"pdf": False, "raw_inputs_depth": 2}, "alpha": 0.05})
+    page = (out / "d.html").read_text()
+    assert "checkout/config/config.yaml" in page and str(tmp_path) not in page  # never an absolute path
+    assert hashlib.sha256(overlay.read_bytes()).hexdigest() in page
+    assert hashlib.sha256(default.read_bytes()).hexdigest() in page
+    assert "alpha: 0.01" in page  # the overlay's text
+    assert "<td>alpha</td>" in page and "0.01" in page  # the setting that differs

@@ -5,6 +5,7 @@ readings instead of failing."""
 
 from __future__ import annotations
 
+import hashlib
 import os
 import shutil
 import subprocess
@@ -237,6 +238,10 @@ def test_the_template_study_builds_its_document_without_the_demo(tmp_path):
     per_image = pd.read_csv(study / "results/magnification/per_image.tsv", sep="\t", dtype=str)
     sheet = pd.read_csv(study / "radiographs.tsv", sep="\t", dtype=str)
     assert set(per_image["image_id"]) <= set(sheet["image_id"])
+    # what shaped the results: the overlay with its hash and text, the settings it changed, no absolute path
+    overlay_text = (study / "study.yaml").read_text()
+    assert hashlib.sha256(overlay_text.encode()).hexdigest() in html and "checkout/config/config.yaml" in html
+    assert "<td>data.magnification.sheet</td>" in html and str(tmp_path) not in html
 
     # the same radiographs without the shoulders: the geometry chapters say they are not in the study
     mag_only = repo / "studies" / "magnification-only"

@@ -102,6 +102,12 @@ chapters:
         count_out_column: patient_id
         unit_out_groups: patients
     tables:
+      - title: "Per shoulder of the cohort: COR shift and humerus prolongation [mm] (all columns in {{ path('geometry.COHORT') }})"
+        file: geometry.COHORT
+        columns: [shoulder_id, patient_id, side, indication, cor_medial_mm, cor_inferior_mm, prolongation_axial_mm, prolongation_lateral_mm, change_total_mm]
+      - title: "Shoulders left out of the cohort: the stage that left each out and why ({{ path('geometry.EXCLUSIONS') }}; their numbers are not results)"
+        file: geometry.EXCLUSIONS
+        columns: [shoulder_id, patient_id, stage, reason]
       - title: "Validation on the demo cohort: measured minus true [mm] (all columns in {{ path('geometry.VALIDATION') }})"
         file: geometry.VALIDATION
         optional: true

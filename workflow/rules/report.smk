@@ -35,5 +35,10 @@ rule report:
         absent=data_source.absent_stages(config),
         # stages on the demo beside the run's own data: the document says so in their chapters
         demo_notices=data_source.demo_notices(config),
+        # the config files merged, in order (the defaults, study.yaml, --configfile), and the
+        # defaults' settings: the provenance lists both and the settings that differ
+        config_files=list(workflow.configfiles),
+        defaults=REPORT.defaults(workflow.basedir),
+        checkout=workflow.basedir,  # the checkout the run reads its workflow from (its commit, its files)
     script:
         "../scripts/report_build.py"

@@ -1,5 +1,3 @@
-from pathlib import Path
-
 from rtsa.report import build_report
 from rtsa.runlog import logged
 
@@ -10,9 +8,11 @@ with logged(snakemake.log[0]) as log:
         root=".",
         report_dir=snakemake.params.report_dir,
         schema_dir=snakemake.params.schema_dir,
-        checkout=Path(snakemake.scriptdir).parents[1],  # the commit of the checkout, also from a study folder
+        checkout=snakemake.params.checkout,  # the commit of the checkout, also from a study folder
         absent=snakemake.params.absent,
         demo_notices=snakemake.params.demo_notices,
+        config_files=snakemake.params.config_files,
+        defaults=snakemake.params.defaults,
         raw_inputs=snakemake.params.raw,
         html_path=snakemake.output.html,
         inputs_tsv=snakemake.output.raw_inputs,

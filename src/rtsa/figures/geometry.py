@@ -47,10 +47,14 @@ def shoulder_complex(result: Mapping, stem, style: Mapping | None = None):
         mid = 0.5 * (start + end)
         ax.text(mid[0], mid[1], name, color=colour, fontsize="small")
     res = result["results"]
-    ax.set_title(f"{result.get('shoulder_id', '')} ({result['side']}, {result['glenosphere']}): "
-                 f"COR {res['cor_medial_mm']:.1f} mm medial, {res['cor_inferior_mm']:.1f} mm inferior; "
-                 f"d_H {res['prolongation_axial_mm']:.1f} mm axial, {res['prolongation_lateral_mm']:.1f} mm lateral",
-                 fontsize="small")
+    title = (f"{result.get('shoulder_id', '')} ({result['side']}, {result['glenosphere']}): "
+             f"COR {res['cor_medial_mm']:.1f} mm medial, {res['cor_inferior_mm']:.1f} mm inferior; "
+             f"d_H {res['prolongation_axial_mm']:.1f} mm axial, {res['prolongation_lateral_mm']:.1f} mm lateral")
+    excluded = not result.get("converged", True)
+    if excluded:  # the cohort leaves it out (results/geometry/exclusions.tsv): its numbers are not results
+        why = "; ".join(result.get("not_converged_detail") or result.get("not_converged") or [])
+        title = f"EXCLUDED, fit did not converge ({why}) - not a result:\n{title}"
+    ax.set_title(title, fontsize="small", color="#b00000" if excluded else "black")
     ax.set_aspect("equal")
     ax.set_xlabel("x, to the image's right [mm]")
     ax.set_ylabel("y, superior [mm]")

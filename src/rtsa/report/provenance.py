@@ -1,4 +1,5 @@
-"""Provenance of a build: commit, package versions, config hash, raw-input checksums, times."""
+"""Provenance of a build: commit, package versions, config hash and files, the settings that differ
+from the defaults, raw-input checksums, times."""
 
 from __future__ import annotations
 
@@ -163,3 +164,45 @@ def benchmark_times(benchmark_dir: str | Path) -> pd.DataFrame:
 
 def now_utc() -> str:
     return dt.datetime.now(dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+
+
+def flat_settings(node: Mapping, prefix: str = "") -> dict[str, str]:
+    """Every leaf setting of a config as ``section.key`` -> its value as JSON (keys sorted: the
+    order a file writes them in is not a difference)."""
+    out = {}
+    for key, value in node.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, Mapping) and value:
+            out.update(flat_settings(value, name + "."))
+        else:
+            out[name] = json.dumps(value, sort_keys=True, default=str)
+    return out
+
+
+def config_differences(config: Mapping, defaults: Mapping) -> pd.DataFrame:
+    """The settings of ``config`` that differ from ``defaults`` (config/config.yaml): one row per
+    leaf setting, its default and its value in this run ("(not set)" where one side lacks it)."""
+    a, b = flat_settings(defaults), flat_settings(config)
+    rows = [{"setting": k, "default": a.get(k, "(not set)"), "this run": b.get(k, "(not set)")}
+            for k in sorted(set(a) | set(b)) if a.get(k) != b.get(k)]
+    return pd.DataFrame(rows, columns=["setting", "default", "this run"])
+
+
+def config_files(paths: Iterable[str | Path], root: str | Path, checkout: str | Path | None = None) -> list[dict]:
+    """The config files the run merged, in merge order (the defaults first): each one's name as
+    the reader finds it (relative to the run's folder ``root``, else ``checkout/...`` for the
+    checkout's, else as given), SHA-256, size and text."""
+    root = Path(root).resolve()
+    checkout = Path(checkout).resolve() if checkout is not None else None
+    out = []
+    for given in paths:
+        path = Path(given).resolve()
+        if path.is_relative_to(root):
+            shown = path.relative_to(root).as_posix()
+        elif checkout is not None and path.is_relative_to(checkout):
+            shown = "checkout/" + path.relative_to(checkout).as_posix()
+        else:
+            shown = str(given)
+        out.append({"file": shown, "sha256": sha256_file(path), "bytes": path.stat().st_size,
+                    "text": path.read_text(encoding="utf-8")})
+    return out

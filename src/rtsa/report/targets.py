@@ -3,6 +3,10 @@
 from __future__ import annotations
 
 from pathlib import Path
+
+import yaml
+
+from rtsa import source
 from rtsa.io import INT, STR, Table
 
 DIR = "results/report"
@@ -44,3 +48,16 @@ def chapter_figures(config) -> dict[str, list[str]]:
     from rtsa.figures import registry
 
     return registry.by_stage(registry.figures(config))
+
+
+#: the defaults every run's settings are compared with (the document's provenance)
+DEFAULTS = "config/config.yaml"
+
+
+def defaults(checkout) -> dict:
+    """The checkout's config/config.yaml as the Snakefile reads it before any overlay (its paths of
+    checkout files resolved as there): what the document compares the run's settings with."""
+    with open(source.checkout_path(checkout, DEFAULTS), encoding="utf-8") as fh:
+        cfg = yaml.safe_load(fh)
+    source.resolve_checkout_defaults(cfg, checkout)
+    return cfg
