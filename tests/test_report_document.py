@@ -277,3 +277,24 @@ def test_the_html_copy_is_the_quantised_image_exactly():
     got = Image.open(io.BytesIO(_palette_png(rgb)))
     assert got.mode == "P" and got.size == want.size
     assert np.array_equal(np.asarray(got), np.asarray(want)) and got.getpalette() == want.getpalette()
+
+
+# --------------------------------------------------------------------------- the tables as the reader sees them
+
+
+def test_whole_numbers_are_printed_without_decimals():
+    """A column the contract declares INT or NUMBER whose values are whole (a count read as float
+    because a cell is blank) is printed without decimals; a FLOAT column of whole values, or a
+    NUMBER column of fractions, keeps its decimals."""
+    import numpy as np
+
+    from rtsa.io import INT, NUMBER
+    from rtsa.report.document import table_html
+
+    df = pd.DataFrame({"n": [288.0, np.nan], "frames": [10.0, 12.0], "df1": [2.0, 3.0], "mean": [1.5, 2.25],
+                       "count": [3, 4]})
+    html = table_html(df, dtypes={"n": NUMBER, "frames": INT, "df1": FLOAT, "mean": NUMBER, "count": INT})
+    assert "<td>288</td>" in html and "288.000" not in html and "<td>–</td>" in html
+    assert "<td>10</td>" in html and "<td>12</td>" in html
+    assert "<td>2.000</td>" in html and "<td>1.500</td>" in html and "<td>2.250</td>" in html and "<td>3</td>" in html
+    assert "<td>288.000</td>" in table_html(df)  # without a contract: as before

@@ -27,7 +27,7 @@ import yaml
 from docutils.core import publish_parts
 
 from rtsa.figures import registry as figure_registry
-from rtsa.io import Table
+from rtsa.io import INT, NUMBER, Table
 from rtsa.report.tables import UnknownTableError, resolve
 from rtsa.report.targets import TEMPLATES
 
@@ -478,16 +478,28 @@ def colgroup(widths) -> str:
     return "<colgroup>" + "".join(f'<col style="width: {w}%">' for w in widths) + "</colgroup>"
 
 
-def table_html(df: pd.DataFrame, columns: list[str] | None = None, digits: int = 3, rename: Mapping | None = None) -> str:
+def _whole(values: pd.Series) -> bool:
+    """Every non-missing value is a whole number (a count read as float because a cell is blank)."""
+    values = values.dropna()
+    return bool(len(values)) and bool((values == values.round()).all())
+
+
+def table_html(df: pd.DataFrame, columns: list[str] | None = None, digits: int = 3, rename: Mapping | None = None,
+               dtypes: Mapping | None = None) -> str:
+    """A results table as HTML: floats with ``digits`` decimals, except a column of whole numbers
+    that ``dtypes`` (column -> the contract's dtype, :meth:`rtsa.io.Table.dtypes_of`) declares
+    INT or NUMBER (a count with a blank cell is read as float), which is printed without."""
     if columns:
         missing = [c for c in columns if c not in df.columns]
         if missing:
             raise ReportError(f"table lacks column(s) {missing}")
         df = df[columns]
     df = df.copy()
+    dtypes = dict(dtypes or {})
     for c in df.columns:
         if pd.api.types.is_float_dtype(df[c]):
-            df[c] = df[c].map(lambda v: fmt(v, digits))
+            places = 0 if dtypes.get(str(c)) in (INT, NUMBER) and _whole(df[c]) else digits
+            df[c] = df[c].map(lambda v, d=places: fmt(v, d))
     if rename:
         df = df.rename(columns=dict(rename))
     html = df.to_html(index=False, escape=True, na_rep="–", border=0, classes="data")
@@ -558,7 +570,8 @@ def chapter_block(ctx: Context, chapter: Mapping, figures_dir: str) -> dict:
         df = ctx.table(t["file"])
         for key, want in (t.get("where") or {}).items():
             df = df[df[key].astype(str).isin([str(w) for w in (want if isinstance(want, list) else [want])])]
-        tables.append({"title": render_text(t["title"], ctx), "html": table_html(df, t.get("columns"), t.get("digits", 3), t.get("rename"))})
+        tables.append({"title": render_text(t["title"], ctx), "html": table_html(
+            df, t.get("columns"), t.get("digits", 3), t.get("rename"), dtypes=ctx.contract(t["file"]).dtypes_of(df.columns))})
     out["tables"] = tables
     out["figures"] = [figure_block(ctx, stem, figures_dir) for stem in chapter.get("figures", [])]
     gallery = []
