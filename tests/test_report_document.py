@@ -282,6 +282,23 @@ def test_the_html_copy_is_the_quantised_image_exactly():
 # --------------------------------------------------------------------------- the tables as the reader sees them
 
 
+def _page_lines(page_html: str):
+    """WeasyPrint's layout of a page: per printed page its text lines and its links."""
+    weasyprint = pytest.importorskip("weasyprint")
+    from weasyprint.formatting_structure import boxes
+
+    def lines(box, out):
+        if isinstance(box, boxes.LineBox):
+            out.append("".join(b.text for b in box.descendants() if isinstance(b, boxes.TextBox)).replace("\u200b", ""))
+            return out
+        for child in getattr(box, "children", []):
+            lines(child, out)
+        return out
+
+    doc = weasyprint.HTML(string=page_html).render()
+    return [(lines(p._page_box, []), p.links) for p in doc.pages]
+
+
 def test_whole_numbers_are_printed_without_decimals():
     """A column the contract declares INT or NUMBER whose values are whole (a count read as float
     because a cell is blank) is printed without decimals; a FLOAT column of whole values, or a
@@ -298,3 +315,32 @@ def test_whole_numbers_are_printed_without_decimals():
     assert "<td>10</td>" in html and "<td>12</td>" in html
     assert "<td>2.000</td>" in html and "<td>1.500</td>" in html and "<td>2.250</td>" in html and "<td>3</td>" in html
     assert "<td>288.000</td>" in table_html(df)  # without a contract: as before
+
+
+def test_the_vector_pdf_links_point_to_the_figures_beside_the_document(tmp_path):
+    """The HTML (and the PDF beside it) is in results/report/, the figures in results/figures/:
+    the link is ../figures/<stem>.pdf, a file that exists from the document's folder."""
+    import re
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from rtsa.report.targets import HTML
+
+    figs = tmp_path / "results" / "figures"
+    figs.mkdir(parents=True)
+    fig, ax = plt.subplots()
+    for fmt_ in ("png", "pdf"):
+        fig.savefig(figs / f"fig99_extra.{fmt_}")
+    plt.close(fig)
+    (tmp_path / "captions").mkdir()
+    page = build_html({"title": "T", "chapters": []}, {}, root=tmp_path, report_dir=tmp_path / "captions",
+                      schema_dir=ROOT / "config" / "schema",
+                      provenance=collect_provenance({}, root=tmp_path, raw_inputs=[], depth=2))
+    links = re.findall(r'<a class="vector-pdf" href="([^"]+)">\[vector PDF\]</a>', page)
+    assert links == ["../figures/fig99_extra.pdf"]
+    assert ((tmp_path / HTML).parent / links[0]).resolve() == (figs / "fig99_extra.pdf").resolve()
+    # the PDF keeps the same relative link (it is written beside the HTML)
+    assert ("external", "../figures/fig99_extra.pdf") in {link[:2] for _, page_links in _page_lines(page) for link in page_links}

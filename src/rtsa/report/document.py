@@ -15,6 +15,7 @@ from __future__ import annotations
 import base64
 import html
 import io
+import os
 import re
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -29,7 +30,7 @@ from docutils.core import publish_parts
 from rtsa.figures import registry as figure_registry
 from rtsa.io import INT, NUMBER, Table
 from rtsa.report.tables import UnknownTableError, resolve
-from rtsa.report.targets import TEMPLATES
+from rtsa.report.targets import DIR as DOCUMENT_DIR, TEMPLATES
 
 FIG_NUMBER = re.compile(r"^fig(\d+)_")
 
@@ -413,7 +414,8 @@ def figure_block(ctx: Context, stem: str, figures_dir: str) -> dict:
         "number": number,
         "missing": False,
         "img": _img(ctx, png, stem),
-        "pdf": pdf.relative_to(ctx.root).as_posix() if pdf.is_file() else None,
+        # the link is relative to the document's folder (results/report/), where the HTML is read
+        "pdf": Path(os.path.relpath(pdf.relative_to(ctx.root), DOCUMENT_DIR)).as_posix() if pdf.is_file() else None,
         "caption": caption,
     }
 
