@@ -299,6 +299,51 @@ def _page_lines(page_html: str):
     return [(lines(p._page_box, []), p.links) for p in doc.pages]
 
 
+def _numbered_spec(tmp_path):
+    _results(tmp_path)
+    spec = {"title": "T", "chapters": [
+        {"id": "one", "title": "One", "requires": ["x.STATS"], "parameters": ["report.pdf"],
+         "tables": [{"title": "Tab. 8 Motions", "file": "x.STATS"}, {"title": "Statistics", "file": "x.STATS"}]},
+        {"id": "two", "title": "Two", "tables": [{"title": "Tab. 10. Segment masses", "file": "x.STATS"},
+                                                  {"title": "More statistics", "file": "x.STATS"}]}]}
+    prov = collect_provenance({}, root=tmp_path, raw_inputs=[(tmp_path / STATS).parent], depth=2)
+    return build_html(spec, {"report": {"pdf": False}}, root=tmp_path, report_dir=tmp_path,
+                      schema_dir=ROOT / "config" / "schema", provenance=prov, tables=TABLES)
+
+
+def test_every_table_is_numbered_the_thesis_tables_by_their_thesis_number(tmp_path):
+    """Each <table> of the page has a heading "Table N." before it: a thesis table (a spec title
+    "Tab. N ...") its thesis number, every other table A1, A2, ... in document order (parameters,
+    results, provenance), so that no two share a number."""
+    import re
+
+    page = _numbered_spec(tmp_path)
+    labels = re.findall(r'<h3 class="table-title" id="table-([^"]+)"><span class="table-number">Table \1\.</span>', page)
+    assert len(labels) == page.count("<table") and len(set(labels)) == len(labels)
+    assert '<span class="table-number">Table 8.</span> Motions</h3>' in page
+    assert '<span class="table-number">Table 10.</span> Segment masses</h3>' in page  # the thesis's number alone
+    others = [x for x in labels if x not in ("8", "10")]
+    assert others == [f"A{i}" for i in range(1, len(others) + 1)] and len(others) == 6  # no benchmark files: no run-time table
+    assert re.search(r"Table A1\.</span> Parameters used", page) and re.search(r"Table A2\.</span> Statistics<", page)
+    # each heading is followed by its table, before the next heading
+    before, *blocks = page.split('<h3 class="table-title"')
+    assert "<table" not in before and all(block.count("<table") == 1 for block in blocks)
+
+
+def test_the_thesis_tables_of_the_specification_keep_their_numbers_once_each():
+    import yaml
+
+    from rtsa.report.document import table_number
+
+    spec = yaml.safe_load((ROOT / "workflow/report/dissertation.yaml").read_text())
+    titles = [t["title"] for ch in spec["chapters"] for t in ch.get("tables", [])]
+    numbers = [table_number(t)[0] for t in titles]
+    thesis = [n for n in numbers if n]
+    assert thesis and len(set(thesis)) == len(thesis)
+    assert [t for t, n in zip(titles, numbers) if n is None and t.lstrip().startswith("Tab")] == []
+    assert table_number("Tab. 2 Virtual surgeries") == ("2", "Virtual surgeries")
+
+
 def test_whole_numbers_are_printed_without_decimals():
     """A column the contract declares INT or NUMBER whose values are whole (a count read as float
     because a cell is blank) is printed without decimals; a FLOAT column of whole values, or a

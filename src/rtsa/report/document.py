@@ -33,6 +33,8 @@ from rtsa.report.tables import UnknownTableError, resolve
 from rtsa.report.targets import DIR as DOCUMENT_DIR, TEMPLATES
 
 FIG_NUMBER = re.compile(r"^fig(\d+)_")
+# a table of the thesis: its spec title starts with the thesis's number ("Tab. 2 Virtual surgeries ...")
+THESIS_TABLE = re.compile(r"^\s*Tab\.\s*(\d+)\.?\s+")
 
 
 class ReportError(ValueError):
@@ -480,6 +482,14 @@ def colgroup(widths) -> str:
     return "<colgroup>" + "".join(f'<col style="width: {w}%">' for w in widths) + "</colgroup>"
 
 
+def table_number(title: str) -> tuple[str | None, str]:
+    """The thesis's number of a table and its title without it (``"Tab. 2 Virtual surgeries"`` ->
+    ``("2", "Virtual surgeries")``); ``(None, title)`` for a table the thesis does not have (the
+    template numbers those A1, A2, ... in document order)."""
+    m = THESIS_TABLE.match(title)
+    return (m.group(1), title[m.end():]) if m else (None, title)
+
+
 def _whole(values: pd.Series) -> bool:
     """Every non-missing value is a whole number (a count read as float because a cell is blank)."""
     values = values.dropna()
@@ -572,7 +582,8 @@ def chapter_block(ctx: Context, chapter: Mapping, figures_dir: str) -> dict:
         df = ctx.table(t["file"])
         for key, want in (t.get("where") or {}).items():
             df = df[df[key].astype(str).isin([str(w) for w in (want if isinstance(want, list) else [want])])]
-        tables.append({"title": render_text(t["title"], ctx), "html": table_html(
+        number, title = table_number(render_text(t["title"], ctx))
+        tables.append({"title": title, "number": number, "html": table_html(
             df, t.get("columns"), t.get("digits", 3), t.get("rename"), dtypes=ctx.contract(t["file"]).dtypes_of(df.columns))})
     out["tables"] = tables
     out["figures"] = [figure_block(ctx, stem, figures_dir) for stem in chapter.get("figures", [])]
