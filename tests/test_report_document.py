@@ -362,6 +362,19 @@ def test_whole_numbers_are_printed_without_decimals():
     assert "<td>288.000</td>" in table_html(df)  # without a contract: as before
 
 
+def test_the_pdf_has_page_numbers_in_the_footer_and_the_contents(tmp_path):
+    page = _numbered_spec(tmp_path)
+    pages = _page_lines(page)
+    n = len(pages)
+    assert n >= 2
+    for i, (lines, _) in enumerate(pages, start=1):
+        assert lines[-1] == f"{i} / {n}", lines[-3:]  # the footer's margin box comes last
+    contents = pages[0][0]
+    two = next(line for line in contents if line.startswith("Two"))
+    where = next(i for i, (lines, _) in enumerate(pages, start=1) if any(line.startswith("2. Two") for line in lines))
+    assert two.rstrip().endswith(f" {where}") and ". ." in two  # the chapter's page, after a leader
+
+
 def test_the_vector_pdf_links_point_to_the_figures_beside_the_document(tmp_path):
     """The HTML (and the PDF beside it) is in results/report/, the figures in results/figures/:
     the link is ../figures/<stem>.pdf, a file that exists from the document's folder."""
