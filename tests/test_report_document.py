@@ -93,7 +93,7 @@ def test_missing_chapter_is_a_statement_and_the_rest_builds(tmp_path):
     assert "This part was not built: no musculoskeletal model configured" in page
     assert f"Missing: {MSK.SUMMARY}." in page  # the missing table's file
     assert prov["n_inputs"] == 1 and prov["n_input_folders"] == 1
-    assert Path(STATS).parent.as_posix() in prov["inputs_html"] and "stats.tsv" in set(prov["inputs_table"]["file"].str.rsplit("/", n=1).str[-1])
+    assert Path(STATS).parent.as_posix() in prov["inputs_html"].replace("<wbr>", "") and "stats.tsv" in set(prov["inputs_table"]["file"].str.rsplit("/", n=1).str[-1])
 
 
 def test_left_over_results_of_another_configuration_are_not_reported(tmp_path):
@@ -402,3 +402,30 @@ def test_the_vector_pdf_links_point_to_the_figures_beside_the_document(tmp_path)
     assert ((tmp_path / HTML).parent / links[0]).resolve() == (figs / "fig99_extra.pdf").resolve()
     # the PDF keeps the same relative link (it is written beside the HTML)
     assert ("external", "../figures/fig99_extra.pdf") in {link[:2] for _, page_links in _page_lines(page) for link in page_links}
+
+
+def test_table_cells_break_between_words_never_inside_one(tmp_path):
+    """Cells may break at spaces and after underscores and slashes (<wbr>), never inside a word or
+    with a hyphen; a token too long for any column (a SHA-256) alone may break anywhere."""
+    import re
+
+    from rtsa.report.document import table_html
+    from rtsa.report.targets import TEMPLATE
+
+    digest = "0123456789abcdef" * 4
+    df = pd.DataFrame({"state": ["musculoskeletal_model_state"], "file": ["results/msk/joint_loads.tsv"],
+                       "sha256": [digest], "note": ["an unremarkable sentence"]})
+    html = table_html(df)
+    assert "<td>musculoskeletal_<wbr>model_<wbr>state</td>" in html
+    assert "<td>results/<wbr>msk/<wbr>joint_<wbr>loads.tsv</td>" in html
+    assert f'<td class="long-id">{digest}</td>' in html and "<td>an unremarkable sentence</td>" in html
+    css = Path(TEMPLATE).read_text()
+    assert "break-all" not in css and "hyphens: manual" in css
+    assert re.search(r"table\.data td, [^{]*\{ hyphens: manual; overflow-wrap: normal; word-break: normal; \}", css)
+    # laid out in a narrow column, the identifier breaks only after its underscores
+    narrow = ('<html><head><style>td { hyphens: manual; overflow-wrap: normal; word-break: normal; } '
+              'td.long-id { overflow-wrap: anywhere; } table { table-layout: fixed; width: 9em; }</style></head>'
+              f'<body><table><tr><td>{html.split("<td>")[1].split("</td>")[0]}</td></tr></table></body></html>')
+    lines = _page_lines(narrow)[0][0]
+    assert len(lines) >= 2 and "".join(lines) == "musculoskeletal_model_state"
+    assert all(line.endswith("_") for line in lines[:-1]), lines

@@ -496,6 +496,19 @@ def _whole(values: pd.Series) -> bool:
     return bool(len(values)) and bool((values == values.round()).all())
 
 
+# a cell text may break after an underscore or a slash (identifiers, paths), never inside a word;
+# a token still longer than a column may be (MAX_WORD_EM), such as a SHA-256, is a "long-id" cell,
+# which alone may break anywhere (the template's CSS)
+_BREAK_AFTER = re.compile(r"([_/])")
+_TD = re.compile(r"<td>([^<]*)</td>")
+
+
+def _cell(m: re.Match) -> str:
+    text = m.group(1)
+    long_id = any(text_em(part) > MAX_WORD_EM for word in html.unescape(text).split() for part in re.split(r"(?<=[_/])", word))
+    return ('<td class="long-id">' if long_id else "<td>") + _BREAK_AFTER.sub(r"\1<wbr>", text) + "</td>"
+
+
 def table_html(df: pd.DataFrame, columns: list[str] | None = None, digits: int = 3, rename: Mapping | None = None,
                dtypes: Mapping | None = None) -> str:
     """A results table as HTML: floats with ``digits`` decimals, except a column of whole numbers
@@ -520,6 +533,7 @@ def table_html(df: pd.DataFrame, columns: list[str] | None = None, digits: int =
     html = re.sub(r"(<table[^>]*>)", lambda m: m.group(1) + colgroup(widths), html, count=1)
     # long snake_case headers may break after an underscore, so wide tables fit a printed page
     html = re.sub(r"<th>([^<]*)</th>", lambda m: "<th>" + m.group(1).replace("_", "_<wbr>") + "</th>", html)
+    html = _TD.sub(_cell, html)
     return f'<div class="table-wrap">{html}</div>'
 
 
