@@ -93,7 +93,7 @@ def test_missing_chapter_is_a_statement_and_the_rest_builds(tmp_path):
     assert "This part was not built: no musculoskeletal model configured" in page
     assert f"Missing: {MSK.SUMMARY}." in page  # the missing table's file
     assert prov["n_inputs"] == 1 and prov["n_input_folders"] == 1
-    assert Path(STATS).parent.as_posix() in prov["inputs_html"] and "stats.tsv" in set(prov["inputs_table"]["file"].str.rsplit("/", n=1).str[-1])
+    assert Path(STATS).parent.as_posix() in prov["inputs_html"].replace("<wbr>", "") and "stats.tsv" in set(prov["inputs_table"]["file"].str.rsplit("/", n=1).str[-1])
 
 
 def test_left_over_results_of_another_configuration_are_not_reported(tmp_path):
@@ -277,3 +277,155 @@ def test_the_html_copy_is_the_quantised_image_exactly():
     got = Image.open(io.BytesIO(_palette_png(rgb)))
     assert got.mode == "P" and got.size == want.size
     assert np.array_equal(np.asarray(got), np.asarray(want)) and got.getpalette() == want.getpalette()
+
+
+# --------------------------------------------------------------------------- the tables as the reader sees them
+
+
+def _page_lines(page_html: str):
+    """WeasyPrint's layout of a page: per printed page its text lines and its links."""
+    weasyprint = pytest.importorskip("weasyprint")
+    from weasyprint.formatting_structure import boxes
+
+    def lines(box, out):
+        if isinstance(box, boxes.LineBox):
+            out.append("".join(b.text for b in box.descendants() if isinstance(b, boxes.TextBox)).replace("\u200b", ""))
+            return out
+        for child in getattr(box, "children", []):
+            lines(child, out)
+        return out
+
+    doc = weasyprint.HTML(string=page_html).render()
+    return [(lines(p._page_box, []), p.links) for p in doc.pages]
+
+
+def _numbered_spec(tmp_path):
+    _results(tmp_path)
+    spec = {"title": "T", "chapters": [
+        {"id": "one", "title": "One", "requires": ["x.STATS"], "parameters": ["report.pdf"],
+         "tables": [{"title": "Tab. 8 Motions", "file": "x.STATS"}, {"title": "Statistics", "file": "x.STATS"}]},
+        {"id": "two", "title": "Two", "tables": [{"title": "Tab. 10. Segment masses", "file": "x.STATS"},
+                                                  {"title": "More statistics", "file": "x.STATS"}]}]}
+    prov = collect_provenance({}, root=tmp_path, raw_inputs=[(tmp_path / STATS).parent], depth=2)
+    return build_html(spec, {"report": {"pdf": False}}, root=tmp_path, report_dir=tmp_path,
+                      schema_dir=ROOT / "config" / "schema", provenance=prov, tables=TABLES)
+
+
+def test_every_table_is_numbered_the_thesis_tables_by_their_thesis_number(tmp_path):
+    """Each <table> of the page has a heading "Table N." before it: a thesis table (a spec title
+    "Tab. N ...") its thesis number, every other table A1, A2, ... in document order (parameters,
+    results, provenance), so that no two share a number."""
+    import re
+
+    page = _numbered_spec(tmp_path)
+    labels = re.findall(r'<h3 class="table-title" id="table-([^"]+)"><span class="table-number">Table \1\.</span>', page)
+    assert len(labels) == page.count("<table") and len(set(labels)) == len(labels)
+    assert '<span class="table-number">Table 8.</span> Motions</h3>' in page
+    assert '<span class="table-number">Table 10.</span> Segment masses</h3>' in page  # the thesis's number alone
+    others = [x for x in labels if x not in ("8", "10")]
+    assert others == [f"A{i}" for i in range(1, len(others) + 1)] and len(others) == 6  # no benchmark files: no run-time table
+    assert re.search(r"Table A1\.</span> Parameters used", page) and re.search(r"Table A2\.</span> Statistics<", page)
+    # each heading is followed by its table, before the next heading
+    before, *blocks = page.split('<h3 class="table-title"')
+    assert "<table" not in before and all(block.count("<table") == 1 for block in blocks)
+
+
+def test_the_thesis_tables_of_the_specification_keep_their_numbers_once_each():
+    import yaml
+
+    from rtsa.report.document import table_number
+
+    spec = yaml.safe_load((ROOT / "workflow/report/dissertation.yaml").read_text())
+    titles = [t["title"] for ch in spec["chapters"] for t in ch.get("tables", [])]
+    numbers = [table_number(t)[0] for t in titles]
+    thesis = [n for n in numbers if n]
+    assert thesis and len(set(thesis)) == len(thesis)
+    assert [t for t, n in zip(titles, numbers) if n is None and t.lstrip().startswith("Tab")] == []
+    assert table_number("Tab. 2 Virtual surgeries") == ("2", "Virtual surgeries")
+
+
+def test_whole_numbers_are_printed_without_decimals():
+    """A column the contract declares INT or NUMBER whose values are whole (a count read as float
+    because a cell is blank) is printed without decimals; a FLOAT column of whole values, or a
+    NUMBER column of fractions, keeps its decimals."""
+    import numpy as np
+
+    from rtsa.io import INT, NUMBER
+    from rtsa.report.document import table_html
+
+    df = pd.DataFrame({"n": [288.0, np.nan], "frames": [10.0, 12.0], "df1": [2.0, 3.0], "mean": [1.5, 2.25],
+                       "count": [3, 4]})
+    html = table_html(df, dtypes={"n": NUMBER, "frames": INT, "df1": FLOAT, "mean": NUMBER, "count": INT})
+    assert "<td>288</td>" in html and "288.000" not in html and "<td>–</td>" in html
+    assert "<td>10</td>" in html and "<td>12</td>" in html
+    assert "<td>2.000</td>" in html and "<td>1.500</td>" in html and "<td>2.250</td>" in html and "<td>3</td>" in html
+    assert "<td>288.000</td>" in table_html(df)  # without a contract: as before
+
+
+def test_the_pdf_has_page_numbers_in_the_footer_and_the_contents(tmp_path):
+    page = _numbered_spec(tmp_path)
+    pages = _page_lines(page)
+    n = len(pages)
+    assert n >= 2
+    for i, (lines, _) in enumerate(pages, start=1):
+        assert lines[-1] == f"{i} / {n}", lines[-3:]  # the footer's margin box comes last
+    contents = pages[0][0]
+    two = next(line for line in contents if line.startswith("Two"))
+    where = next(i for i, (lines, _) in enumerate(pages, start=1) if any(line.startswith("2. Two") for line in lines))
+    assert two.rstrip().endswith(f" {where}") and ". ." in two  # the chapter's page, after a leader
+
+
+def test_the_vector_pdf_links_point_to_the_figures_beside_the_document(tmp_path):
+    """The HTML (and the PDF beside it) is in results/report/, the figures in results/figures/:
+    the link is ../figures/<stem>.pdf, a file that exists from the document's folder."""
+    import re
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from rtsa.report.targets import HTML
+
+    figs = tmp_path / "results" / "figures"
+    figs.mkdir(parents=True)
+    fig, ax = plt.subplots()
+    for fmt_ in ("png", "pdf"):
+        fig.savefig(figs / f"fig99_extra.{fmt_}")
+    plt.close(fig)
+    (tmp_path / "captions").mkdir()
+    page = build_html({"title": "T", "chapters": []}, {}, root=tmp_path, report_dir=tmp_path / "captions",
+                      schema_dir=ROOT / "config" / "schema",
+                      provenance=collect_provenance({}, root=tmp_path, raw_inputs=[], depth=2))
+    links = re.findall(r'<a class="vector-pdf" href="([^"]+)">\[vector PDF\]</a>', page)
+    assert links == ["../figures/fig99_extra.pdf"]
+    assert ((tmp_path / HTML).parent / links[0]).resolve() == (figs / "fig99_extra.pdf").resolve()
+    # the PDF keeps the same relative link (it is written beside the HTML)
+    assert ("external", "../figures/fig99_extra.pdf") in {link[:2] for _, page_links in _page_lines(page) for link in page_links}
+
+
+def test_table_cells_break_between_words_never_inside_one(tmp_path):
+    """Cells may break at spaces and after underscores and slashes (<wbr>), never inside a word or
+    with a hyphen; a token too long for any column (a SHA-256) alone may break anywhere."""
+    import re
+
+    from rtsa.report.document import table_html
+    from rtsa.report.targets import TEMPLATE
+
+    digest = "0123456789abcdef" * 4
+    df = pd.DataFrame({"state": ["musculoskeletal_model_state"], "file": ["results/msk/joint_loads.tsv"],
+                       "sha256": [digest], "note": ["an unremarkable sentence"]})
+    html = table_html(df)
+    assert "<td>musculoskeletal_<wbr>model_<wbr>state</td>" in html
+    assert "<td>results/<wbr>msk/<wbr>joint_<wbr>loads.tsv</td>" in html
+    assert f'<td class="long-id">{digest}</td>' in html and "<td>an unremarkable sentence</td>" in html
+    css = Path(TEMPLATE).read_text()
+    assert "break-all" not in css and "hyphens: manual" in css
+    assert re.search(r"table\.data td, [^{]*\{ hyphens: manual; overflow-wrap: normal; word-break: normal; \}", css)
+    # laid out in a narrow column, the identifier breaks only after its underscores
+    narrow = ('<html><head><style>td { hyphens: manual; overflow-wrap: normal; word-break: normal; } '
+              'td.long-id { overflow-wrap: anywhere; } table { table-layout: fixed; width: 9em; }</style></head>'
+              f'<body><table><tr><td>{html.split("<td>")[1].split("</td>")[0]}</td></tr></table></body></html>')
+    lines = _page_lines(narrow)[0][0]
+    assert len(lines) >= 2 and "".join(lines) == "musculoskeletal_model_state"
+    assert all(line.endswith("_") for line in lines[:-1]), lines

@@ -15,6 +15,7 @@ from __future__ import annotations
 import base64
 import html
 import io
+import os
 import re
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -27,11 +28,13 @@ import yaml
 from docutils.core import publish_parts
 
 from rtsa.figures import registry as figure_registry
-from rtsa.io import Table
+from rtsa.io import INT, NUMBER, Table
 from rtsa.report.tables import UnknownTableError, resolve
-from rtsa.report.targets import TEMPLATES
+from rtsa.report.targets import DIR as DOCUMENT_DIR, TEMPLATES
 
 FIG_NUMBER = re.compile(r"^fig(\d+)_")
+# a table of the thesis: its spec title starts with the thesis's number ("Tab. 2 Virtual surgeries ...")
+THESIS_TABLE = re.compile(r"^\s*Tab\.\s*(\d+)\.?\s+")
 
 
 class ReportError(ValueError):
@@ -413,7 +416,8 @@ def figure_block(ctx: Context, stem: str, figures_dir: str) -> dict:
         "number": number,
         "missing": False,
         "img": _img(ctx, png, stem),
-        "pdf": pdf.relative_to(ctx.root).as_posix() if pdf.is_file() else None,
+        # the link is relative to the document's folder (results/report/), where the HTML is read
+        "pdf": Path(os.path.relpath(pdf.relative_to(ctx.root), DOCUMENT_DIR)).as_posix() if pdf.is_file() else None,
         "caption": caption,
     }
 
@@ -478,16 +482,49 @@ def colgroup(widths) -> str:
     return "<colgroup>" + "".join(f'<col style="width: {w}%">' for w in widths) + "</colgroup>"
 
 
-def table_html(df: pd.DataFrame, columns: list[str] | None = None, digits: int = 3, rename: Mapping | None = None) -> str:
+def table_number(title: str) -> tuple[str | None, str]:
+    """The thesis's number of a table and its title without it (``"Tab. 2 Virtual surgeries"`` ->
+    ``("2", "Virtual surgeries")``); ``(None, title)`` for a table the thesis does not have (the
+    template numbers those A1, A2, ... in document order)."""
+    m = THESIS_TABLE.match(title)
+    return (m.group(1), title[m.end():]) if m else (None, title)
+
+
+def _whole(values: pd.Series) -> bool:
+    """Every non-missing value is a whole number (a count read as float because a cell is blank)."""
+    values = values.dropna()
+    return bool(len(values)) and bool((values == values.round()).all())
+
+
+# a cell text may break after an underscore or a slash (identifiers, paths), never inside a word;
+# a token still longer than a column may be (MAX_WORD_EM), such as a SHA-256, is a "long-id" cell,
+# which alone may break anywhere (the template's CSS)
+_BREAK_AFTER = re.compile(r"([_/])")
+_TD = re.compile(r"<td>([^<]*)</td>")
+
+
+def _cell(m: re.Match) -> str:
+    text = m.group(1)
+    long_id = any(text_em(part) > MAX_WORD_EM for word in html.unescape(text).split() for part in re.split(r"(?<=[_/])", word))
+    return ('<td class="long-id">' if long_id else "<td>") + _BREAK_AFTER.sub(r"\1<wbr>", text) + "</td>"
+
+
+def table_html(df: pd.DataFrame, columns: list[str] | None = None, digits: int = 3, rename: Mapping | None = None,
+               dtypes: Mapping | None = None) -> str:
+    """A results table as HTML: floats with ``digits`` decimals, except a column of whole numbers
+    that ``dtypes`` (column -> the contract's dtype, :meth:`rtsa.io.Table.dtypes_of`) declares
+    INT or NUMBER (a count with a blank cell is read as float), which is printed without."""
     if columns:
         missing = [c for c in columns if c not in df.columns]
         if missing:
             raise ReportError(f"table lacks column(s) {missing}")
         df = df[columns]
     df = df.copy()
+    dtypes = dict(dtypes or {})
     for c in df.columns:
         if pd.api.types.is_float_dtype(df[c]):
-            df[c] = df[c].map(lambda v: fmt(v, digits))
+            places = 0 if dtypes.get(str(c)) in (INT, NUMBER) and _whole(df[c]) else digits
+            df[c] = df[c].map(lambda v, d=places: fmt(v, d))
     if rename:
         df = df.rename(columns=dict(rename))
     html = df.to_html(index=False, escape=True, na_rep="–", border=0, classes="data")
@@ -496,6 +533,7 @@ def table_html(df: pd.DataFrame, columns: list[str] | None = None, digits: int =
     html = re.sub(r"(<table[^>]*>)", lambda m: m.group(1) + colgroup(widths), html, count=1)
     # long snake_case headers may break after an underscore, so wide tables fit a printed page
     html = re.sub(r"<th>([^<]*)</th>", lambda m: "<th>" + m.group(1).replace("_", "_<wbr>") + "</th>", html)
+    html = _TD.sub(_cell, html)
     return f'<div class="table-wrap">{html}</div>'
 
 
@@ -565,7 +603,9 @@ def chapter_block(ctx: Context, chapter: Mapping, figures_dir: str) -> dict:
         df = ctx.table(t["file"])
         for key, want in (t.get("where") or {}).items():
             df = df[df[key].astype(str).isin([str(w) for w in (want if isinstance(want, list) else [want])])]
-        tables.append({"title": render_text(t["title"], ctx), "html": table_html(df, t.get("columns"), t.get("digits", 3), t.get("rename"))})
+        number, title = table_number(render_text(t["title"], ctx))
+        tables.append({"title": title, "number": number, "html": table_html(
+            df, t.get("columns"), t.get("digits", 3), t.get("rename"), dtypes=ctx.contract(t["file"]).dtypes_of(df.columns))})
     out["tables"] = tables
     out["figures"] = [figure_block(ctx, stem, figures_dir) for stem in chapter.get("figures", [])]
     gallery = []
