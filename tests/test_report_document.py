@@ -323,7 +323,8 @@ def test_every_table_is_numbered_the_thesis_tables_by_their_thesis_number(tmp_pa
     assert '<span class="table-number">Table 8.</span> Motions</h3>' in page
     assert '<span class="table-number">Table 10.</span> Segment masses</h3>' in page  # the thesis's number alone
     others = [x for x in labels if x not in ("8", "10")]
-    assert others == [f"A{i}" for i in range(1, len(others) + 1)] and len(others) == 6  # no benchmark files: no run-time table
+    # 7: no benchmark files (no run-time table), no defaults given (no settings table); the config files table
+    assert others == [f"A{i}" for i in range(1, len(others) + 1)] and len(others) == 7
     assert re.search(r"Table A1\.</span> Parameters used", page) and re.search(r"Table A2\.</span> Statistics<", page)
     # each heading is followed by its table, before the next heading
     before, *blocks = page.split('<h3 class="table-title"')
