@@ -610,6 +610,9 @@ def _kill_config() -> dict:
     cfg["demo"]["geometry"]["anatomy"] = "analytic"  # fast
     cfg["geometry"].update(rotation_increment_deg=20.0, magnification_range_pct=[5.0, 20.0],
                            magnification_step_pct=2.0, mesh_nodes=3000)
+    # four shoulders: the draws of stage 3 may not ask for more (checked when the run starts)
+    cfg["verification"]["n_shoulders"] = min(cfg["verification"]["n_shoulders"], 4)
+    cfg["sensitivity"]["n_shoulders"] = min(cfg["sensitivity"]["n_shoulders"], 4)
     return cfg
 
 

@@ -19,9 +19,9 @@ properties:
       magnification:
         type: object
         additionalProperties: false
-        required: [sheet, images_dir, annotations_dir, demo]
+        required: [sheet, images_dir, annotations_dir]
         properties:
-          demo: {type: boolean, description: "In a study folder (study.yaml) with no sheet: true runs the stage on the generated demo, false leaves it out of the run and the document. Outside a study an empty sheet always selects the demo."}
+          demo: {type: boolean, description: "(optional, default false) In a study folder (study.yaml) with no sheet: true runs the stage on the generated demo, false leaves it out of the run and the document. Outside a study an empty sheet always selects the demo."}
           sheet:
             type: string
             description: Path of radiographs.tsv (image_id, patient_id, sex, age, height_cm, weight_kg, file, exclude, exclusion_reason); empty = demo.

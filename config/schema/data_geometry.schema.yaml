@@ -3,7 +3,7 @@ title: data.geometry
 description: Raw data of a real geometry study; an empty sheet selects the generated demo cohort.
 type: object
 additionalProperties: false
-required: [sheet, root, demo]
+required: [sheet, root]
 properties:
   sheet:
     type: string
@@ -13,4 +13,4 @@ properties:
     description: "Folder the sheet's file columns are relative to; empty = the sheet's folder."
   demo:
     type: boolean
-    description: "In a study folder (study.yaml) with no sheet: true runs this stage (and verification, cohort statistics, uncertainty) on the generated demo, false leaves them out of the run and the document. Outside a study an empty sheet always selects the demo."
+    description: "(optional, default false) In a study folder (study.yaml) with no sheet: true runs this stage (and verification, cohort statistics, uncertainty) on the generated demo, false leaves them out of the run and the document. Outside a study an empty sheet always selects the demo."
