@@ -34,6 +34,15 @@ def _wt_by_am():
     return wt[am == 0], wt[am == 1]
 
 
+def _assert_tukey_rows(tk, expected, *, diff_tol: float, ci_tol: float, p_tol: float) -> None:
+    """Each Tukey row against R's (diff, lwr, upr, p adj), to the printed digits of the reference."""
+    for row, (diff, lo, hi, p) in zip(tk.itertuples(), expected):
+        assert row.diff == pytest.approx(diff, abs=diff_tol)
+        assert row.ci_low == pytest.approx(lo, abs=ci_tol)
+        assert row.ci_high == pytest.approx(hi, abs=ci_tol)
+        assert row.p_adj == pytest.approx(p, abs=p_tol)
+
+
 def test_t_to_d_matches_effectsize():
     # easystats/effectsize tests/testthat/test-convert_statistic.R, test "d":
     #   t_to_d(4, 68): d = 0.970, CI_low = 0.464, CI_high = 1.469
@@ -108,11 +117,7 @@ def test_anova_and_tukey_match_r_on_plantgrowth():
     assert tk["comparison"].tolist() == ["trt1-ctrl", "trt2-ctrl", "trt2-trt1"]
     expected = [(-0.371, -1.0622161, 0.3202161, 0.3908711), (0.494, -0.1972161, 1.1852161, 0.1979960),
                 (0.865, 0.1737839, 1.5562161, 0.0120064)]
-    for row, (diff, lo, hi, p) in zip(tk.itertuples(), expected):
-        assert row.diff == pytest.approx(diff, abs=1e-7)
-        assert row.ci_low == pytest.approx(lo, abs=1e-6)
-        assert row.ci_high == pytest.approx(hi, abs=1e-6)
-        assert row.p_adj == pytest.approx(p, abs=1e-6)
+    _assert_tukey_rows(tk, expected, diff_tol=1e-7, ci_tol=1e-6, p_tol=1e-6)
 
 
 def test_unbalanced_anova_and_tukey_kramer_match_r_on_mtcars():
@@ -130,11 +135,7 @@ def test_unbalanced_anova_and_tukey_kramer_match_r_on_mtcars():
     assert tk["comparison"].tolist() == ["6-4", "8-4", "8-6"]
     expected = [(-6.920779, -10.769350, -3.0722086, 0.0003424), (-11.563636, -14.770779, -8.3564942, 0.0),
                 (-4.642857, -8.327583, -0.9581313, 0.0112287)]
-    for row, (diff, lo, hi, p) in zip(tk.itertuples(), expected):
-        assert row.diff == pytest.approx(diff, abs=1e-6)
-        assert row.ci_low == pytest.approx(lo, abs=1e-5)
-        assert row.ci_high == pytest.approx(hi, abs=1e-5)
-        assert row.p_adj == pytest.approx(p, abs=1e-7)
+    _assert_tukey_rows(tk, expected, diff_tol=1e-6, ci_tol=1e-5, p_tol=1e-7)
 
 
 def test_eta_squared_matches_effectsize_f_to_eta2():
