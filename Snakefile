@@ -94,12 +94,9 @@ rule uncertainty:
         ),
 
 
-# the data checked, no analysis: the config check (at start), then the magnification readings and
-# their exclusions and the checked geometry sheet, of the stages this configuration runs
+# the data checked, no analysis: the config check (at start), then every input of every stage this
+# configuration runs with its problems, one table (results/check/inputs.tsv) and a summary printed
 # (docs/own-study.md: a study's first command)
 rule check:
     input:
-        [magnification_targets.PER_IMAGE, magnification_targets.EXCLUSIONS]
-        if data_source.stage_runs(config, "magnification")
-        else [],
-        [geometry_targets.SHEET] if data_source.stage_runs(config, "geometry") else [],
+        rules.check_inputs.output,

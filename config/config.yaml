@@ -183,6 +183,7 @@ plausibility:                    # ranges a clinician accepts; outside them: a r
   height_cm: [120.0, 220.0]      # body height in the sheets [cm]; outside = image / shoulder excluded (e.g. metres)
   weight_kg: [30.0, 250.0]       # body weight [kg]
   age_years: [18.0, 110.0]       # age [years]
+  image_field_mm: [50.0, 500.0]  # a radiograph's longer side from its pixel spacing [mm]: detectors and cassettes run from 18 x 24 to 43 x 43 cm, exports may be cropped to the joint; outside this the spacing is in another unit (cm, inch, um; the data check, target `check`, flags it)
   coordinate_margin_deg: 10.0    # kinematics may leave the OpenSim model's coordinate range by this much [deg]; further = error naming file and column
 
 msk:                             # stage 5: muscle geometry, Hill-type models, GH joint load (docs/msk.md)

@@ -99,6 +99,13 @@ def test_icc_with_one_observer_is_not_computable():
     assert "magnification.icc_include_main_observer" in row["sentence"]
 
 
+def test_icc_with_too_few_ratings_is_not_computable():
+    """Two radiographs read by two observers are four ratings: the ICC's ANOVA needs five."""
+    table = icc_table(_readings(["main", "a"], images=("R1", "R2")), "main", include_main=True)
+    assert pd.isna(table.iloc[0]["icc"]) and table.iloc[0]["n_targets"] == 2
+    assert "not computable: ICC needs at least 5 ratings, got 4" in table.iloc[0]["sentence"]
+
+
 def test_icc_with_two_observers_is_computed():
     table = icc_table(_readings(["main", "a", "b"]), "main", include_main=False)
     assert table.iloc[0]["n_raters"] == 2 and not pd.isna(table.iloc[0]["icc"])
@@ -215,10 +222,9 @@ def test_the_template_study_builds_its_document_without_the_demo(tmp_path):
 
     plan = snakemake("-n")
     assert "demo_" not in plan and "msk_" not in plan and "geometry_sheet" in plan
-    snakemake("check")
+    assert "data check:" in snakemake("check")
     study = repo / TEMPLATE
-    assert (study / "results/magnification/per_image.tsv").is_file()
-    assert (study / "results/geometry/shoulders.tsv").is_file() and not (study / "results/cohort").exists()
+    assert (study / "results/check/inputs.tsv").is_file() and not (study / "results/cohort").exists()
     snakemake()
     html = (study / "results/report/dissertation.html").read_text()
     assert "Inter-observer agreement (ICC(2,1)) not computable" in html
@@ -287,7 +293,7 @@ def test_a_study_plans_the_demo_only_when_it_asks(tmp_path):
 def test_a_study_with_shoulders_checks_its_draws_at_start(tmp_path):
     """A study with its own geometry sheet (two demo-made shoulders written into the folder): the
     check at start names verification.n_shoulders when the draw exceeds the included shoulders;
-    with draws that fit, the target `check` writes the checked sheet."""
+    with draws that fit, the target `check` lists both shoulders."""
     from rtsa.demo.generate import generate_geometry
 
     cfg = load_config()
@@ -313,6 +319,6 @@ def test_a_study_with_shoulders_checks_its_draws_at_start(tmp_path):
     (study / "study.yaml").write_text(yaml.safe_dump(overlay))
     proc = snakemake("check")
     assert proc.returncode == 0, (proc.stdout + proc.stderr)[-3000:]
-    checked = pd.read_csv(study / "results/geometry/shoulders.tsv", sep="\t", dtype=str)
-    assert sorted(checked["shoulder_id"]) == ["G02", "G04"]
+    checked = pd.read_csv(study / "results/check/inputs.tsv", sep="\t", dtype=str)
+    assert sorted(checked.loc[checked["check"].eq("shoulder") & checked["status"].eq("ok"), "item"]) == ["G02", "G04"]
     assert not (study / "results/demo").exists() and not (study / "results/magnification").exists()

@@ -13,7 +13,7 @@ definitions:
     items: {type: number}
     minItems: 2
     maxItems: 2
-required: [magnification_pct, height_cm, weight_kg, age_years, coordinate_margin_deg]
+required: [magnification_pct, height_cm, weight_kg, age_years, image_field_mm, coordinate_margin_deg]
 properties:
   magnification_pct:
     $ref: "#/definitions/range"
@@ -27,6 +27,9 @@ properties:
   age_years:
     $ref: "#/definitions/range"
     description: "Age in the patient sheets [years]."
+  image_field_mm:
+    $ref: "#/definitions/range"
+    description: "A radiograph's longer side, its pixel count times its pixel spacing [mm]; outside it the data check (target check) flags the spacing (a spacing in cm or inches, a wrong tag)."
   coordinate_margin_deg:
     type: number
     minimum: 0

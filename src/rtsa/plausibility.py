@@ -25,7 +25,7 @@ COVARIATES = {
     "age_years": ("age_years", "age", "years"),
 }
 #: the ranges of config ``plausibility`` ([low, high]; rtsa.configcheck checks their order)
-RANGE_KEYS = ("magnification_pct", "height_cm", "weight_kg", "age_years")
+RANGE_KEYS = ("magnification_pct", "height_cm", "weight_kg", "age_years", "image_field_mm")
 
 
 def range_problem(label: str, value: float, rng, unit: str, key: str) -> str | None:

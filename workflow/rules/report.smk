@@ -3,6 +3,43 @@
 REPORT = report_targets
 
 
+# the data check (target `check`): every input of every stage with its problems, one table and a
+# summary on the terminal; reads the sheets, DICOM headers and CSVs, runs no analysis
+rule check_inputs:
+    input:
+        magnification=list(MAG_IN.values()) if data_source.stage_runs(config, "magnification") else [],
+        geometry=[GEO_SHEET_IN] if data_source.stage_runs(config, "geometry") else [],
+    output:
+        REPORT.CHECK,
+    log:
+        "logs/check/inputs.log",
+    benchmark:
+        "benchmarks/check/inputs.tsv"
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=RES.MEM_SMALL_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
+    params:
+        cfg=REPORT.check_params(config),  # its own settings only, keys sorted
+        magnification=(
+            {
+                "sheet": MAG_IN["sheet"],
+                "images_root": MAG.images_root(config, MAG_IN["sheet"], MAG_IN["images"]),
+                "annotations": MAG_IN["annotations"],
+            }
+            if data_source.stage_runs(config, "magnification")
+            else None
+        ),
+        geometry=(
+            {"sheet": GEO_SHEET_IN, "root": GEO.sheet_root(config, GEO_SHEET_IN)}
+            if data_source.stage_runs(config, "geometry")
+            else None
+        ),
+    script:
+        "../scripts/check_inputs.py"
+
+
 rule report:
     input:
         outputs=stage_outputs(),

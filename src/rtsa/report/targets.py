@@ -17,6 +17,18 @@ PDF = f"{DIR}/dissertation.pdf"
 RAW_INPUTS = Table(f"{DIR}/raw_inputs.tsv", "raw input file: its size, SHA-256 and the folder the document lists it "
                    "under", {"file": STR, "bytes": INT, "sha256": STR, "folder": STR})
 
+# the data check (target `check`, rtsa.report.check): every input of every stage with its problems
+CHECK = Table("results/check/inputs.tsv", "input of a stage (a radiograph, a shoulder, a reading, the stage itself) "
+              "and one check of it: ok, excluded (why), problem (what would not be computable or stop the run) or "
+              "info", {"stage": STR, "item": STR, "check": STR, "status": STR, "value": STR, "detail": STR})
+
+
+def check_params(config) -> dict:
+    """What the data check's job uses of the config, keys sorted (:func:`rtsa.report.check.check_params`)."""
+    from rtsa.report.check import check_params as params
+
+    return params(config)
+
 
 def pdf_outputs(config) -> list[str]:
     """The PDF when report.pdf asks for it (WeasyPrint)."""

@@ -25,6 +25,9 @@ def icc21(data: pd.DataFrame, targets: str, raters: str, ratings: str) -> dict:
     d = d[d[targets].isin(keep)]
     if len(keep) < 2 or n_raters < 2:
         raise ValueError(f"ICC needs at least 2 targets read by all {n_raters} raters, got {len(keep)}")
+    if len(d) < 5:  # the two-way ANOVA under it (pingouin) needs five ratings
+        raise ValueError(f"ICC needs at least 5 ratings, got {len(d)} ({len(keep)} radiographs read by all "
+                         f"{n_raters} raters)")
     with full_precision():
         res = pg.intraclass_corr(data=d, targets=targets, raters=raters, ratings=ratings)
     row = res[res["Type"].isin(ICC21_NAMES)].iloc[0]
