@@ -157,6 +157,7 @@ magnification:                   # stage 1: radiographic magnification (thesis 4
   min_points_per_edge: 2         # fewest points that define an edge line
   max_edge_angle_deg: 5.0        # edges further from parallel than this are an exclusion
   alpha: 0.05                    # significance level [-]
+  effect_size_min_df: 10         # below this df the Welch t-test's Cohen's d carries a caution (as cohort.effect_sizes.min_df: Hedges' J, 8 % bias at df 10) [-]
   readings: manual               # the cohort's reading per image: manual (the main observer, as the thesis) | auto (the detector) | auto_where_missing (the main observer, else the detector)
   auto_observer: auto            # observer name of the automatic reading in per_image.tsv
   autoread:                      # automatic reading of the implant's edges (docs/magnification.md)
@@ -305,6 +306,7 @@ cohort:                          # stage 4: cohort statistics of the geometry ch
     source: "Cohen (1988), as effectsize::interpret_cohens_d / interpret_r rules = 'cohen1988' (R report package)"
     cohens_d: [0.2, 0.5, 0.8]    # very small < 0.2 <= small < 0.5 <= medium < 0.8 <= large
     r: [0.1, 0.3, 0.5]           # very small < 0.1 <= small < 0.3 <= moderate < 0.5 <= large
+    min_df: 10                   # below this df (t-test, ANOVA residual, r's n - 2) a sentence's effect size carries a caution: Cohen's d overstates the effect by 1/J - 1 (Hedges 1981, J = 1 - 3/(4 df - 1)): 8 % at df 10, more below, and its CI spans most of the scale [-]
   histogram_bin_mm: 2.5          # bin width of Fig. 73 and 74 [mm]
 
 surgery:                         # stage 6: virtual RTSA and the safe zone (thesis 4.6, 5.5-5.6; docs/surgery.md)

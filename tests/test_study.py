@@ -177,7 +177,7 @@ def test_a_constant_predictor_is_not_tested():
     cfg = load_config()["cohort"]
     cohort = pd.DataFrame({"age_years": [70.0] * 4, "prolongation_axial_mm": [10.0, 12.0, 15.0, 11.0]})
     row = pearson_rows(cohort, "prolongation_axial_mm", ["age_years"], cfg)[0]
-    assert "not tested: age is constant" in row["sentence"]
+    assert "not tested, not computable: age is constant" in row["sentence"]
     assert not np.isinf(row.get("statistic", np.nan)) and pd.isna(row.get("p", np.nan))
 
 
@@ -186,13 +186,13 @@ def test_the_magnification_statistics_of_a_constant_weight_say_not_tested():
                            "age": 70, "height_cm": [160.0, 170.0, 175.0, 180.0, 165.0], "weight_kg": 80.0,
                            "diameter_mm": 40.0, "magnification_pct": [10.0, 12.0, 13.0, 15.0, 11.0]})
     try:
-        table, _ = study_statistics(cohort, 0.05)
+        table, _ = study_statistics(cohort, 0.05, 10)
     except Exception as exc:  # the regression of a constant weight is singular: say so, not inf
         pytest.fail(f"study_statistics failed on a constant weight: {exc}")
     row = table[table["name"] == "pearson_weight"].iloc[0]
-    assert "not tested: weight is constant" in row["sentence"]
+    assert "not tested, not computable: weight is constant" in row["sentence"]
     ols_rows = table[table["name"] == "ols_weight_height"]
-    assert len(ols_rows) == 1 and "not fitted: weight is constant" in ols_rows.iloc[0]["sentence"]
+    assert len(ols_rows) == 1 and "not fitted, not computable: weight is constant" in ols_rows.iloc[0]["sentence"]
 
 
 # --------------------------------------------------------------------------- the template, end to end

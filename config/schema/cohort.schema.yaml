@@ -74,7 +74,7 @@ properties:
   effect_sizes:
     type: object
     additionalProperties: false
-    required: [source, cohens_d, r]
+    required: [source, cohens_d, r, min_df]
     properties:
       source: {type: string, description: "Where the thresholds come from (quoted in docs and report)."}
       cohens_d:
@@ -89,6 +89,10 @@ properties:
         minItems: 3
         maxItems: 3
         description: "Ascending |r| cut points of very small / small / moderate / large [-]."
+      min_df:
+        type: number
+        minimum: 0
+        description: "Below this df (t-test, ANOVA residual, r's n - 2) the sentence's effect size carries a caution (small-sample bias, Hedges' J) [-]."
   histogram_bin_mm:
     type: number
     exclusiveMinimum: 0

@@ -134,7 +134,7 @@ properties:
     additionalProperties: false
     description: Radiographic magnification study (thesis 4.1).
     required: [true_diameter_mm, spacing_tag, spacing_fallback, device_correction, main_observer,
-               icc_include_main_observer, min_points_per_edge, max_edge_angle_deg, alpha, readings,
+               icc_include_main_observer, min_points_per_edge, max_edge_angle_deg, alpha, effect_size_min_df, readings,
                auto_observer, autoread]
     properties:
       true_diameter_mm: {type: number, exclusiveMinimum: 0, description: "True diameter of the humeral body [mm]."}
@@ -149,6 +149,7 @@ properties:
       min_points_per_edge: {type: integer, minimum: 2, description: "Fewest points that define an edge line."}
       max_edge_angle_deg: {type: number, exclusiveMinimum: 0, description: "Largest angle between the two edge lines of a reading [deg]; above it the reading is excluded."}
       alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: "Significance level."}
+      effect_size_min_df: {type: number, minimum: 0, description: "Below this df the Welch t-test's Cohen's d carries a caution in its sentence [-]."}
       readings:
         type: string
         enum: [manual, auto, auto_where_missing]

@@ -133,6 +133,7 @@ rule magnification_statistics:
         runtime=RES.RUNTIME_SHORT_MIN,
     params:
         alpha=MAG_CFG["alpha"],
+        min_df=MAG_CFG["effect_size_min_df"],
     script:
         "../scripts/magnification_statistics.py"
 

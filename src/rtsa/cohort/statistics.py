@@ -110,6 +110,12 @@ def descriptive_rows(cohort: pd.DataFrame, variables: list[str], alpha: float) -
         d = describe(cohort[col])
         unit_free = col.endswith("_mm")
         fmt = _mm if unit_free else (lambda v: s.num(v, 1))
+        if d["n"] < 2:  # no mean of nothing, no SD of one value
+            rows.append({"name": "descriptive", "groups": "all", "variable": col, "n": d["n"],
+                         "estimate": d["estimate"], "min": d["min"], "max": d["max"],
+                         "sentence": f"The average {label(col)} was not computable: {d['n']} value(s)"
+                                     + (f" ({fmt(d['estimate'])})." if d["n"] else ".")})
+            continue
         rows.append({
             "name": "descriptive", "groups": "all", "variable": col, "n": d["n"], "estimate": d["estimate"],
             "sd": d["sd"], "min": d["min"], "max": d["max"],
@@ -136,21 +142,23 @@ def welch_row(cohort: pd.DataFrame, key: str, spec: dict, outcome: str, cfg: dic
     wa, wb = words.get(a_name, f"group {a_name}"), words.get(b_name, f"group {b_name}")
     base = {"name": f"welch_t_{key}", "groups": f"{a_name}-{b_name}", "variable": outcome,
             "n": int(a.size + b.size), "n_a": int(a.size), "n_b": int(b.size)}
-    if a.size < 2 or b.size < 2:
+    why = s.two_group_problem(a, b, (f"the {wa}", f"the {wb}"))
+    if why:  # a row that says why, no t (not +-inf) and no words of its size
         return {**base, "mean_a": a.mean() if a.size else np.nan, "mean_b": b.mean() if b.size else np.nan,
-                "note": "not tested: fewer than 2 shoulders in a group",
-                "sentence": f"The difference of {label(outcome)} by {FACTOR_WORDS.get(key, key)} was not tested "
-                            f"({a.size} shoulder(s) in the {wa}, {b.size} in the {wb}; a Welch t-test needs 2 per group)."}
+                "note": f"not computable: {why}",
+                "sentence": f"The Welch t-test of {label(outcome)} by {FACTOR_WORDS.get(key, key)} was not tested, "
+                            f"not computable: {why}."}
     r = welch_comparison(a, b, alpha, cfg["cohens_d"])
     size = s.magnitude(r["effect_size"], cfg["effect_sizes"]["cohens_d"])
     level = int(round(100 * (1 - alpha)))
+    caution = s.small_df_caution(r["df"], cfg["effect_sizes"]["min_df"], "cohort.effect_sizes.min_df")
     sentence = (
         f"The Welch Two Sample t-test testing the difference of {label(outcome)} by {FACTOR_WORDS.get(key, key)} "
         f"(mean in {wa} = {s.num(r['mean_a'])}, mean in {wb} = {s.num(r['mean_b'])}) suggests that the effect is "
-        f"{s.direction(r['estimate'])}, {s.significance(r['p'], alpha)}, and {size} "
+        f"{s.direction(r['estimate'])}, {s.significance_at(r['p'], alpha)}, and {size} "
         f"(difference = {s.num(r['estimate'])}, {s.ci(r['ci_low'], r['ci_high'], level=level)}, "
         f"t({s.num(r['df'])}) = {s.num(r['statistic'])}, {s.pval(r['p'])}; Cohen's d = {s.num(r['effect_size'])}, "
-        f"{s.ci(r['es_ci_low'], r['es_ci_high'], level=level)})."
+        f"{s.ci(r['es_ci_low'], r['es_ci_high'], level=level)}{caution})."
     )
     return {**base, "statistic": r["statistic"], "df1": r["df"], "p": r["p"], "estimate": r["estimate"],
             "ci_low": r["ci_low"], "ci_high": r["ci_high"], "effect_size": r["effect_size"],
@@ -158,7 +166,8 @@ def welch_row(cohort: pd.DataFrame, key: str, spec: dict, outcome: str, cfg: dic
             "mean_b": r["mean_b"], "effect_size_type": r["effect_size_type"], "sentence": sentence}
 
 
-def anova_rows(cohort: pd.DataFrame, key: str, spec: dict, outcome: str, alpha: float) -> tuple[list[dict], pd.DataFrame]:
+def anova_rows(cohort: pd.DataFrame, key: str, spec: dict, outcome: str, alpha: float,
+               min_df: float) -> tuple[list[dict], pd.DataFrame]:
     """ANOVA row + Tukey summary row, and the Tukey table, over the groups the rule admits."""
     col = spec["column"]
     data = cohort[[outcome, col]].dropna()
@@ -168,29 +177,32 @@ def anova_rows(cohort: pd.DataFrame, key: str, spec: dict, outcome: str, alpha: 
     data = data[data[col].isin(kept)]
     what = FACTOR_WORDS.get(key, key)
     base = {"variable": outcome, "groups": ",".join(kept), "n": int(len(data)), "note": note}
-    if len(kept) < 2 or len(data) - len(kept) < 1:
-        row = {**base, "name": f"anova_{key}",
-               "sentence": f"The effect of {what} on {label(outcome)} was not tested ({len(kept)} group(s) with "
-                           f"{len(data)} shoulder(s) after the inclusion rule)."}
+    why = s.groups_problem(data[outcome], data[col])
+    if why:
+        row = {**base, "name": f"anova_{key}", "note": "; ".join(filter(None, (note, f"not computable: {why}"))),
+               "sentence": f"The effect of {what} on {label(outcome)} was not tested, not computable: {why} "
+                           f"({len(kept)} group(s) with {len(data)} shoulder(s) after the inclusion rule)."}
         return [row], pd.DataFrame(columns=TUKEY_COLUMNS)
     a = one_way_anova(data, outcome, col, alpha)
     sig = a["p"] < alpha
     left_words = f" Left out of the test: {', '.join(f'{g} (n = {n})' for g, n in left)}." if left else ""
+    caution = s.small_df_caution(a["df2"], min_df, "cohort.effect_sizes.min_df", "eta2")
     rows = [{**base, "name": f"anova_{key}", "statistic": a["statistic"], "df1": a["df1"], "df2": a["df2"],
              "p": a["p"], "effect_size": a["effect_size"], "es_ci_low": a["es_ci_low"],
              "es_ci_high": a["es_ci_high"], "effect_size_type": a["effect_size_type"],
              "sentence": f"A one-way ANOVA was performed to compare the effect of {what} on {label(outcome)} "
                          f"({len(kept)} groups, {len(data)} shoulders). It was revealed that there was "
-                         f"{'a' if sig else 'not a'} statistically significant difference in {label(outcome)} between "
-                         f"at least two groups (F({s.num(a['df1'], 0)}, {s.num(a['df2'], 0)}) = {s.num(a['statistic'])}, "
-                         f"{s.pval(a['p'])}; eta2 = {s.num(a['effect_size'])}).{left_words}"}]
+                         f"{'a' if sig else 'not a'} statistically significant difference at alpha = {alpha:g} in "
+                         f"{label(outcome)} between at least two groups (F({s.num(a['df1'], 0)}, "
+                         f"{s.num(a['df2'], 0)}) = {s.num(a['statistic'])}, {s.pval(a['p'])}; eta2 = "
+                         f"{s.num(a['effect_size'])}{caution}).{left_words}"}]
     tk = tukey_hsd(data, outcome, col, alpha, kept)
     level = int(round(100 * (1 - alpha)))
     significant = tk[tk["significant"]]
     if significant.empty:
         top = tk.loc[tk["diff"].abs().idxmax()]
         summary = (f"Tukey's HSD Test for multiple comparisons found that the mean value of {label(outcome)} was not "
-                   f"significantly different between any of two groups (the highest difference was observed "
+                   f"significantly different at alpha = {alpha:g} between any of two groups (the highest difference was observed "
                    f"between {top['group_a']} and {top['group_b']} groups, {s.pval(top['p_adj'])}, "
                    f"{level}% C.I. = [{s.num(top['ci_low'])}, {s.num(top['ci_high'])}]).")
         shown = top
@@ -198,7 +210,7 @@ def anova_rows(cohort: pd.DataFrame, key: str, spec: dict, outcome: str, alpha: 
         parts = [f"{r.group_a} and {r.group_b} ({s.pval(r.p_adj)}, {level}% C.I. = [{s.num(r.ci_low)}, "
                  f"{s.num(r.ci_high)}])" for r in significant.itertuples()]
         summary = (f"Tukey's HSD Test for multiple comparisons found that the mean value of {label(outcome)} was "
-                   f"significantly different between " + "; between ".join(parts) + ".")
+                   f"significantly different at alpha = {alpha:g} between " + "; between ".join(parts) + ".")
         shown = significant.loc[significant["p_adj"].idxmin()]
     rows.append({**base, "name": f"tukey_{key}", "groups": shown["comparison"], "estimate": shown["diff"],
                  "ci_low": shown["ci_low"], "ci_high": shown["ci_high"], "p": shown["p_adj"],
@@ -217,11 +229,13 @@ def pearson_rows(cohort: pd.DataFrame, outcome: str, predictors: list[str], cfg:
             rows.append({
                 "name": f"pearson_{var}", "groups": f"{outcome}~{var}", "variable": outcome, "n": r["n"],
                 "df1": r["df"], "effect_size_type": "pearson_r",
-                "sentence": f"The correlation between {label(outcome)} and {label(var)} was not tested: {why}.",
+                "sentence": f"The correlation between {label(outcome)} and {label(var)} was not tested, not computable: "
+                            f"{why}.",
             })
             continue
         t = r["estimate"] * math.sqrt(r["df"] / (1 - r["estimate"] ** 2)) if abs(r["estimate"]) < 1 else math.inf
         size = s.magnitude(r["estimate"], cfg["effect_sizes"]["r"], ("very small", "small", "moderate", "large"))
+        caution = s.small_df_caution(r["df"], cfg["effect_sizes"]["min_df"], "cohort.effect_sizes.min_df", "r")
         rows.append({
             "name": f"pearson_{var}", "groups": f"{outcome}~{var}", "variable": outcome, "n": r["n"],
             "statistic": t, "df1": r["df"], "p": r["p"], "estimate": r["estimate"], "ci_low": r["ci_low"],
@@ -229,7 +243,7 @@ def pearson_rows(cohort: pd.DataFrame, outcome: str, predictors: list[str], cfg:
             "es_ci_high": r["ci_high"], "effect_size_type": "pearson_r",
             "sentence": f"Between {label(outcome)} and {label(var)} was a {s.direction(r['estimate'])} correlation, "
                         f"R({r['df']}) = {s.num(r['estimate'], 3)}, {s.ci(r['ci_low'], r['ci_high'], level=int(round(100 * (1 - alpha))))}, "
-                        f"{s.pval(r['p'])} ({size}, {s.significance(r['p'], alpha)}).",
+                        f"{s.pval(r['p'])} ({size}, {s.significance_at(r['p'], alpha)}{caution}).",
         })
     return rows
 
@@ -270,7 +284,7 @@ def cohort_statistics(cohort: pd.DataFrame, cfg: dict, path=None) -> dict[str, p
         rows.append(welch_row(data, key, spec, outcome, cfg))
     tables = {}
     for key, spec in cfg["anova"].items():
-        r, tk = anova_rows(data, key, spec, outcome, alpha)
+        r, tk = anova_rows(data, key, spec, outcome, alpha, cfg["effect_sizes"]["min_df"])
         rows.extend(r)
         tables[f"tukey_{key}"] = tk.reindex(columns=TUKEY_COLUMNS)
     rows.extend(pearson_rows(data, outcome, cfg["pearson"], cfg))

@@ -28,8 +28,9 @@ def _pct(x):
     return f"{s.num(x)}%"
 
 
-def study_statistics(cohort: pd.DataFrame, alpha: float) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """Descriptives, Shapiro-Wilk, Welch t-test by sex, OLS M ~ weight + height, Pearson r.
+def study_statistics(cohort: pd.DataFrame, alpha: float, min_df: float) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """Descriptives, Shapiro-Wilk, Welch t-test by sex, OLS M ~ weight + height, Pearson r
+    (``min_df``: config magnification.effect_size_min_df, below it Cohen's d carries a caution).
 
     Returns (statistics rows, regression lines with (1 - alpha) bands for Fig. 72).
     """
@@ -52,19 +53,26 @@ def study_statistics(cohort: pd.DataFrame, alpha: float) -> tuple[pd.DataFrame, 
         rows.append({"name": "shapiro_wilk", "group": g, **sw,
                      "sentence": f"The magnification factor{who} {s.normality(sw, alpha, 3)}."})
 
-    t = welch_ttest(groups["M"]["magnification_pct"], groups["F"]["magnification_pct"], alpha)
-    higher = "higher" if t["estimate"] > 0 else "lower"
-    sig = "significant" if t["p"] < alpha else "not significant"
-    rows.append({
-        "name": "welch_t_sex", "group": "M-F", "n": t["n"], "statistic": t["statistic"], "df": t["df"],
-        "p": t["p"], "estimate": t["estimate"], "ci_low": t["ci_low"], "ci_high": t["ci_high"],
-        "sentence": f"A {higher} radiographic magnification was observed in male (mean {_pct(t['mean_a'])}, "
-                    f"standard deviation {_pct(t['sd_a'])}) than in female patients (mean "
-                    f"{_pct(t['mean_b'])}, standard deviation {_pct(t['sd_b'])}); the difference was {sig} "
-                    f"(difference = {s.num(t['estimate'])}, {s.ci(t['ci_low'], t['ci_high'], level=level)}, Welch Two "
-                    f"Sample t-test t({s.num(t['df'])}) = {s.num(t['statistic'])}, {s.pval(t['p'])}; "
-                    f"Cohen's d = {s.num(t['cohen_d'])}).",
-    })
+    why = s.two_group_problem(groups["M"]["magnification_pct"], groups["F"]["magnification_pct"],
+                              ("male patients", "female patients"))
+    if why:  # a row that says why, no t (not +-inf)
+        rows.append({"name": "welch_t_sex", "group": "M-F", "n": int(len(cohort)),
+                     "sentence": f"The difference of radiographic magnification between male and female patients "
+                                 f"was not tested, not computable: {why}."})
+    else:
+        t = welch_ttest(groups["M"]["magnification_pct"], groups["F"]["magnification_pct"], alpha)
+        higher = "higher" if t["estimate"] > 0 else "lower"
+        caution = s.small_df_caution(t["df"], min_df, "magnification.effect_size_min_df")
+        rows.append({
+            "name": "welch_t_sex", "group": "M-F", "n": t["n"], "statistic": t["statistic"], "df": t["df"],
+            "p": t["p"], "estimate": t["estimate"], "ci_low": t["ci_low"], "ci_high": t["ci_high"],
+            "sentence": f"A {higher} radiographic magnification was observed in male (mean {_pct(t['mean_a'])}, "
+                        f"standard deviation {_pct(t['sd_a'])}) than in female patients (mean "
+                        f"{_pct(t['mean_b'])}, standard deviation {_pct(t['sd_b'])}); the difference was "
+                        f"{s.significance_at(t['p'], alpha)} (difference = {s.num(t['estimate'])}, "
+                        f"{s.ci(t['ci_low'], t['ci_high'], level=level)}, Welch Two Sample t-test t({s.num(t['df'])}) "
+                        f"= {s.num(t['statistic'])}, {s.pval(t['p'])}; Cohen's d = {s.num(t['cohen_d'])}{caution}).",
+        })
 
     # a constant weight or height (or too few images for two predictors): no regression (its
     # coefficients would be arbitrary), one model row that says why
@@ -76,7 +84,7 @@ def study_statistics(cohort: pd.DataFrame, alpha: float) -> tuple[pd.DataFrame, 
     if why:
         rows.append({"name": "ols_weight_height", "group": "model", "n": n_pairs,
                      "sentence": f"The linear model of radiographic magnification on height and weight was not "
-                                 f"fitted: {why}."})
+                                 f"fitted, not computable: {why}."})
     model = coef[-1] if coef else None
     effects = []
     for r in coef[:-1]:
@@ -84,7 +92,7 @@ def study_statistics(cohort: pd.DataFrame, alpha: float) -> tuple[pd.DataFrame, 
         label = {"Intercept": "intercept", "weight_kg": "weight", "height_cm": "height"}.get(term, term)
         unit = {"weight_kg": " % per kg", "height_cm": " % per cm"}.get(term, " %")
         r2 = {k: v for k, v in r.items() if k != "group"}
-        sentence = (f"The effect of {label} is {s.significance(r['p'], alpha)} and {s.direction(r['estimate'])} "
+        sentence = (f"The effect of {label} is {s.significance_at(r['p'], alpha)} and {s.direction(r['estimate'])} "
                     f"(beta = {s.num(r['estimate'], 3)}{unit}, SE = {s.num(r['se'], 3)}, "
                     f"{s.ci(r['ci_low'], r['ci_high'], level=level, digits=3)}, t({s.num(r['df'], 0)}) = {s.num(r['statistic'])}, "
                     f"{s.pval(r['p'])}).")
@@ -98,7 +106,8 @@ def study_statistics(cohort: pd.DataFrame, alpha: float) -> tuple[pd.DataFrame, 
             "sentence": f"A linear model was fitted to predict radiographic magnification with patients' height "
                         f"and weight. The model's explanatory power is {s.r2_power(model['estimate'])} "
                         f"(R2 = {s.num(model['estimate'])}, R = {s.num(model['r'])}, F({s.num(model['df'], 0)}, "
-                        f"{s.num(model['df2'], 0)}) = {s.num(model['statistic'])}, {s.pval(model['p'])}). "
+                        f"{s.num(model['df2'], 0)}) = {s.num(model['statistic'])}, {s.pval(model['p'])}, "
+                        f"{s.significance_at(model['p'], alpha)}). "
                         + " ".join(effects),
         })
 
@@ -108,11 +117,12 @@ def study_statistics(cohort: pd.DataFrame, alpha: float) -> tuple[pd.DataFrame, 
         why = s.constant_predictor(cohort[var], m, (label, "the magnification"))
         rows.append({
             "name": f"pearson_{label}", "group": "all", **r,
-            "sentence": f"The correlation between radiographic magnification and {label} was not tested: {why}."
+            "sentence": f"The correlation between radiographic magnification and {label} was not tested, not "
+                        f"computable: {why}."
                         if why else
                         f"Between radiographic magnification and {label} was a {s.direction(r['estimate'])} "
                         f"correlation, r({r['df']}) = {s.num(r['estimate'])}, {s.ci(r['ci_low'], r['ci_high'], level=level)}, "
-                        f"{s.pval(r['p'])}.",
+                        f"{s.pval(r['p'])}, {s.significance_at(r['p'], alpha)}.",
         })
         x = cohort[var].to_numpy(float)
         grid = np.linspace(np.nanmin(x), np.nanmax(x), 60)

@@ -2,7 +2,13 @@
 
 Interpretation thresholds, so that a word can be traced:
 
-* p-values: "statistically significant" when p < alpha (the caller's, from the config; default 0.05).
+* p-values: "statistically significant" when p < alpha (the caller's, from the config), else
+  "statistically not significant" (the R `report` package's words, :func:`significance`); the
+  chapters' sentences add the level, "... at alpha = 0.05" (:func:`significance_at`), in one wording
+  across the magnification and cohort chapters.
+* effect sizes at small df carry a caution (:func:`small_df_caution`, the config's ``min_df``).
+* an analysis its data do not allow says so: "... not computable: <reason>" (:func:`two_group_problem`,
+  :func:`groups_problem`, :func:`constant_predictor`), never inf or NA.
 * Cohen's d and Pearson r: :func:`magnitude` with the thresholds of the config's
   ``cohort.effect_sizes`` (Cohen 1988, as `effectsize::interpret_cohens_d` / `interpret_r`;
   docs/cohort.md).
@@ -34,6 +40,58 @@ def pval(p: float, digits: int = 3) -> str:
 
 def significance(p: float, alpha: float) -> str:
     return "statistically significant" if p < alpha else "statistically not significant"
+
+
+def significance_at(p: float, alpha: float) -> str:
+    """'statistically significant at alpha = 0.05' (or '... not significant ...'): the one wording of
+    the chapters' sentences."""
+    return f"{significance(p, alpha)} at alpha = {alpha:g}"
+
+
+def small_df_caution(df: float, min_df: float, key: str, what: str = "Cohen's d") -> str:
+    """"" at ``df >= min_df``, else a caution for the sentence: below it the effect size is biased
+    upwards (Hedges' correction J = 1 - 3 / (4 df - 1): by 1/J - 1, e.g. 8 % at df 10, 75 % at df 2
+    for Cohen's d) and its interval spans most of the scale, so its word is not to be relied on.
+    ``key``: the config key of ``min_df``."""
+    if df is None or not math.isfinite(df) or df >= min_df:
+        return ""
+    bias = (1.0 / (1.0 - 3.0 / (4.0 * df - 1.0)) - 1.0) if df > 0.75 else math.inf
+    big = f"by about {100 * bias:.0f} %" if math.isfinite(bias) else "without bound"
+    return (f"; caution: df = {num(df)} is below {min_df:g} ({key}): {what} from so few values overstates the "
+            f"effect (Cohen's d {big}, Hedges' J) and its interval is wide")
+
+
+def two_group_problem(a, b, names: tuple[str, str] = ("the first group", "the second group")) -> str:
+    """Why a Welch t-test of ``a`` against ``b`` is not computable ("" if it is): fewer than two
+    finite values in a group, or no variation within either group (t would be infinite)."""
+    import numpy as np
+
+    x, y = (np.asarray(v, dtype=float) for v in (a, b))
+    x, y = x[np.isfinite(x)], y[np.isfinite(y)]
+    if x.size < 2 or y.size < 2:
+        return (f"{x.size} value(s) in {names[0]}, {y.size} in {names[1]}; a Welch t-test needs at least 2 "
+                f"per group")
+    if np.ptp(x) == 0 and np.ptp(y) == 0:
+        return f"no variation within {names[0]} or {names[1]} (each group constant), so t is not finite"
+    return ""
+
+
+def groups_problem(values, groups) -> str:
+    """Why a one-way ANOVA (and Tukey's HSD) of ``values`` by ``groups`` is not computable ("" if it
+    is): fewer than two groups, no residual degree of freedom, or no variation within the groups."""
+    import pandas as pd
+
+    d = pd.DataFrame({"v": pd.to_numeric(pd.Series(list(values)), errors="coerce"),
+                      "g": pd.Series(list(groups), dtype="string")}).dropna()
+    k = d["g"].nunique()
+    if k < 2:
+        return f"{k} group(s); an ANOVA needs at least 2"
+    if len(d) - k < 1:
+        return f"{len(d)} value(s) in {k} groups: no group with two values, no residual degree of freedom"
+    within = float((d["v"] - d.groupby("g")["v"].transform("mean")).pow(2).sum())
+    if within == 0.0:
+        return "no variation within the groups (every group constant), so F is not finite"
+    return ""
 
 
 def direction(estimate: float) -> str:
