@@ -14,7 +14,7 @@ import yaml
 
 from conftest import ROOT, SNAKEMAKE, load_config
 from rtsa.report import targets
-from rtsa.report.check import check_inputs, check_params, summary
+from rtsa.report.check import check_inputs, check_params, check_summary
 
 TEMPLATE = ROOT / "studies" / "template"
 
@@ -70,7 +70,7 @@ def test_the_template_study_passes_with_the_one_observer_icc_not_computable(stud
         assert _row(table, "magnification", image, "pixel_spacing")["status"] == "ok"
         assert _row(table, "magnification", image, "annotations")["value"] == "main"
     assert _row(table, "cohort", "surgeon", "anova")["status"] == "problem"  # four surgeons, one shoulder each
-    text = summary(table)
+    text = check_summary(table)
     assert text.startswith(f"data check: {len(table)} rows") and "PROBLEM magnification stage icc" in text
 
 

@@ -121,3 +121,18 @@ def demo_notices(config) -> dict[str, str]:
             out[stage] = (f"On the generated demo cohort, not the study's data ({why}): the numbers of this "
                           f"chapter are the synthetic demo's.")
     return out
+
+
+# --------------------------------------------------------------------------- a job's params
+def canonical(value):
+    """``value`` with every mapping's keys in sorted order (lists kept in their order): the form of a
+    config node a rule passes as a job's params, so that the order in which a config or a study's
+    overlay writes its keys does not re-run the job (Snakemake compares params as written)."""
+    if isinstance(value, dict):
+        return {k: canonical(value[k]) for k in sorted(value)}
+    return [canonical(v) for v in value] if isinstance(value, list) else value
+
+
+def without(node: dict, *keys: str) -> dict:
+    """A config section without the keys a job does not use, in :func:`canonical` form."""
+    return canonical({k: v for k, v in node.items() if k not in keys})

@@ -24,7 +24,7 @@ rule cohort_statistics:
         mem_mb=RES.MEM_MEDIUM_MB,
         runtime=RES.RUNTIME_SHORT_MIN,
     params:
-        cfg=config["cohort"],
+        cfg=COHORT.statistics_params(config),  # its own settings only, keys sorted
     script:
         "../scripts/cohort_statistics.py"
 

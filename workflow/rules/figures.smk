@@ -37,7 +37,7 @@ for _stage, _figs in figure_registry.stage_jobs(FIGURE_LIST).items():
             runtime=RES.runtime_min(RES.FIGURE_S * len(_figs)),
         params:
             figures=figure_registry.job_specs(_figs),
-            style=config["figures"],
+            style=figure_registry.style_params(config),  # the style section, keys sorted
         script:
             "../scripts/figure.py"
 

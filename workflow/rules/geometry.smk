@@ -30,7 +30,7 @@ checkpoint geometry_sheet:
         runtime=RES.RUNTIME_SHORT_MIN,
     params:
         root=lambda wc, input: GEO.sheet_root(config, input.sheet),
-        plausibility=config["plausibility"],
+        plausibility=GEO.sheet_params(config),  # the ranges it checks, keys sorted
     script:
         "../scripts/geometry_sheet.py"
 
@@ -149,7 +149,7 @@ rule geometry_gallery:
         runtime=RES.figures_runtime,
     params:
         stem=lambda wc: GEO.SHOULDER_FIGURE,  # a function: its {shoulder} is not a wildcard of the job
-        style=config["figures"],
+        style=data_source.canonical(config["figures"]),  # keys sorted
     script:
         "../scripts/geometry_gallery.py"
 

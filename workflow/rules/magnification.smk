@@ -63,7 +63,7 @@ rule magnification_measure:
         main_observer=MAG_CFG["main_observer"],
         readings=MAG_CFG["readings"],
         auto_observer=MAG_CFG["auto_observer"],
-        plausibility=config["plausibility"],
+        plausibility=MAG.measure_params(config),  # the ranges it checks, keys sorted
     script:
         "../scripts/magnification_measure.py"
 

@@ -7,8 +7,7 @@ REPORT = report_targets
 # summary on the terminal; reads the sheets, DICOM headers and CSVs, runs no analysis
 rule check_inputs:
     input:
-        magnification=list(MAG_IN.values()) if data_source.stage_runs(config, "magnification") else [],
-        geometry=[GEO_SHEET_IN] if data_source.stage_runs(config, "geometry") else [],
+        **REPORT.check_inputs(config),
     output:
         REPORT.CHECK,
     log:
@@ -22,20 +21,7 @@ rule check_inputs:
         runtime=RES.RUNTIME_SHORT_MIN,
     params:
         cfg=REPORT.check_params(config),  # its own settings only, keys sorted
-        magnification=(
-            {
-                "sheet": MAG_IN["sheet"],
-                "images_root": MAG.images_root(config, MAG_IN["sheet"], MAG_IN["images"]),
-                "annotations": MAG_IN["annotations"],
-            }
-            if data_source.stage_runs(config, "magnification")
-            else None
-        ),
-        geometry=(
-            {"sheet": GEO_SHEET_IN, "root": GEO.sheet_root(config, GEO_SHEET_IN)}
-            if data_source.stage_runs(config, "geometry")
-            else None
-        ),
+        sources=REPORT.check_sources(config),
     script:
         "../scripts/check_inputs.py"
 

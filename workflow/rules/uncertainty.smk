@@ -96,7 +96,7 @@ rule uncertainty_cohort:
         components=UNC_CFG["components"],
         level=UNC_CFG["level"],
         coverage_factor=UNC_CFG["coverage_factor"],
-        cohort=config["cohort"],
+        cohort=UNC.cohort_params(config),  # the cohort statistics' settings, keys sorted
     script:
         "../scripts/uncertainty_cohort.py"
 

@@ -3,6 +3,7 @@ contracts of its tables (:class:`rtsa.io.Table`)."""
 
 from __future__ import annotations
 
+from rtsa import source
 from rtsa.geometry import targets as geometry
 from rtsa.io import BOOL, FLOAT, INT, NUMBER, STR, Table
 
@@ -25,6 +26,13 @@ CORRELATIONS = Table(f"{DIR}/correlations.tsv", "pair of variables of the correl
     "significant": BOOL})
 FIT_LINES = Table(f"{DIR}/fit_lines.tsv", "point of the outcome's regression line on a Pearson predictor and its "
                   "band (Fig. 80)", {"predictor": STR, "x": FLOAT, "fit": FLOAT, "ci_low": FLOAT, "ci_high": FLOAT})
+
+
+def statistics_params(config) -> dict:
+    """What the statistics job uses of config ``cohort``: all of it but the figures' histogram bin
+    (Fig. 73/74 read it, through the figure registry), keys sorted: a change of the bin or of another
+    section re-runs the figures, not the statistics; the order of the keys re-runs nothing."""
+    return source.without(config["cohort"], "histogram_bin_mm")
 
 
 def outputs(config) -> list[str]:

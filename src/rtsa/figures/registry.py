@@ -196,6 +196,11 @@ def figures(config) -> list[Figure]:
     return sorted(out, key=lambda f: f.number)
 
 
+def style_params(config) -> dict:
+    """The figure jobs' style (config ``figures``), keys sorted: their order re-runs no figure."""
+    return source.canonical(config["figures"])
+
+
 def files(config, stem: str) -> list[str]:
     """The files of one figure: one per format of config figures.formats."""
     return [f"{FIGURES}/{stem}.{fmt_}" for fmt_ in config["figures"]["formats"]]

@@ -66,6 +66,13 @@ def sheet_root(config, sheet: str) -> str:
     return source.data_path(config, "geometry", "root") or str(Path(sheet).parent)
 
 
+def sheet_params(config) -> dict:
+    """The plausibility ranges the sheet's check uses (height, weight, age), keys sorted."""
+    from rtsa.plausibility import COVARIATES
+
+    return source.canonical({key: config["plausibility"][key] for key, _, _ in COVARIATES.values()})
+
+
 def geometry_run(config) -> GeometryRun:
     """How every job that runs the geometry method (stages 2 and 3, the uncertainty refits) runs
     it (rtsa.geometry.run): the settings, the CT bone threshold, the radiograph reader's

@@ -73,14 +73,6 @@ def images_root(config, sheet: str, images: str) -> str:
     return str(Path(sheet).parent) if source.uses_demo(config, "magnification") else images
 
 
-def _sorted(value):
-    """``value`` with every mapping's keys in sorted order: a job's params then do not depend on the
-    order in which a config or an overlay writes its keys (Snakemake compares params as written)."""
-    if isinstance(value, dict):
-        return {k: _sorted(value[k]) for k in sorted(value)}
-    return [_sorted(v) for v in value] if isinstance(value, list) else value
-
-
 def autoread_params(config) -> dict:
     """What the automatic reader's job uses of config ``magnification``, and nothing else: its
     ``autoread`` settings, the implant's true diameter and the edges' angle limit (its
@@ -89,7 +81,16 @@ def autoread_params(config) -> dict:
     m = config["magnification"]
     keys = ("autoread", "true_diameter_mm", "max_edge_angle_deg", "auto_observer", "spacing_tag",
             "spacing_fallback", "device_correction")
-    return _sorted({k: m[k] for k in keys})
+    return source.canonical({k: m[k] for k in keys})
+
+
+def measure_params(config) -> dict:
+    """The plausibility ranges the measurement uses (a reading's magnification, the sheet's covariates),
+    keys sorted: another range (the kinematics', the data check's) does not re-run it."""
+    from rtsa.plausibility import COVARIATES
+
+    keys = {"magnification_pct", *(key for key, _, _ in COVARIATES.values())}
+    return source.canonical({k: config["plausibility"][k] for k in keys})
 
 
 def autoread_enabled(config) -> bool:

@@ -48,13 +48,7 @@ def check_params(config) -> dict:
                         "analyses": list(config["sensitivity"]["analyses"])},
         "cohort": {k: config["cohort"][k] for k in ("ttests", "anova", "pearson")},
     }
-    return _sorted(used)
-
-
-def _sorted(value):
-    if isinstance(value, dict):
-        return {k: _sorted(value[k]) for k in sorted(value)}
-    return [_sorted(v) for v in value] if isinstance(value, list) else value
+    return source.canonical(used)
 
 
 def _row(stage, item, check, status, value="", detail="") -> dict:
@@ -195,7 +189,7 @@ def geometry_rows(cfg: dict, sheet, sheet_root, root=".") -> tuple[list[dict], p
     """Every shoulder of the sheet: excluded or not (why), its files, each film's spacing and its
     segmentation read (points inside the image, the contours complete); and the included count."""
     from rtsa.geometry import load_radiograph, read_shoulder_sheet
-    from rtsa.geometry.targets import FILE_COLUMNS
+    from rtsa.geometry import targets as geometry_targets
     from rtsa.io import read_radiograph
     from rtsa.plausibility import covariate_problem
 
@@ -216,7 +210,7 @@ def geometry_rows(cfg: dict, sheet, sheet_root, root=".") -> tuple[list[dict], p
         if why:
             rows.append(_row(stage, sid, "shoulder", "excluded", "", f"shoulder sheet: {why}"))
             continue
-        missing = [c for c in FILE_COLUMNS if not (Path(sheet_root) / r[c]).exists()]
+        missing = [c for c in geometry_targets.FILE_COLUMNS if not (Path(sheet_root) / r[c]).exists()]
         if missing:
             rows += [_row(stage, sid, f"file {c}", "problem", r[c], "does not exist: the run stops at the sheet")
                      for c in missing]
@@ -308,7 +302,7 @@ def check_inputs(cfg: dict, *, magnification: dict | None, geometry: dict | None
     return pd.DataFrame(rows, columns=COLUMNS)
 
 
-def summary(table: pd.DataFrame) -> str:
+def check_summary(table: pd.DataFrame) -> str:
     """A few lines for the terminal: the counts per status and every problem."""
     counts = table["status"].value_counts()
     head = ", ".join(f"{int(counts.get(s, 0))} {s}" for s in STATUSES)

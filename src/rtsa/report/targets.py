@@ -30,6 +30,37 @@ def check_params(config) -> dict:
     return params(config)
 
 
+def check_inputs(config) -> dict[str, list[str]]:
+    """The raw inputs the data check reads, per data section (none of a stage that does not run)."""
+    from rtsa.geometry import targets as geometry
+    from rtsa.magnification import targets as magnification
+
+    out = {"magnification": [], "geometry": []}
+    if source.stage_runs(config, "magnification"):
+        out["magnification"] = list(magnification.inputs(config).values())
+    if source.stage_runs(config, "geometry"):
+        out["geometry"] = [geometry.sheet_input(config)]
+    return out
+
+
+def check_sources(config) -> dict:
+    """Where the data check finds each stage's inputs: ``magnification`` (sheet, images_root,
+    annotations) and ``geometry`` (sheet, root), None for a stage that does not run."""
+    from rtsa.geometry import targets as geometry
+    from rtsa.magnification import targets as magnification
+
+    out = {"magnification": None, "geometry": None}
+    if source.stage_runs(config, "magnification"):
+        m = magnification.inputs(config)
+        out["magnification"] = {"sheet": m["sheet"], "images_root": magnification.images_root(config, m["sheet"],
+                                                                                             m["images"]),
+                                "annotations": m["annotations"]}
+    if source.stage_runs(config, "geometry"):
+        sheet = geometry.sheet_input(config)
+        out["geometry"] = {"sheet": sheet, "root": geometry.sheet_root(config, sheet)}
+    return out
+
+
 def pdf_outputs(config) -> list[str]:
     """The PDF when report.pdf asks for it (WeasyPrint)."""
     return [PDF] if config["report"]["pdf"] else []

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from rtsa import source
+from rtsa.cohort import targets as cohort
 from rtsa.geometry import targets as geometry
 from rtsa.magnification import targets as magnification
 from rtsa.verification import targets as verification
@@ -106,3 +107,9 @@ def method_error_inputs(config) -> dict:
 def all_outputs(config) -> list[str]:
     """What `all` builds of this on-demand stage: :func:`outputs` with uncertainty.in_document, else nothing."""
     return outputs(config) if in_document(config) else []
+
+
+def cohort_params(config) -> dict:
+    """The cohort t-tests' settings the draws' statistics use: the cohort statistics' own
+    (:func:`rtsa.cohort.targets.statistics_params`, keys sorted)."""
+    return cohort.statistics_params(config)
