@@ -31,8 +31,13 @@ FIT_LINES = Table(f"{DIR}/fit_lines.tsv", "point of the outcome's regression lin
 def statistics_params(config) -> dict:
     """What the statistics job uses of config ``cohort``: all of it but the figures' histogram bin
     (Fig. 73/74 read it, through the figure registry), keys sorted: a change of the bin or of another
-    section re-runs the figures, not the statistics; the order of the keys re-runs nothing."""
-    return source.without(config["cohort"], "histogram_bin_mm")
+    section re-runs the figures, not the statistics; the order of the keys re-runs nothing, except
+    the order of the t-tests and ANOVAs, which is the tables' row order (kept, each one's keys sorted)."""
+    c = config["cohort"]
+    out = source.without(c, "histogram_bin_mm")
+    for ordered in ("ttests", "anova"):
+        out[ordered] = {name: source.canonical(spec) for name, spec in c[ordered].items()}
+    return out
 
 
 def outputs(config) -> list[str]:
