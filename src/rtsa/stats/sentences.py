@@ -55,7 +55,8 @@ def small_df_caution(df: float, min_df: float, key: str, what: str = "Cohen's d"
     ``key``: the config key of ``min_df``."""
     if df is None or not math.isfinite(df) or df >= min_df:
         return ""
-    bias = (1.0 / (1.0 - 3.0 / (4.0 * df - 1.0)) - 1.0) if df > 0.75 else math.inf
+    j = 1.0 - 3.0 / (4.0 * df - 1.0) if df > 0.25 else 0.0  # J <= 0 at df <= 1: no finite correction
+    bias = 1.0 / j - 1.0 if j > 0 else math.inf
     big = f"by about {100 * bias:.0f} %" if math.isfinite(bias) else "without bound"
     return (f"; caution: df = {num(df)} is below {min_df:g} ({key}): {what} from so few values overstates the "
             f"effect (Cohen's d {big}, Hedges' J) and its interval is wide")
