@@ -57,9 +57,11 @@ def small_df_caution(df: float, min_df: float, key: str, what: str = "Cohen's d"
         return ""
     j = 1.0 - 3.0 / (4.0 * df - 1.0) if df > 0.25 else 0.0  # J <= 0 at df <= 1: no finite correction
     bias = 1.0 / j - 1.0 if j > 0 else math.inf
-    big = f"by about {100 * bias:.0f} %" if math.isfinite(bias) else "without bound"
-    return (f"; caution: df = {num(df)} is below {min_df:g} ({key}): {what} from so few values overstates the "
-            f"effect (Cohen's d {big}, Hedges' J) and its interval is wide")
+    big = f"by about {100 * bias:.0f} %" if bias < 1.0 else "more than twofold"
+    head = f"; caution: df = {num(df)} is below {min_df:g} ({key}): at this df"
+    if what == "Cohen's d":
+        return f"{head} Cohen's d overstates the effect {big} (Hedges' J) and its interval is wide"
+    return f"{head} {what} is biased upwards (Cohen's d {big}, Hedges' J) and its interval is wide"
 
 
 def two_group_problem(a, b, names: tuple[str, str] = ("the first group", "the second group")) -> str:
