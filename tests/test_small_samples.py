@@ -142,3 +142,28 @@ def test_the_magnification_t_test_of_one_sex_is_not_computable():
     table, _ = study_statistics(mag, 0.05, 10)
     row = table[table["name"] == "welch_t_sex"].iloc[0]
     assert "not computable: 1 value(s) in male patients, 3 in female patients" in row["sentence"] and pd.isna(row["statistic"])
+
+
+def test_fig80_of_a_constant_predictor_says_not_computable(cfg, tmp_path):
+    import matplotlib
+
+    from rtsa.figures import cohort as figures
+
+    cohort = make_synthetic_cohort(n=6).assign(age_years=70.0)
+    tables = cohort_statistics(cohort, cfg)
+    assert "age_years" not in set(tables["fit_lines"]["predictor"])  # no line through a constant
+    texts = []
+    real_text = matplotlib.axes.Axes.text
+
+    def spy(self, x, y, words, *args, **kwargs):
+        texts.append(str(words))
+        return real_text(self, x, y, words, *args, **kwargs)
+
+    matplotlib.axes.Axes.text = spy
+    try:
+        files = figures.fig80_pearson(cohort, tables["statistics"], tables["fit_lines"], stem=tmp_path / "fig80",
+                                      style=load_config()["figures"])
+    finally:
+        matplotlib.axes.Axes.text = real_text
+    assert any(str(f).endswith(".png") for f in files)
+    assert "not computable: age is constant" in texts and not any("nan" in t for t in texts)

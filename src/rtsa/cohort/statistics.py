@@ -266,12 +266,14 @@ def correlation_matrix(cohort: pd.DataFrame, variables: list[str], alpha: float)
 def fit_lines(cohort: pd.DataFrame, outcome: str, predictors: list[str], alpha: float, points: int = 60) -> pd.DataFrame:
     out = []
     for var in predictors:
+        if s.constant_predictor(cohort[var], cohort[outcome], (var, outcome)):
+            continue  # no line through a constant predictor (its correlation is not computable)
         d = cohort[[var, outcome]].dropna()
         x = d[var].to_numpy(float)
         band = line_band(x, d[outcome].to_numpy(float), np.linspace(x.min(), x.max(), points), alpha)
         band.insert(0, "predictor", var)
         out.append(band)
-    return pd.concat(out, ignore_index=True)
+    return pd.concat(out, ignore_index=True) if out else pd.DataFrame(columns=targets.FIT_LINES.columns)
 
 
 def cohort_statistics(cohort: pd.DataFrame, cfg: dict, path=None) -> dict[str, pd.DataFrame]:

@@ -173,7 +173,9 @@ def fig80_pearson(cohort, statistics, lines, stem, style=None, colour_by: str = 
         for g in levels:
             d = cohort[cohort[colour_by].astype(str) == g]
             ax.scatter(d[var], d[outcome], s=12, color=colours[g], label=g, linewidths=0, alpha=0.9, zorder=3)
-        ax.text(0.03, 0.96, f"R({int(r['df1'])}) = {r['estimate']:.2f}, {_p(r['p'])}", transform=ax.transAxes,
+        words = (f"R({int(r['df1'])}) = {r['estimate']:.2f}, {_p(r['p'])}" if pd.notna(r["estimate"])
+                 else "not computable: " + str(r["sentence"]).rpartition("not computable: ")[2].rstrip("."))
+        ax.text(0.03, 0.96, words, transform=ax.transAxes,
                 va="top", zorder=5, bbox={"facecolor": "white", "edgecolor": "none", "alpha": 0.8, "pad": 1.5})
         ax.set_xlabel(axis_label(var))
     for ax in axes[len(predictors):]:
