@@ -171,3 +171,13 @@ def test_the_check_target_writes_the_table_and_prints_the_summary(tmp_path):
     table = targets.CHECK.under(study).read()
     assert len(table) and set(table["stage"]) >= {"magnification", "geometry", "verification", "cohort"}
     assert not (study / "results/magnification").exists() and not (study / "results/demo").exists()
+
+
+def test_an_unreadable_sheet_is_one_problem_and_the_other_stages_are_still_checked(study):
+    sheet = pd.read_csv("radiographs.tsv", sep="\t", dtype=str, keep_default_na=False)
+    sheet.loc[0, "sex"] = "X"
+    sheet.to_csv("radiographs.tsv", sep="\t", index=False)
+    table = _check(_config())
+    row = _row(table, "magnification", "radiographs.tsv", "sheet")
+    assert row["status"] == "problem" and "sex must be F or M, got 'X'" in row["detail"]
+    assert _row(table, "geometry", "stage", "shoulders")["value"] == "4 included"
