@@ -430,3 +430,49 @@ def test_table_cells_break_between_words_never_inside_one(tmp_path):
     lines = _page_lines(narrow)[0][0]
     assert len(lines) >= 2 and "".join(lines) == "musculoskeletal_model_state"
     assert all(line.endswith("_") for line in lines[:-1]), lines
+
+
+def _data_page(tmp_path, config):
+    """A one-chapter document (the cohort chapter) built with ``config``."""
+    _results(tmp_path)
+    (tmp_path / "captions").mkdir(exist_ok=True)
+    spec = {"title": "T", "chapters": [{"id": "cohort", "title": "Cohort", "requires": ["x.STATS"],
+                                        "sentences": [{"file": "x.STATS"}]},
+                                       {"id": "msk", "title": "Load", "requires": ["x.STATS"]}]}
+    prov = collect_provenance({"a": 1}, root=tmp_path, raw_inputs=[], depth=2)
+    return build_html(spec, config, root=tmp_path, report_dir=tmp_path / "captions",
+                      schema_dir=ROOT / "config" / "schema", provenance=prov, tables=TABLES)
+
+
+def _statements(page: str) -> str:
+    """The title page's data paragraph and the chapters' data lines."""
+    import re
+
+    return " ".join(re.findall(r'class="data-source">(.*?)</(?:div|p)>', page, flags=re.S))
+
+
+def test_a_demo_run_says_its_numbers_are_the_generated_demo(tmp_path):
+    from conftest import load_config
+
+    page = _data_page(tmp_path, load_config())
+    said = _statements(page)
+    assert "generated demo cohort with known truth" in said
+    assert said.count("Data of this chapter") == 2  # the cohort chapter and the load chapter
+    assert "not clinical findings" in said and "OpenSim shoulder model" in said
+
+
+def test_a_real_data_run_names_its_sheet_and_checksum_and_never_says_demo(tmp_path):
+    import hashlib
+
+    from conftest import load_config
+
+    cfg = load_config()
+    for section, text in (("magnification", "image_id\tfile\nR1\tr1.dcm\n"), ("geometry", "shoulder_id\nS1\n")):
+        sheet = tmp_path / f"{section}.tsv"
+        sheet.write_text(text)
+        cfg["data"][section]["sheet"] = f"{section}.tsv"  # relative to the working directory
+    page = _data_page(tmp_path, cfg)
+    said = _statements(page)
+    digest = hashlib.sha256((tmp_path / "geometry.tsv").read_bytes()).hexdigest()
+    assert f"the study's sheet geometry.tsv (SHA-256 {digest})" in said
+    assert "demo" not in said.lower() and str(tmp_path) not in page

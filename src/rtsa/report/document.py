@@ -29,6 +29,7 @@ from docutils.core import publish_parts
 
 from rtsa.figures import registry as figure_registry
 from rtsa.io import INT, NUMBER, Table
+from rtsa.report import datasource
 from rtsa.report.tables import UnknownTableError, resolve
 from rtsa.report.targets import DIR as DOCUMENT_DIR, TEMPLATES
 
@@ -666,9 +667,12 @@ def build_page(spec: Mapping, config: Mapping, *, root: str | Path, report_dir: 
     chapter_figures = dict(chapter_figures or {})
     # a chapter with `when: <config key>` is in the document only while that setting is true
     absent, notices = dict(absent or {}), dict(demo_notices or {})
+    # what the numbers were computed from: the demo (said so) or the study's sheets (with checksums)
+    data = datasource.statements(config, root)
     chapters = [absent_block(ch, absent[ch["id"]]) if ch["id"] in absent else
                 {**chapter_block(ctx, {**ch, "figures": chapter_figures.get(ch["id"], ch.get("figures", []))},
-                                 figures_dir), "demo_notice": notices.get(ch["id"], "")}
+                                 figures_dir), "demo_notice": notices.get(ch["id"], ""),
+                 "data_source": data["chapters"].get(ch["id"], "")}
                 for ch in spec["chapters"] if not ch.get("when") or cfg_value(config, ch["when"])]
     # every figure the workflow made appears: those no chapter lists go to a last chapter
     made = sorted({p.stem for p in ctx.path(figures_dir).glob("*.png")}) if ctx.path(figures_dir).is_dir() else []
@@ -680,7 +684,7 @@ def build_page(spec: Mapping, config: Mapping, *, root: str | Path, report_dir: 
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(TEMPLATES), autoescape=jinja2.select_autoescape(["html"]),
                              undefined=jinja2.StrictUndefined)
     page = env.get_template("dissertation.html.j2").render(
-        title=render_text(spec["title"], ctx), chapters=chapters,
+        title=render_text(spec["title"], ctx), chapters=chapters, data_sources=data["title"],
         provenance=provenance() if callable(provenance) else provenance,
     )
     if re.search(r"\{\{|\{%", page):
