@@ -278,6 +278,8 @@ msk:                             # stage 5: muscle geometry, Hill-type models, G
     negligible_pct: 10.0         # a change of the mean load below this is "negligible" / "slight" [%]
     trials_spread_rel: 0.25      # "the trials agree": spread of the trials' mean loads below this fraction of their mean [-]
     angle_tolerance_deg: 2.0     # "at 90 deg of abduction": the frame nearest the angle, if within this of it [deg]
+    tie_rel: 0.05                # "X highest, Y lowest": two values within this fraction of each other are a tie, not an order (our judging choice, not the thesis's) [-]
+    reserve_dominated_fraction: 0.5 # an active frame whose reserve torque exceeds this fraction of the gravity torque (what the joint needs there) is reserve-dominated: left out of the comparisons' peaks and means, counted in the row (our rule, not the thesis's: the reserves, not the muscles, carry such a frame) [-]
   opensim_comparison:            # on-demand target msk_opensim_comparison (not in `all`)
     trials: [abd01, flx01, shrug01] # trials compared
     model: thelen                # our muscle model compared with OpenSim

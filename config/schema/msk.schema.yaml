@@ -72,11 +72,13 @@ properties:
     type: object
     additionalProperties: false
     description: "Judging the published findings (thesis 5.3-5.6) beside the regenerated values; reports only, never a target."
-    required: [approx_rel, negligible_pct, trials_spread_rel, angle_tolerance_deg]
+    required: [approx_rel, negligible_pct, trials_spread_rel, angle_tolerance_deg, tie_rel, reserve_dominated_fraction]
     properties:
       approx_rel: {type: number, exclusiveMinimum: 0, description: "'About X' agrees when the value is within this fraction of X [-]."}
       negligible_pct: {type: number, exclusiveMinimum: 0, description: "A change of the mean load below this is negligible / slight [%]."}
       trials_spread_rel: {type: number, exclusiveMinimum: 0, description: "The trials agree when the spread (max - min) of their mean loads is below this fraction of their mean [-]."}
+      reserve_dominated_fraction: {type: number, exclusiveMinimum: 0, description: "An active frame whose reserve torque exceeds this fraction of the projected gravity torque of its posture (the torque the joint needs) is reserve-dominated: left out of the published comparisons' peaks and means and counted in the row [-]."}
+      tie_rel: {type: number, minimum: 0, description: "Two values within this fraction of each other are a tie: a statement that one is the highest or lowest reads 'tie' there, neither yes nor no [-]."}
       angle_tolerance_deg: {type: number, minimum: 0, description: "A load 'at' an elevation angle (joint-load chapter) is the one at the frame nearest it, when that frame is within this of the angle; else no value [deg]."}
   muscle_parameters:
     type: string

@@ -237,6 +237,26 @@ chapters:
       glenohumeral centre of rotation to the hand's centre of mass, 90 deg with the arm horizontal
       (x axis per motion: {{ cfg("msk.x_axis") }}). Loads in percent body weight refer to
       {{ cfg("msk.body_mass_kg") }} kg, the subject of the model and trials.
+
+      **How agreement is judged** (config ``msk.published``; the published-findings table's
+      columns *basis* and *rule* give each row's). A value "about X" agrees when it is within
+      {{ "%g" | format(100 * cfg("msk.published.approx_rel")) }} % of X; a change of the mean load
+      below {{ cfg("msk.published.negligible_pct") }} % is "negligible" or "slight", one above it
+      "notable" or "significant" (one subject: no statistical test); the trials of a motion agree
+      when the spread of their mean loads is at most {{ "%g" | format(100 * cfg("msk.published.trials_spread_rel")) }} %
+      of their mean; two values within {{ "%g" | format(100 * cfg("msk.published.tie_rel")) }} % of
+      each other are a tie, so a statement that one model or posture is the highest reads "tie"
+      there, neither yes nor no; a load "at 90 deg" is the frame nearest the thesis's elevation
+      angle within {{ cfg("msk.published.angle_tolerance_deg") }} deg. An active frame whose reserve
+      torque exceeds {{ "%g" | format(100 * cfg("msk.published.reserve_dominated_fraction")) }} % of the
+      gravity torque of its posture (the torque the joint needs there) is reserve-dominated: the
+      reserve actuators, not the muscles, carry it; such frames are left out of the peaks, means and
+      values at an angle compared here, and a row that met them says how many. A verdict is "yes" only when
+      every part of the statement holds; a part the rule does not test (such as "significantly")
+      is named in the rule. The basis names the trials, the statistic (peak or mean over the
+      raising phase, value at an angle) and the model; where this chapter and the other comparison chapter
+      give the same quantity on different bases (the load at 90 deg of abduction: the mean of the
+      abduction trials here, one trial in the safe-zone grid), both bases are named.
     tables:
       - title: "Tab. 8 Motions"
         file: msk.TAB08
@@ -251,7 +271,7 @@ chapters:
         columns: [model, trial, mode, frames, converged, reserve_flagged, max_reserve_Nm, max_reserve_fraction, peak_R_N, peak_R_pct_bw, x_at_peak, mean_R_N, solve_cpu_ms_per_frame]
       - title: "Published finding | regenerated value | agrees? (thesis 5.3-5.4 and discussion; the results files each row read are in {{ path('msk.PUBLISHED') }})"
         file: msk.PUBLISHED
-        columns: [finding, thesis, published, regenerated, agrees, note, thesis_reason]
+        columns: [finding, thesis, published, regenerated, agrees, basis, rule, note, thesis_reason]
       - title: "Muscle-parameter settings: active frames the muscles cannot carry without reserve actuators"
         file: msk.FEASIBILITY
         where: {trial: [all]}
@@ -276,6 +296,26 @@ chapters:
       along and perpendicular to its long axis (values and their source in the states table).
       The safe zone is the set of humerus prolongations and lateralisations whose joint load stays
       below the anatomical load at the same angle.
+
+      **How agreement is judged** (config ``msk.published``; the published-findings table's
+      columns *basis* and *rule* give each row's). A value "about X" agrees when it is within
+      {{ "%g" | format(100 * cfg("msk.published.approx_rel")) }} % of X; a change of the mean load
+      below {{ cfg("msk.published.negligible_pct") }} % is "negligible" or "slight", one above it
+      "notable" or "significant" (one subject: no statistical test); the trials of a motion agree
+      when the spread of their mean loads is at most {{ "%g" | format(100 * cfg("msk.published.trials_spread_rel")) }} %
+      of their mean; two values within {{ "%g" | format(100 * cfg("msk.published.tie_rel")) }} % of
+      each other are a tie, so a statement that one model or posture is the highest reads "tie"
+      there, neither yes nor no; a load "at 90 deg" is the frame nearest the thesis's elevation
+      angle within {{ cfg("msk.published.angle_tolerance_deg") }} deg. An active frame whose reserve
+      torque exceeds {{ "%g" | format(100 * cfg("msk.published.reserve_dominated_fraction")) }} % of the
+      gravity torque of its posture (the torque the joint needs there) is reserve-dominated: the
+      reserve actuators, not the muscles, carry it; such frames are left out of the peaks, means and
+      values at an angle compared here, and a row that met them says how many. A verdict is "yes" only when
+      every part of the statement holds; a part the rule does not test (such as "significantly")
+      is named in the rule. The basis names the trials, the statistic (peak or mean over the
+      raising phase, value at an angle) and the model; where this chapter and the other comparison chapter
+      give the same quantity on different bases (the load at 90 deg of abduction: the mean of the
+      abduction trials here, one trial in the safe-zone grid), both bases are named.
     tables:
       - title: "Model states and the source of their parameters (the safe-zone grid states and every state's edits in {{ path('surgery.STATES') }})"
         file: surgery.STATES
@@ -288,7 +328,7 @@ chapters:
         columns: [motion, angle_deg, mode, anatomical_R_N, largest_prolongation_lat0_mm, best_lateral_mm, largest_prolongation_best_mm, not_converged, reserve_flagged, parameter_source]
       - title: "Published finding | regenerated value | agrees? (thesis 5.5-5.6 and conclusions; the results files each row read are in {{ path('surgery.PUBLISHED') }})"
         file: surgery.PUBLISHED
-        columns: [finding, thesis, published, regenerated, agrees, note, thesis_reason]
+        columns: [finding, thesis, published, regenerated, agrees, basis, rule, note, thesis_reason]
 
   - id: uncertainty
     title: Each shoulder's measurement uncertainty

@@ -64,9 +64,9 @@ FEASIBILITY = Table(f"{MSK}/feasibility.tsv", "muscle-parameter source, model an
     "muscle_parameters": STR, "model": STR, "trial": STR, "frames": INT, "infeasible": INT,
     "max_residual_Nm": FLOAT, "solve_cpu_ms_per_frame": FLOAT, "feasible_without_reserves": BOOL})
 PUBLISHED = Table(f"{MSK}/published_comparison.tsv", "published finding of the chapter beside its regenerated value "
-                  "(the files and columns it read)", {
+                  "(the files and columns it read, the basis compared and the rule that judged it)", {
     "chapter": STR, "finding": STR, "thesis": STR, "published": STR, "regenerated": STR, "agrees": STR, "note": STR,
-    "thesis_reason": STR, "files": STR, "columns": STR})
+    "thesis_reason": STR, "files": STR, "columns": STR, "basis": STR, "rule": STR})
 OPENSIM_FRAMES = Table(MSK + "/opensim/{trial}.tsv", "frame of a trial solved by the solver (ours_) and by OpenSim "
                        "(osim_): the load and one muscle's force and activation", {
     "time": FLOAT, "x": NUMBER, "shoulder_elv_deg": NUMBER, "arm_elevation_deg": NUMBER, "cor_displacement_mm": FLOAT,

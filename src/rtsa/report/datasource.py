@@ -78,7 +78,8 @@ def statements(config: Mapping, root: str | Path = ".") -> dict:
     said = {s: section_statement(config, s, root) for s in used}
     chapters = {}
     for chapter, secs in sections.items():
-        parts = [said[s] for s in secs if s in said]
+        parts = [("the RTSA state's centre-of-rotation shift and prolongation are the cohort's means, from the "
+                  + said[s]) if chapter == "surgery" and s == "geometry" else said[s] for s in secs if s in said]
         if parts:
             chapters[chapter] = "Data of this chapter: " + "; ".join(parts) + "."
     return {"title": [said[s] for s in used], "chapters": chapters}
