@@ -117,6 +117,18 @@ chapters:
       - index: geometry.FIGURE_INDEX   # the gallery job's files, <shoulder>.<format>: its PNGs
         images: file
         label: stem
+        caption: >-
+          The shoulder complex of every shoulder (thesis Fig. 48-49), both states in the frame of the
+          preoperative radiograph at true size [mm]: clavicle and humerus contours before (blue,
+          green) and after RTSA (orange, red), the fitted humerus models (dashed), the implant axes
+          (dotted), and the three points: the preoperative centre of rotation (green dot), the
+          postoperative centre of rotation (blue dot) and the preoperative centre's position in the
+          postoperative state (red dot). Arrows: d_COR (blue), the shift of the centre of rotation,
+          preoperative to postoperative; d_H (red), the displacement of the humerus, postoperative
+          centre to the preoperative centre's new position (prolongation along the humeral axis and
+          lateral shift); d_T (green), the total change, d_COR + d_H. A title in red marks a shoulder
+          the cohort leaves out (its numbers are not results). The files of each (PNG and vector
+          PDF) are listed in {{ path('geometry.FIGURE_INDEX') }}.
 
   - id: verification
     title: Verification and sensitivity of the geometry method

@@ -26,7 +26,9 @@ LABELS = {
 
 
 def shoulder_complex(result: Mapping, stem, style: Mapping | None = None):
-    fig, ax = new_figure(style, 1, 1, aspect=0.9)
+    """One shoulder's complex, drawn one column wide (the document sets two side by side at print
+    size, so its text keeps the column preset's font size), every text at least that size."""
+    fig, ax = new_figure(style, 1, 1, width="single_column", aspect=1.3)
     o, p = result["outlines_mm"], result["points_mm"]
     for key in ("preop_clavicle", "postop_clavicle", "preop_humerus", "preop_model", "postop_humerus",
                 "postop_model"):
@@ -44,21 +46,31 @@ def shoulder_complex(result: Mapping, stem, style: Mapping | None = None):
     ax.plot(*r, "o", color="#d62728", ms=4, label="preop COR in postop state")
     for start, end, colour, name in ((g, b, "#1f77b4", "d_COR"), (b, r, "#d62728", "d_H"), (g, r, "#2ca02c", "d_T")):
         ax.annotate("", xy=end, xytext=start, arrowprops={"arrowstyle": "->", "color": colour, "lw": 1.2})
-        mid = 0.5 * (start + end)
-        ax.text(mid[0], mid[1], name, color=colour, fontsize="small")
+        # the name beside the arrow's middle, off the arrow (perpendicular to it, away from the
+        # triangle's centre), on a light box so the three names never print over each other
+        mid, centre = 0.5 * (start + end), (g + b + r) / 3.0
+        d = end - start
+        n = np.array([-d[1], d[0]]) / (np.hypot(*d) or 1.0)
+        if np.dot(n, mid - centre) < 0:
+            n = -n
+        ax.annotate(name, xy=mid, xytext=tuple(10 * n), textcoords="offset points", ha="center", va="center",
+                    color=colour, fontsize="small", bbox={"boxstyle": "round,pad=0.1", "fc": "white", "ec": "none",
+                                                           "alpha": 0.8})
     res = result["results"]
     title = (f"{result.get('shoulder_id', '')} ({result['side']}, {result['glenosphere']}): "
-             f"COR {res['cor_medial_mm']:.1f} mm medial, {res['cor_inferior_mm']:.1f} mm inferior; "
+             f"COR {res['cor_medial_mm']:.1f} mm medial, {res['cor_inferior_mm']:.1f} mm inferior;\n"
              f"d_H {res['prolongation_axial_mm']:.1f} mm axial, {res['prolongation_lateral_mm']:.1f} mm lateral")
     excluded = not result.get("converged", True)
     if excluded:  # the cohort leaves it out (results/geometry/exclusions.tsv): its numbers are not results
         why = "; ".join(result.get("not_converged_detail") or result.get("not_converged") or [])
         title = f"EXCLUDED, fit did not converge ({why}) - not a result:\n{title}"
-    ax.set_title(title, fontsize="small", color="#b00000" if excluded else "black")
+    ax.set_title(title, fontsize="medium", color="#b00000" if excluded else "black")
     ax.set_aspect("equal")
     ax.set_xlabel("x, to the image's right [mm]")
     ax.set_ylabel("y, superior [mm]")
-    ax.legend(loc="center left", bbox_to_anchor=(1.0, 0.5), fontsize="x-small")
+    # the legend below the axes, off the data, two columns within the column's width
+    fig.legend(*ax.get_legend_handles_labels(), loc="outside lower center", ncol=2, fontsize="small", frameon=False,
+               handlelength=1.5, columnspacing=1.0)
     return save(fig, stem, style)
 
 

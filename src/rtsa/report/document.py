@@ -569,7 +569,7 @@ def absent_block(chapter: Mapping, why: str) -> dict:
 
 def chapter_block(ctx: Context, chapter: Mapping, figures_dir: str) -> dict:
     out = {"id": chapter["id"], "title": chapter["title"], "thesis": chapter.get("thesis", ""), "missing": None,
-           "method": "", "parameters": [], "flows": [], "sentences": [], "tables": [], "figures": [], "gallery": []}
+           "method": "", "parameters": [], "flows": [], "sentences": [], "tables": [], "figures": [], "gallery": [], "gallery_caption": ""}
     required = [ctx.contract(name) for name in chapter.get("requires", [])]
     missing = [str(t) for t in required
                if not ctx.path(t).exists() or (ctx.registered is not None and str(t) not in ctx.registered)]
@@ -618,6 +618,8 @@ def chapter_block(ctx: Context, chapter: Mapping, figures_dir: str) -> dict:
             label = p.stem if g.get("label") == "stem" else p.relative_to(ctx.root).parts[g.get("label_part", -2)]
             gallery.append({"label": label, "img": _img(ctx, p, label, "thumb")})
     out["gallery"] = gallery
+    captions = [render_text(g["caption"], ctx) for g in chapter.get("galleries", []) if g.get("caption")]
+    out["gallery_caption"] = " ".join(c.strip() for c in captions)
     return out
 
 
