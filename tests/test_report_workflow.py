@@ -91,6 +91,19 @@ def test_document_builds_complete(built):
     assert "TSM_subject_noWeight.osim" in raw and "slice_" in raw and "slice_" not in page
 
 
+def test_document_check(built):
+    """The built document passes the document check (docs/report.md): no absolute path (nor the
+    run's folder), no whole-number column with decimals, every figure and table numbered, every
+    published-findings row with its basis and rule, no image cut or split by a page break; and it
+    says that its data are the generated demo's."""
+    from rtsa.report.check import html_problems, layout_problems
+
+    page = (built / HTML).read_text()
+    assert html_problems(page, forbidden=[str(built), str(ROOT)]) == []
+    assert layout_problems(page) == []
+    assert "generated demo cohort with known truth" in page and page.count("Data of this chapter") >= 5
+
+
 def test_snakemake_report_archive(built):
     import zipfile
 
