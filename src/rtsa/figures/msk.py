@@ -90,24 +90,52 @@ RESERVE_PANELS = [("reserve_norm_Nm", "reserve torque |tau_res| [N m]"),
                   ("reserve_fraction", "reserve / gravity torque [-]")]
 
 
-def _marked(table):
-    """Frames marked with x: not converged, or reserve above the flag fraction."""
-    bad = ~table["converged"].astype(bool)
-    if "reserve_flag" in table:
-        bad |= table["reserve_flag"].astype(bool)
-    return bad
+#: a model whose peak load exceeds this multiple of the lowest model's peak is drawn on its own
+#: (right) axis in Fig. 82-84, so that it does not flatten the others into the bottom of the panel
+OWN_AXIS_RATIO = 3.0
 
 
-def _components(axes, table, x_axis, **kw):
+def _not_converged(table):
+    return ~table["converged"].astype(bool)
+
+
+def _flagged(table):
+    """Active frames whose reserve torque is above the flag fraction of the gravity torque (a
+    passive frame's flag compares its elastic torque with a gravity torque the passive analysis
+    does not balance, docs/msk.md: not marked)."""
+    if "reserve_flag" not in table or ("mode" in table and table["mode"].iat[0] != ACTIVE):
+        return pd.Series(False, index=table.index)
+    return table["reserve_flag"].astype(bool)
+
+
+def _components(axes, table, x_axis, load_axes=None, **kw):
+    """The four load components and the two reserve panels of one table; ``load_axes`` (default
+    ``axes``) the axes of the four load components. Frames that did not converge are marked x,
+    converged frames flagged for their reserve an open circle."""
     x = table[_xcol(table, x_axis)]
-    bad = _marked(table)
+    bad, flagged = _not_converged(table), _flagged(table) & ~_not_converged(table)
     cols = [c for c, _ in COMPONENTS] + [c for c, _ in RESERVE_PANELS]
-    for ax, col in zip(axes, cols):
+    targets = list(load_axes or axes[:4]) + list(axes[4:])
+    for ax, col in zip(targets, cols):
         if col not in table:
             continue
         ax.plot(x, table[col], **kw)
+        if flagged.any():
+            ax.scatter(x[flagged], table.loc[flagged, col], s=9, marker="o", facecolors="none",
+                       edgecolors=kw.get("color"), linewidths=0.5)
         if bad.any():
-            ax.scatter(x[bad], table.loc[bad, col], s=8, marker="x", color=kw.get("color"), linewidths=0.6)
+            ax.scatter(x[bad], table.loc[bad, col], s=10, marker="x", color=kw.get("color"), linewidths=0.7)
+
+
+def _legend_below(fig, axes) -> None:
+    """One legend for the figure, below the panels (off the data)."""
+    handles, labels = [], []
+    for ax in axes:
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            if lab not in labels:
+                handles.append(h)
+                labels.append(lab)
+    fig.legend(handles, labels, loc="outside lower center", ncol=4, fontsize="x-small", frameon=False)
 
 
 def _grid(style, x_axis, title, flag_fraction=None):
@@ -118,10 +146,12 @@ def _grid(style, x_axis, title, flag_fraction=None):
         ax.axhline(0, color="0.7", linewidth=0.5)
     if flag_fraction is not None:
         axes[5].axhline(flag_fraction, color="0.3", linewidth=0.6, linestyle=":")
-    shared_xlabel(fig, X_LABEL[x_axis])
+    # the x label on each bottom panel (a figure-wide label and the legend below would overlap)
+    for ax in axes[4:]:
+        ax.set_xlabel(SHORT_X_LABEL[x_axis])
     for ax in axes[0:4:2]:
         ax.set_ylabel("GH joint force [N]")
-    fig.suptitle(title + " (x: reserve above the flag fraction or not converged)", fontsize="small")
+    fig.suptitle(title + " (x: not converged; o: active frame with reserve above the flag fraction)", fontsize="small")
     return fig, axes
 
 
@@ -130,11 +160,25 @@ def load_by_model(tables: list[pd.DataFrame], motion: str, x_axis: str, stem, st
     passive (dashed); frames that did not converge are marked with x."""
     trial = tables[0]["trial"].iat[0]
     fig, axes = _grid(style, x_axis, f"{motion.capitalize()} ({trial}): joint load by muscle model")
+    # models far above the lowest (Haeufle's, Geyer's thousands of newtons) get the right axis
+    peaks = {}
+    for t in tables:
+        peaks[t["model"].iat[0]] = max(peaks.get(t["model"].iat[0], 0.0), float(t["R_N"].max()))
+    low = min(peaks.values()) if peaks else 0.0
+    high = {m for m, p in peaks.items() if low > 0 and p > OWN_AXIS_RATIO * low}
+    right = None
+    if high:
+        right = [ax.twinx() for ax in axes[:4]]
+        names = ", ".join(MODEL_LABELS.get(m, m) for m in sorted(high))
+        for ax in right:
+            ax.set_ylabel(f"{names} [N] (right axis)", fontsize="x-small", color="0.35")
+            ax.tick_params(labelsize="x-small", colors="0.35")
     for t in tables:
         m, mode = t["model"].iat[0], t["mode"].iat[0]
-        _components(axes, t, x_axis, color=MODEL_COLOURS.get(m), linestyle=MODE_LINESTYLES[mode],
-                    label=f"{MODEL_LABELS.get(m, m)}, {mode}")
-    axes[0].legend(loc="best", fontsize="x-small")
+        side = right if m in high else None
+        _components(axes, t, x_axis, load_axes=side, color=MODEL_COLOURS.get(m), linestyle=MODE_LINESTYLES[mode],
+                    label=f"{MODEL_LABELS.get(m, m)}, {mode}" + (" (right axis)" if m in high else ""))
+    _legend_below(fig, list(axes) + (right or []))
     return save(fig, stem, style)
 
 
@@ -148,7 +192,7 @@ def load_by_trial(tables: list[pd.DataFrame], motion: str, x_axis: str, stem, st
         tr, mode = t["trial"].iat[0], t["mode"].iat[0]
         _components(axes, t, x_axis, color=colours[trials.index(tr) % len(colours)],
                     linestyle=MODE_LINESTYLES[mode], label=f"{tr}, {mode}")
-    axes[0].legend(loc="best", fontsize="x-small")
+    _legend_below(fig, axes)
     return save(fig, stem, style)
 
 
