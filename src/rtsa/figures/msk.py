@@ -34,6 +34,26 @@ def label_muscle_grid(axes, n: int, ncols: int, xlabel: str) -> None:
         ax.set_xlabel(xlabel, fontsize="xx-small")
 
 
+#: a muscle whose force stays below this in a panel carries none: its panel shows 0 to 1 N
+NO_FORCE_N = 1e-3
+
+
+def force_axis(ax) -> None:
+    """A force panel from 0 N, its numbers without an offset; a muscle without force (every value
+    below :data:`NO_FORCE_N`: the solver's 1e-9 N, not a force) drawn as 0 N on a 0-1 N axis
+    rather than on an offset scale of nanonewtons."""
+    lines = [ln.get_ydata() for ln in ax.get_lines()]
+    top = max((float(np.nanmax(np.abs(y))) for y in lines if len(y)), default=0.0)
+    if top < NO_FORCE_N:
+        for ln in ax.get_lines():
+            ln.set_ydata(np.zeros_like(np.asarray(ln.get_ydata(), float)))
+        ax.set_ylim(-0.05, 1.0)
+    else:
+        lo, hi = ax.get_ylim()
+        ax.set_ylim(min(0.0, lo), hi)
+    ax.ticklabel_format(axis="y", useOffset=False, style="plain")
+
+
 def shared_xlabel(fig, text: str) -> None:
     """One x label under a grid whose columns share the x axis, in the axes labels' size and
     wrapped to the figure's width (the long labels of X_LABEL, one per bottom panel, ran into each
@@ -212,9 +232,11 @@ def muscle_forces(tables: list[pd.DataFrame], motion: str, x_axis: str, stem, st
         ax.plot(x_p, pas[f"F:{m}"], color="#1f4e79", linestyle=MODE_LINESTYLES[PASSIVE], label=PASSIVE)
         ax.set_title(m, fontsize="x-small")
         ax.tick_params(labelsize="xx-small")
+        force_axis(ax)
     label_muscle_grid(axes, n, ncols, SHORT_X_LABEL[x_axis])
     model = act["model"].iat[0]
     fig.suptitle(f"{motion.capitalize()} ({act['trial'].iat[0]}): muscle forces, "
                  f"{MODEL_LABELS.get(model, model)}")
-    axes[0].legend(loc="best", fontsize="xx-small")
+    fig.legend(*axes[0].get_legend_handles_labels(), loc="outside lower center", ncol=2, fontsize="x-small",
+               frameon=False)
     return save(fig, stem, style)

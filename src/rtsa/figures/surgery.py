@@ -84,6 +84,7 @@ def _muscle_grid(tables: list[tuple[pd.DataFrame, str, str, str]], x_axis: str, 
                 ax.plot(t[X_COL[x_axis]], t[f"F:{m}"], color=colour, linestyle=ls, label=label)
         ax.set_title(m, fontsize="x-small")
         ax.tick_params(labelsize="xx-small")
+        msk_figs.force_axis(ax)
     msk_figs.label_muscle_grid(axes, n, ncols, SHORT_X[x_axis])
     handles, labels = axes[0].get_legend_handles_labels()
     fig.legend(handles, labels, loc="outside lower center", ncol=len(labels), fontsize="x-small")
@@ -117,33 +118,55 @@ def safe_zone_map(grid: pd.DataFrame, states: pd.DataFrame, motion: str, angle: 
                   style=None):
     """Fig. 101-106: GH load over lateralisation (x) and prolongation (y) at one angle of one
     motion, active and passive panels; the thick line is the anatomical load at that angle (the
-    safe-zone boundary; hatched: above it), the cross the cohort-mean RTSA. Colours span the grid's
-    minimum to 2.5 x the anatomical load (darker than the top colour: above it)."""
+    safe-zone boundary; hatched: above it), the cross the cohort-mean RTSA. The colours of a mode
+    span the whole grid of the motion (every angle), on round levels, so the figures of one motion
+    share one scale; grid points that did not converge are marked x, active points flagged for
+    their reserve a small open circle."""
+    from matplotlib.ticker import MaxNLocator
+
     fig, axes = new_figure(style, 1, 2, aspect=0.45)
     rt = states.set_index("state").loc["rtsa"]
     for ax, mode in zip(axes, MODES):
+        of_motion = (grid["motion"] == motion) & (grid["mode"] == mode) & (grid["kind"] == "grid")
         sel = (grid["motion"] == motion) & np.isclose(grid["angle_deg"], angle) & (grid["mode"] == mode)
         g = grid[sel & (grid["kind"] == "grid")]
         ref = float(grid.loc[sel & (grid["kind"] == "grid_reference"), "R_N"].mean())
         table = g.groupby(["prolongation_axial_mm", "prolongation_lateral_mm"])["R_N"].mean().unstack(1).sort_index()
         lat, prol, z = table.columns.to_numpy(float), table.index.to_numpy(float), table.to_numpy(float)
-        # colour range up to 2.5 x the anatomical load so the region around the boundary is resolved
-        zmin, zmax = float(np.nanmin(z)), float(np.nanmax(z))
-        top = min(zmax, 2.5 * ref) if ref > zmin else zmax
-        lv = np.linspace(zmin, top if top > zmin else zmin + 1.0, levels)
-        cs = ax.contourf(lat, prol, z, levels=lv, cmap="viridis", extend="max" if zmax > lv[-1] else "neither")
-        cb = fig.colorbar(cs, ax=ax)
+        # one scale per motion and mode: the motion's whole grid, on round levels
+        zall = grid.loc[of_motion, "R_N"].to_numpy(float)
+        lo, hi = float(np.nanmin(zall)), float(np.nanmax(zall))
+        lv = MaxNLocator(nbins=max(2, 2 * levels), steps=[1, 2, 2.5, 5, 10]).tick_values(lo, hi if hi > lo else lo + 1.0)
+        lv = lv[(lv >= lo - (lv[1] - lv[0])) & (lv <= hi + (lv[1] - lv[0]))]
+        cs = ax.contourf(lat, prol, z, levels=lv, cmap="viridis")
+        cb = fig.colorbar(cs, ax=ax, ticks=MaxNLocator(nbins=6, steps=[1, 2, 2.5, 5, 10]))
         cb.set_label("GH joint force |R| [N]")
         if np.nanmin(z) < ref < np.nanmax(z):
             ax.contour(lat, prol, z, levels=[ref], colors="white", linewidths=1.6)
             ax.contourf(lat, prol, z, levels=[ref, np.nanmax(z) + 1.0], colors="none", hatches=["///"])
+        if "converged" in g and (~g["converged"].astype(bool)).any():
+            bad = g[~g["converged"].astype(bool)]
+            ax.plot(bad["prolongation_lateral_mm"], bad["prolongation_axial_mm"], "x", color="black", markersize=4,
+                    linestyle="none", label="not converged")
+        flagged = (g[g["reserve_flag"].astype(bool) & g["converged"].astype(bool)]
+                   if mode == ACTIVE and "reserve_flag" in g else g.iloc[:0])
+        if len(flagged):
+            ax.plot(flagged["prolongation_lateral_mm"], flagged["prolongation_axial_mm"], "o", markersize=3,
+                    markerfacecolor="none", markeredgecolor="orange", linestyle="none",
+                    label="reserve above the flag fraction")
         ax.plot(float(rt["prolongation_lateral_mm"]), float(rt["prolongation_axial_mm"]), "x", color="red",
                 markersize=6, label="cohort-mean RTSA")
         ax.set_xlabel("Lateralisation of the humerus [mm] (negative = medial)")
         ax.set_ylabel("Humerus prolongation [mm]")
         where = "inside" if np.nanmin(z) < ref < np.nanmax(z) else ("all below" if np.nanmax(z) <= ref else "all above")
         ax.set_title(f"{mode}: anatomical {ref:.0f} N ({where})", fontsize="small")
-    axes[0].legend(loc="lower left", fontsize="x-small")
+    handles, labels = [], []
+    for ax in axes:
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            if lab not in labels:
+                handles.append(h)
+                labels.append(lab)
+    fig.legend(handles, labels, loc="outside lower center", ncol=len(labels), fontsize="x-small", frameon=False)
     x_used = grid.loc[(grid["motion"] == motion) & np.isclose(grid["angle_deg"], angle), "x"].mean()
     fig.suptitle(f"Safe zone, {motion} at {angle:g} deg (frame at {x_used:.1f} deg), COR at the RTSA position")
     return save(fig, stem, style)
