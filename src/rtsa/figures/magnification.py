@@ -58,7 +58,7 @@ def fig72_regression(cohort: pd.DataFrame, statistics: pd.DataFrame, lines: pd.D
         ax.text(0.03, 0.96, text, transform=ax.transAxes, va="top")
         ax.set_xlabel(f"Patient {label} [{unit}]")
     axes[0].set_ylabel("Radiographic magnification M [%]")
-    axes[1].legend(loc="lower right")
+    fig.legend(*axes[1].get_legend_handles_labels(), loc="outside lower center", ncols=2, frameon=False)  # off the data
     return save(fig, stem, style)
 
 

@@ -37,9 +37,7 @@ def sensitivity_figure(long: pd.DataFrame, analysis: str, stem, style=None):
     grid = long[long["row"] == "grid"]
     labels = list(dict.fromkeys(long["label"]))
     markers = "osD^v<>p*h"
-    y_ok = grid.loc[grid["converged"].astype(bool), "change_total_mm"]
-    ymin = float(y_ok.min()) if len(y_ok) else 0.0
-    yspan = (float(y_ok.max()) - ymin) if len(y_ok) > 1 else 1.0
+    n_bad_rows = 0
     for lab in labels:
         i = _label_index(lab)  # same colour and marker for a patient in every figure
         d = grid[grid["label"] == lab].sort_values("value")
@@ -49,10 +47,11 @@ def sensitivity_figure(long: pd.DataFrame, analysis: str, stem, style=None):
                           label=f"Patient {lab} ({sid})")
         bad = d[~d["converged"].astype(bool)]
         if len(bad):
-            # below the lowest converged value, one row per patient so that the crosses do not hide each other
-            y_bad = ymin - (0.06 + 0.05 * i) * max(yspan, 1e-6)
-            ax.plot(bad["value"], np.full(len(bad), y_bad), ls="none", marker="x", ms=5, color=line.get_color(),
-                    clip_on=False)
+            # outside the data: in a strip above the axes at the setting's x, one row per patient so
+            # that the crosses do not hide each other (a cross at some d_T would read as a value)
+            ax.plot(bad["value"], np.full(len(bad), 1.04 + 0.045 * (i % 6)), ls="none", marker="x", ms=5,
+                    color=line.get_color(), clip_on=False, transform=ax.get_xaxis_transform())
+            n_bad_rows = max(n_bad_rows, i % 6 + 1)
         opt = long[(long["label"] == lab) & (long["row"] == "optimised")]
         if analysis not in RECTANGLE and len(opt):
             r = opt.iloc[0]
@@ -87,9 +86,11 @@ def sensitivity_figure(long: pd.DataFrame, analysis: str, stem, style=None):
     if analysis not in RECTANGLE and (long["row"] == "optimised").any():
         ax.plot([], [], ls="none", marker="o", ms=9, mfc="none", mec="#c0504d", mew=1.4,
                 label="optimised (setting of the method)")
-    if (~grid["converged"].astype(bool)).any():
-        ax.plot([], [], ls="none", marker="x", color="#6b6b6b", label="not converged")
-    ax.legend(loc="best", ncols=2)
+    if n_bad_rows:
+        ax.text(0.0, 1.04 + 0.045 * n_bad_rows, "not converged:", transform=ax.transAxes, fontsize="x-small",
+                va="bottom", color="#6b6b6b")
+        ax.plot([], [], ls="none", marker="x", color="#6b6b6b", label="not converged (above the axes)")
+    fig.legend(*ax.get_legend_handles_labels(), loc="outside lower center", ncols=3, frameon=False)
     return save(fig, stem, style)
 
 
