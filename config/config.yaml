@@ -385,6 +385,10 @@ verification:                    # stage 3: virtual surgery, Tab. 2 (thesis 4.2.
   neck_resection_depth: 0.3      # neck_line: the cut this far below the fitted head centre along the neck axis, towards the shaft [head radii]
   neck_shaft_angle_deg: 135.0    # neck_line: the neck axis at this angle from the fitted humeral axis, towards medial [deg]
   margin_outline_tolerance_mm: 0.5 # model_margin: the resected model's outline more than this inside the full model's (and within the head's circle) is the cut across the articular surface [mm]
+  published_mean_mm:             # the thesis's Tab. 2 means over its five virtual surgeries [mm] (thesis 4.2.11, Tab. 2; docs/sources.md), shown beside ours, never a target
+    inferior_shift: -0.67
+    medial_shift: 0.07
+    d_T: 1.61
 
 sensitivity:                     # stage 3: one setting varied at a time, Tab. 3-7, Fig. 51-55 (thesis 4.2.12)
   n_shoulders: 3                 # included shoulders drawn for the analyses

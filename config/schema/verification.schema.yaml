@@ -30,4 +30,13 @@ properties:
     type: number
     exclusiveMinimum: 0
     description: "model_margin: the part of the resected model's outline (convex hull, fitted view) more than this inside the full model's outline and within the head's circle is the cut across the removed articular surface; the line is fitted to its longest run [mm]."
-required: [n_shoulders, seed, virtual_cut, neck_resection_depth, neck_shaft_angle_deg, margin_outline_tolerance_mm]
+  published_mean_mm:
+    type: object
+    additionalProperties: false
+    required: [inferior_shift, medial_shift, d_T]
+    description: "The thesis's Tab. 2 means over its five virtual surgeries [mm], shown in the document beside this run's means (a published value, never a target)."
+    properties:
+      inferior_shift: {type: number, description: "Mean inferior shift of the COR [mm] (negative: superior)."}
+      medial_shift: {type: number, description: "Mean medial shift of the COR [mm]."}
+      d_T: {type: number, description: "Mean total change d_T [mm]."}
+required: [n_shoulders, seed, virtual_cut, neck_resection_depth, neck_shaft_angle_deg, margin_outline_tolerance_mm, published_mean_mm]

@@ -142,6 +142,16 @@ chapters:
       displacement, and the unchanged method is run; the expected lengthening is zero.
       Sensitivity analyses vary one setting at a time on seeded shoulders and report d_T; a fit
       that does not converge is shown as a dash.
+
+      Beside the thesis: its Tab. 2 gives, over its five virtual surgeries, a mean inferior shift of
+      {{ cfg("verification.published_mean_mm.inferior_shift") }} mm, a mean medial shift of
+      {{ cfg("verification.published_mean_mm.medial_shift") }} mm and a mean d_T of
+      {{ cfg("verification.published_mean_mm.d_T") }} mm; this run's
+      {{ n_rows("verification.VIRTUAL_SURGERY", row="patient") }} virtual surgeries give
+      {{ value("verification.VIRTUAL_SURGERY", "inferior_shift_mm", digits=2, row="mean") }} mm,
+      {{ value("verification.VIRTUAL_SURGERY", "medial_shift_mm", digits=2, row="mean") }} mm and
+      {{ value("verification.VIRTUAL_SURGERY", "d_T_mm", digits=2, row="mean") }} mm (the MEAN row of
+      Table 2).
     tables:
       - title: "Tab. 2 Virtual surgeries: inferior and medial shift and total change d_T [mm]"
         file: verification.VIRTUAL_SURGERY
@@ -248,7 +258,10 @@ chapters:
       Elevation is the thesis's angle (4.3, Tab. 8): between the vertical and the line from the
       glenohumeral centre of rotation to the hand's centre of mass, 90 deg with the arm horizontal
       (x axis per motion: {{ cfg("msk.x_axis") }}). Loads in percent body weight refer to
-      {{ cfg("msk.body_mass_kg") }} kg, the subject of the model and trials.
+      {{ cfg("msk.body_mass_kg") }} kg, the subject of the model and trials. Table 8's descriptions
+      are the thesis's (the motion "to 90 deg"); the recorded trials go on overhead, to the maximum
+      elevation in the column arm_elevation_max_deg, and the raising phase analysed is the whole
+      rise to that maximum, so a load "at 90 deg" is a frame inside the trial, not its end.
 
       **How agreement is judged** (config ``msk.published``; the published-findings table's
       columns *basis* and *rule* give each row's). A value "about X" agrees when it is within
