@@ -37,7 +37,7 @@ def fig71_histogram(cohort: pd.DataFrame, statistics: pd.DataFrame, stem, style=
                 label=f"Gaussian fit, {LABELS[g]} ({r['estimate']:.1f} ± {r['sd']:.1f} %, n = {int(r['n'])})")
     ax.set_xlabel("Radiographic magnification M [%]")
     ax.set_ylabel("Number of radiographs [-]")
-    ax.legend(loc="upper right")
+    fig.legend(*ax.get_legend_handles_labels(), loc="outside lower center", ncols=2, frameon=False)  # off the data
     return save(fig, stem, style)
 
 
@@ -55,7 +55,7 @@ def fig72_regression(cohort: pd.DataFrame, statistics: pd.DataFrame, lines: pd.D
         r = _stat(statistics, f"pearson_{label}", "all")
         p = "p < 0.001" if r["p"] < 0.001 else f"p = {r['p']:.3f}"
         text = f"r = {r['estimate']:.2f}, {p}" if r["estimate"] == r["estimate"] else "r not tested"
-        ax.text(0.03, 0.96, text, transform=ax.transAxes, va="top")
+        ax.set_title(text, fontsize="medium")  # above the panel, off the data
         ax.set_xlabel(f"Patient {label} [{unit}]")
     axes[0].set_ylabel("Radiographic magnification M [%]")
     fig.legend(*axes[1].get_legend_handles_labels(), loc="outside lower center", ncols=2, frameon=False)  # off the data
