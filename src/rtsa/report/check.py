@@ -81,10 +81,12 @@ def html_problems(page: str, *, contracts: Mapping | None = None, forbidden: Ite
             problems.append(f"the run's folder {s!r} in the text")
     ints = whole_number_columns(contracts)
     for i, (before, header, rows) in enumerate(tables_of(page), 1):
-        title = _text(before.rsplit("<h3", 1)[-1]) if "<h3" in before else ""
-        if 'class="table-title"' not in before.rsplit("</table>", 1)[-1] and "<h3" not in before:
+        # the title: the last heading between the previous table and this one
+        heading = re.findall(r"<h3\b[^>]*>(.*?)</h3>", before, flags=re.S)
+        title = _text(heading[-1]) if heading else ""
+        if not heading:
             problems.append(f"table {i} (header {header[:3]}) has no numbered title")
-        elif not re.match(r"^[^>]*>?\s*Table [A-Z]?\d+\.", title) and not re.search(r"Table [A-Z]?\d+\.", title):
+        elif not re.match(r"Table [A-Z]?\d+\.", title):
             problems.append(f"table {i} ({title[:60]!r}) has no number")
         for j, col in enumerate(header):
             name = col.replace("\u200b", "")
