@@ -280,6 +280,8 @@ msk:                             # stage 5: muscle geometry, Hill-type models, G
     negligible_pct: 10.0         # a change of the mean load below this is "negligible" / "slight" [%]
     trials_spread_rel: 0.25      # "the trials agree": spread of the trials' mean loads below this fraction of their mean [-]
     angle_tolerance_deg: 2.0     # "at 90 deg of abduction": the frame nearest the angle, if within this of it [deg]
+    tie_rel: 0.05                # "X highest, Y lowest": two values within this fraction of each other are a tie, not an order (our judging choice, not the thesis's) [-]
+    reserve_dominated_fraction: 0.5 # an active frame whose reserve torque exceeds this fraction of the gravity torque (what the joint needs there) is reserve-dominated: left out of the comparisons' peaks and means, counted in the row (our rule, not the thesis's: the reserves, not the muscles, carry such a frame) [-]
   opensim_comparison:            # on-demand target msk_opensim_comparison (not in `all`)
     trials: [abd01, flx01, shrug01] # trials compared
     model: thelen                # our muscle model compared with OpenSim
@@ -386,6 +388,10 @@ verification:                    # stage 3: virtual surgery, Tab. 2 (thesis 4.2.
   neck_resection_depth: 0.3      # neck_line: the cut this far below the fitted head centre along the neck axis, towards the shaft [head radii]
   neck_shaft_angle_deg: 135.0    # neck_line: the neck axis at this angle from the fitted humeral axis, towards medial [deg]
   margin_outline_tolerance_mm: 0.5 # model_margin: the resected model's outline more than this inside the full model's (and within the head's circle) is the cut across the articular surface [mm]
+  published_mean_mm:             # the thesis's Tab. 2 means over its five virtual surgeries [mm] (thesis 4.2.11, Tab. 2; docs/sources.md), shown beside ours, never a target
+    inferior_shift: -0.67
+    medial_shift: 0.07
+    d_T: 1.61
 
 sensitivity:                     # stage 3: one setting varied at a time, Tab. 3-7, Fig. 51-55 (thesis 4.2.12)
   n_shoulders: 3                 # included shoulders drawn for the analyses

@@ -34,6 +34,26 @@ def label_muscle_grid(axes, n: int, ncols: int, xlabel: str) -> None:
         ax.set_xlabel(xlabel, fontsize="xx-small")
 
 
+#: a muscle whose force stays below this in a panel carries none: its panel shows 0 to 1 N
+NO_FORCE_N = 1e-3
+
+
+def force_axis(ax) -> None:
+    """A force panel from 0 N, its numbers without an offset; a muscle without force (every value
+    below :data:`NO_FORCE_N`: the solver's 1e-9 N, not a force) drawn as 0 N on a 0-1 N axis
+    rather than on an offset scale of nanonewtons."""
+    lines = [ln.get_ydata() for ln in ax.get_lines()]
+    top = max((float(np.nanmax(np.abs(y))) for y in lines if len(y)), default=0.0)
+    if top < NO_FORCE_N:
+        for ln in ax.get_lines():
+            ln.set_ydata(np.zeros_like(np.asarray(ln.get_ydata(), float)))
+        ax.set_ylim(-0.05, 1.0)
+    else:
+        lo, hi = ax.get_ylim()
+        ax.set_ylim(min(0.0, lo), hi)
+    ax.ticklabel_format(axis="y", useOffset=False, style="plain")
+
+
 def shared_xlabel(fig, text: str) -> None:
     """One x label under a grid whose columns share the x axis, in the axes labels' size and
     wrapped to the figure's width (the long labels of X_LABEL, one per bottom panel, ran into each
@@ -90,24 +110,52 @@ RESERVE_PANELS = [("reserve_norm_Nm", "reserve torque |tau_res| [N m]"),
                   ("reserve_fraction", "reserve / gravity torque [-]")]
 
 
-def _marked(table):
-    """Frames marked with x: not converged, or reserve above the flag fraction."""
-    bad = ~table["converged"].astype(bool)
-    if "reserve_flag" in table:
-        bad |= table["reserve_flag"].astype(bool)
-    return bad
+#: a model whose peak load exceeds this multiple of the lowest model's peak is drawn on its own
+#: (right) axis in Fig. 82-84, so that it does not flatten the others into the bottom of the panel
+OWN_AXIS_RATIO = 3.0
 
 
-def _components(axes, table, x_axis, **kw):
+def _not_converged(table):
+    return ~table["converged"].astype(bool)
+
+
+def _flagged(table):
+    """Active frames whose reserve torque is above the flag fraction of the gravity torque (a
+    passive frame's flag compares its elastic torque with a gravity torque the passive analysis
+    does not balance, docs/msk.md: not marked)."""
+    if "reserve_flag" not in table or ("mode" in table and table["mode"].iat[0] != ACTIVE):
+        return pd.Series(False, index=table.index)
+    return table["reserve_flag"].astype(bool)
+
+
+def _components(axes, table, x_axis, load_axes=None, **kw):
+    """The four load components and the two reserve panels of one table; ``load_axes`` (default
+    ``axes``) the axes of the four load components. Frames that did not converge are marked x,
+    converged frames flagged for their reserve an open circle."""
     x = table[_xcol(table, x_axis)]
-    bad = _marked(table)
+    bad, flagged = _not_converged(table), _flagged(table) & ~_not_converged(table)
     cols = [c for c, _ in COMPONENTS] + [c for c, _ in RESERVE_PANELS]
-    for ax, col in zip(axes, cols):
+    targets = list(load_axes or axes[:4]) + list(axes[4:])
+    for ax, col in zip(targets, cols):
         if col not in table:
             continue
         ax.plot(x, table[col], **kw)
+        if flagged.any():
+            ax.scatter(x[flagged], table.loc[flagged, col], s=9, marker="o", facecolors="none",
+                       edgecolors=kw.get("color"), linewidths=0.5)
         if bad.any():
-            ax.scatter(x[bad], table.loc[bad, col], s=8, marker="x", color=kw.get("color"), linewidths=0.6)
+            ax.scatter(x[bad], table.loc[bad, col], s=10, marker="x", color=kw.get("color"), linewidths=0.7)
+
+
+def _legend_below(fig, axes) -> None:
+    """One legend for the figure, below the panels (off the data)."""
+    handles, labels = [], []
+    for ax in axes:
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            if lab not in labels:
+                handles.append(h)
+                labels.append(lab)
+    fig.legend(handles, labels, loc="outside lower center", ncol=4, fontsize="x-small", frameon=False)
 
 
 def _grid(style, x_axis, title, flag_fraction=None):
@@ -118,10 +166,12 @@ def _grid(style, x_axis, title, flag_fraction=None):
         ax.axhline(0, color="0.7", linewidth=0.5)
     if flag_fraction is not None:
         axes[5].axhline(flag_fraction, color="0.3", linewidth=0.6, linestyle=":")
-    shared_xlabel(fig, X_LABEL[x_axis])
+    # the x label on each bottom panel (a figure-wide label and the legend below would overlap)
+    for ax in axes[4:]:
+        ax.set_xlabel(SHORT_X_LABEL[x_axis])
     for ax in axes[0:4:2]:
         ax.set_ylabel("GH joint force [N]")
-    fig.suptitle(title + " (x: reserve above the flag fraction or not converged)", fontsize="small")
+    fig.suptitle(title + " (x: not converged; o: active frame with reserve above the flag fraction)", fontsize="small")
     return fig, axes
 
 
@@ -130,11 +180,25 @@ def load_by_model(tables: list[pd.DataFrame], motion: str, x_axis: str, stem, st
     passive (dashed); frames that did not converge are marked with x."""
     trial = tables[0]["trial"].iat[0]
     fig, axes = _grid(style, x_axis, f"{motion.capitalize()} ({trial}): joint load by muscle model")
+    # models far above the lowest (Haeufle's, Geyer's thousands of newtons) get the right axis
+    peaks = {}
+    for t in tables:
+        peaks[t["model"].iat[0]] = max(peaks.get(t["model"].iat[0], 0.0), float(t["R_N"].max()))
+    low = min(peaks.values()) if peaks else 0.0
+    high = {m for m, p in peaks.items() if low > 0 and p > OWN_AXIS_RATIO * low}
+    right = None
+    if high:
+        right = [ax.twinx() for ax in axes[:4]]
+        names = ", ".join(MODEL_LABELS.get(m, m) for m in sorted(high))
+        for ax in right:
+            ax.set_ylabel(f"{names} [N] (right axis)", fontsize="x-small", color="0.35")
+            ax.tick_params(labelsize="x-small", colors="0.35")
     for t in tables:
         m, mode = t["model"].iat[0], t["mode"].iat[0]
-        _components(axes, t, x_axis, color=MODEL_COLOURS.get(m), linestyle=MODE_LINESTYLES[mode],
-                    label=f"{MODEL_LABELS.get(m, m)}, {mode}")
-    axes[0].legend(loc="best", fontsize="x-small")
+        side = right if m in high else None
+        _components(axes, t, x_axis, load_axes=side, color=MODEL_COLOURS.get(m), linestyle=MODE_LINESTYLES[mode],
+                    label=f"{MODEL_LABELS.get(m, m)}, {mode}" + (" (right axis)" if m in high else ""))
+    _legend_below(fig, list(axes) + (right or []))
     return save(fig, stem, style)
 
 
@@ -148,7 +212,7 @@ def load_by_trial(tables: list[pd.DataFrame], motion: str, x_axis: str, stem, st
         tr, mode = t["trial"].iat[0], t["mode"].iat[0]
         _components(axes, t, x_axis, color=colours[trials.index(tr) % len(colours)],
                     linestyle=MODE_LINESTYLES[mode], label=f"{tr}, {mode}")
-    axes[0].legend(loc="best", fontsize="x-small")
+    _legend_below(fig, axes)
     return save(fig, stem, style)
 
 
@@ -168,9 +232,11 @@ def muscle_forces(tables: list[pd.DataFrame], motion: str, x_axis: str, stem, st
         ax.plot(x_p, pas[f"F:{m}"], color="#1f4e79", linestyle=MODE_LINESTYLES[PASSIVE], label=PASSIVE)
         ax.set_title(m, fontsize="x-small")
         ax.tick_params(labelsize="xx-small")
+        force_axis(ax)
     label_muscle_grid(axes, n, ncols, SHORT_X_LABEL[x_axis])
     model = act["model"].iat[0]
     fig.suptitle(f"{motion.capitalize()} ({act['trial'].iat[0]}): muscle forces, "
                  f"{MODEL_LABELS.get(model, model)}")
-    axes[0].legend(loc="best", fontsize="xx-small")
+    fig.legend(*axes[0].get_legend_handles_labels(), loc="outside lower center", ncol=2, fontsize="x-small",
+               frameon=False)
     return save(fig, stem, style)
