@@ -77,8 +77,11 @@ def test_checkout_paths_are_unchanged_in_the_checkout(monkeypatch, tmp_path):
     assert Path(cfg["data"]["msk"]["model_dir"]).is_dir() and Path(cfg["msk"]["muscle_table"]).is_file()
 
 
-def test_surgery_takes_no_cohort_statistics_from_an_absent_cohort_stage():
+def test_surgery_takes_no_cohort_statistics_from_an_absent_cohort_stage(tmp_path, monkeypatch):
+    """Run where no results are: an existing statistics file in the working folder is an input."""
     from rtsa.surgery import targets as surgery_targets
+
+    monkeypatch.chdir(tmp_path)
 
     assert surgery_targets.statistics_input(load_config()) == [load_config()["surgery"]["parameters"]["statistics"]]
     assert surgery_targets.statistics_input(_study(magnification={"sheet": "x.tsv"})) == []
