@@ -54,6 +54,7 @@ include: "workflow/rules/cohort.smk"
 include: "workflow/rules/msk.smk"
 include: "workflow/rules/surgery.smk"
 include: "workflow/rules/uncertainty.smk"
+include: "workflow/rules/patients.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/report.smk"
 
@@ -91,6 +92,17 @@ rule uncertainty:
             config,
             "uncertainty",
             (uncertainty_targets.outputs(config) if data_source.stage_runs(config, "uncertainty") else []),
+        ),
+
+
+# on demand: each measured shoulder's own virtual RTSA (docs/patients.md), its tables, figures and
+# cards; in `all` only with patients.in_document
+rule patients:
+    input:
+        figure_registry.on_demand_target(
+            config,
+            "patients",
+            (patients_targets.outputs(config) if patients_targets.enabled(config) else []),
         ),
 
 

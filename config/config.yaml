@@ -430,5 +430,8 @@ uncertainty:                     # on demand (target `uncertainty`): each should
   coverage_factor: welch_satterthwaite  # k of the reported interval value +- k sqrt(SD_draws^2 + SD_method^2): welch_satterthwaite = Student t at the Welch-Satterthwaite effective degrees of freedom (GUM, JCGM 100:2008, G.4; draws - 1 and the method error's dof) | normal = the normal quantile z [docs/uncertainty.md]
   method_error_analyses: [rotation, nodes]  # with method_error: sensitivity: the analyses whose spread is the method error: settings the method could equally run with (the view grid, the mesh density); not magnification / ratio (forced off the fit) nor sphere_area (bands up to 100 mm, past the head) [-]
 
+patients:                        # each measured shoulder's own virtual RTSA at the safe zone's postures (beyond the thesis; docs/patients.md); the edits, trials, angles and muscle model are surgery's
+  in_document: false             # true: `all` builds it and the document has its chapter; false: only `snakemake patients` (cost measured in docs/patients.md)
+
 study:                           # a study folder's run (docs/own-study.md)
   active: false                  # true: a stage whose data are not configured is absent from the run and the document, not run on the demo (data.<section>.demo: true asks for the demo); set by the workflow when the working directory holds study.yaml

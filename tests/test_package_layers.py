@@ -31,6 +31,7 @@ LAYERS: list[tuple[str, set[str]]] = [
     ("stage 5, msk", {"rtsa.msk"}),
     ("stage 6, surgery", {"rtsa.surgery"}),
     ("uncertainty (on demand)", {"rtsa.uncertainty"}),
+    ("patients (each shoulder's own RTSA; reads geometry, msk, surgery)", {"rtsa.patients"}),
     ("figures", {"rtsa.figures"}),
     ("document", {"rtsa.report"}),
     ("the workflow's helpers (the config check, the rules' resources)", {"rtsa.configcheck", "rtsa.resources"}),

@@ -8,7 +8,7 @@ description: >
 type: object
 additionalProperties: false
 required: [data, demo, magnification, plausibility, figures, geometry, cohort, verification, sensitivity, msk,
-           surgery, report, uncertainty, study]
+           surgery, report, uncertainty, patients, study]
 properties:
   data:
     type: object
@@ -211,6 +211,6 @@ properties:
         items: {type: string, pattern: "^#[0-9a-fA-F]{6}$"}
         description: Colour cycle of the figures' lines and groups (hex RGB).
 patternProperties:
-  "^(plausibility|geometry|cohort|verification|sensitivity|msk|surgery|report|uncertainty|study)$":
+  "^(plausibility|geometry|cohort|verification|sensitivity|msk|surgery|report|uncertainty|patients|study)$":
     type: object
     description: Section of a later stage, validated by config/schema/<section>.schema.yaml.

@@ -16,6 +16,7 @@ from rtsa.figures import registry as figure_registry
 from rtsa.geometry import targets as geometry_targets
 from rtsa.magnification import targets as magnification_targets
 from rtsa.msk import targets as msk_targets
+from rtsa.patients import targets as patients_targets
 from rtsa.report import targets as report_targets
 from rtsa.surgery import targets as surgery_targets
 from rtsa.uncertainty import targets as uncertainty_targets

@@ -19,7 +19,7 @@ __all__, __getattr__, __dir__ = public(__name__, {
     "io": ("load_geometry", "read_mot", "save_geometry"),
     "osim": ("coordinate_values", "load_model"),
     "stage": ("MUSCLE_PARAMETER_SOURCES", "X_COLUMN", "feasibility", "force_length_curves", "load_summary",
-              "motions_table", "muscle_parameters", "segment_parameters", "solve_load"),
+              "motions_table", "muscle_parameters", "percent_body_weight", "segment_parameters", "solve_load"),
     "opensim_compare": ("comparison_study",),
     "published": ("FINDING_COLUMNS", "Finding", "LoadText", "REASON_FLEXION", "REASON_QUALITATIVE", "agrees", "approx",
                   "approx_note", "msk_rows"),

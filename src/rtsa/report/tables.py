@@ -17,7 +17,8 @@ from importlib import import_module
 from rtsa.io import Table, tables_of
 
 # the stages whose targets modules declare results tables, in data-flow order
-STAGES = ("magnification", "geometry", "verification", "cohort", "msk", "surgery", "uncertainty", "report")
+STAGES = ("magnification", "geometry", "verification", "cohort", "msk", "surgery", "uncertainty", "patients",
+          "report")
 _NAME = re.compile(r"^\s*([a-z_]+)\.([A-Z][A-Z0-9_]*)\s*(?:\((.*)\))?\s*$")
 
 

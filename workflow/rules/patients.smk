@@ -1,0 +1,60 @@
+# Each measured shoulder's own virtual RTSA (docs/patients.md): the surgery stage's RTSA edits with
+# the shoulder's own COR shift and prolongation (results/geometry/<id>/geometry.json), solved at
+# the safe zone's postures; one job per shoulder, so a re-measured shoulder re-solves alone. In
+# `all` and the document only with patients.in_document; else the target `patients`.
+PAT = patients_targets
+
+
+rule patients_shoulder:
+    """One shoulder's own RTSA state at every angle of the safe-zone trials, active and passive."""
+    input:
+        geometry=PAT.SHOULDER_GEOMETRY,
+        model=PAT.model_file(config),
+        trials=PAT.trial_files(config),
+        muscles=PAT.MSK_MUSCLES,
+        segments=PAT.MSK_SEGMENTS,
+    output:
+        PAT.SHOULDER_LOAD,
+    log:
+        "logs/patients/{shoulder}.log",
+    benchmark:
+        "benchmarks/patients/{shoulder}.tsv"
+    group:
+        RES.GROUP_MSK
+    threads: 1
+    resources:
+        mem_mb=RES.MEM_MEDIUM_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
+    params:
+        **PAT.shoulder_params(config),
+        trials=PAT.trials(config),
+    script:
+        "../scripts/patients_shoulder.py"
+
+
+rule patients_tables:
+    """Every shoulder's load against the anatomical one, the grid shortcut checked, the summary."""
+    input:
+        shoulders=lambda wc: expand(PAT.SHOULDER_LOAD, shoulder=geometry_included()),
+        grid=PAT.GRID_LOAD,
+        cohort=PAT.GEOMETRY_COHORT,
+    output:
+        loads=report(PAT.LOADS, caption="../report/patients_loads.rst", category="Patients"),
+        exact_vs_grid=report(PAT.EXACT_VS_GRID, caption="../report/patients_exact_vs_grid.rst", category="Patients"),
+        summary=report(PAT.SUMMARY, caption="../report/patients_summary.rst", category="Patients"),
+    log:
+        "logs/patients/tables.log",
+    benchmark:
+        "benchmarks/patients/tables.tsv"
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=RES.MEM_SMALL_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
+    params:
+        **PAT.table_params(config),
+    script:
+        "../scripts/patients_tables.py"
+
+
+register(outputs=PAT.all_outputs(config))
