@@ -23,7 +23,7 @@ TESTS = ROOT / "tests"
 SCHEMA_DIR = ROOT / "config" / "schema"
 # Target rules that only collect the outputs of other rules: no job runs for them, so they have
 # no log and no benchmark. Any other rule without shell/script/run must be listed here.
-COLLECTORS = {"all", "figures", "uncertainty", "centring", "check"}
+COLLECTORS = {"all", "figures", "uncertainty", "patients", "centring", "check"}
 # The one lint the project accepts: a pinned pip environment replaces per-rule conda
 # environments (README "Conventions").
 CONDA_LINT = "Specify a conda environment or container for each rule."
@@ -624,7 +624,8 @@ def test_labels_and_colours_are_keyed_by_the_vocabulary():
 RULE_TARGETS = {"demo.smk": "demo_targets", "magnification.smk": "magnification_targets",
                 "geometry.smk": "geometry_targets", "verification.smk": "verification_targets",
                 "cohort.smk": "cohort_targets", "msk.smk": "msk_targets", "surgery.smk": "surgery_targets",
-                "uncertainty.smk": "uncertainty_targets", "figures.smk": "figure_registry",
+                "uncertainty.smk": "uncertainty_targets", "patients.smk": "patients_targets",
+                "figures.smk": "figure_registry",
                 "report.smk": "report_targets"}
 
 

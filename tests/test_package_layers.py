@@ -178,7 +178,7 @@ def test_the_layer_checks_catch_an_upward_import_and_a_circle():
     bad = [Module(name, "src/" + name.replace(".", "/") + ".py", ast.parse(code)) for name, code in BAD_IMPORTS.items()]
     assert layer_violations(bad) == [
         "src/rtsa/io/tables.py:4 `from rtsa import figures`: rtsa.io (layer 1, shared code) may not import "
-        "rtsa.figures (layer 9, figures)",
+        "rtsa.figures (layer 10, figures)",
         "src/rtsa/msk/stage.py:1 `from rtsa.surgery import register_edits`: rtsa.msk (layer 6, stage 5, msk) may not "
         "import rtsa.surgery (layer 7, stage 6, surgery)",
         "src/rtsa/geometry/pipeline.py:2 `from ..cohort import targets`: rtsa.geometry (layer 3, stage 2, geometry "
