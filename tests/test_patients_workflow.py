@@ -70,12 +70,17 @@ def test_rerun_one_patient_resolves_that_patient_only(small_run):
     df.loc[3, "X"] += 0.5  # the operator moved one click: the shoulder is re-measured
     df.to_csv(seg, index=False)
     out = dry_run(small_run, PAT.LOADS)
-    planned = re.findall(r"rule (\w+):.*?wildcards: shoulder=(\w+)", out, flags=re.S)
-    assert set(planned) == {("geometry_shoulder", "G05"), ("patients_shoulder", "G05")}
+    jobs = {}  # rule -> {shoulder: reason} of every planned job with a shoulder wildcard
+    for block in re.split(r"\n\s*rule ", out)[1:]:
+        shoulder = re.search(r"wildcards: shoulder=(\w+)", block)
+        if shoulder:
+            reason = re.search(r"reason: ([^\n]+)", block)
+            jobs.setdefault(block.split(":")[0], {})[shoulder.group(1)] = reason.group(1) if reason else ""
+    assert {rule: set(v) for rule, v in jobs.items()} == {"geometry_shoulder": {"G05"}, "patients_shoulder": {"G05"}}
     assert re.search(r"patients_shoulder\s+1\b", out) and re.search(r"patients_tables\s+1\b", out)
     assert "shoulder=G02" not in out
-    reason = re.search(r"rule patients_shoulder:.*?reason: ([^\n]+)", out, flags=re.S).group(1)
-    assert "results/geometry/G05/geometry.json" in reason
+    # re-solved because the shoulder's geometry is re-measured (its geometry.json), nothing else
+    assert GEO.SHOULDER_JSON.format(shoulder="G05") in jobs["patients_shoulder"]["G05"]
 
 
 def test_one_patient_equals_a_hand_built_state(small_run):

@@ -7,4 +7,13 @@ properties:
   in_document:
     type: boolean
     description: "true: the target `all` builds the patients outputs and the document has their chapter; false: they are built only by `snakemake patients`."
-required: [in_document]
+  posture:
+    type: object
+    additionalProperties: false
+    required: [motion, angle_deg, mode]
+    description: "The posture whose predicted load change [%] the chapter's statistics test against the geometry and the cohort's variables (a motion of surgery.safe_zone.trials, an angle of its angles_deg)."
+    properties:
+      motion: {type: string, enum: [abduction, flexion]}
+      angle_deg: {type: number}
+      mode: {type: string, enum: [active, passive]}
+required: [in_document, posture]

@@ -33,7 +33,8 @@ rule patients_shoulder:
 
 
 rule patients_tables:
-    """Every shoulder's load against the anatomical one, the grid shortcut checked, the summary."""
+    """Every shoulder's load against the anatomical one, the grid shortcut checked, the summary, the
+    statistics of the predicted load change and the chapter's sentences."""
     input:
         shoulders=lambda wc: expand(PAT.SHOULDER_LOAD, shoulder=geometry_included()),
         grid=PAT.GRID_LOAD,
@@ -42,6 +43,8 @@ rule patients_tables:
         loads=report(PAT.LOADS, caption="../report/patients_loads.rst", category="Patients"),
         exact_vs_grid=report(PAT.EXACT_VS_GRID, caption="../report/patients_exact_vs_grid.rst", category="Patients"),
         summary=report(PAT.SUMMARY, caption="../report/patients_summary.rst", category="Patients"),
+        statistics=report(PAT.STATISTICS, caption="../report/patients_statistics.rst", category="Patients"),
+        sentences=PAT.SENTENCES,
     log:
         "logs/patients/tables.log",
     benchmark:

@@ -3,6 +3,7 @@ shoulder's own virtual RTSA, solved at the safe zone's postures (docs/patients.m
 
 from __future__ import annotations
 
+from rtsa.cohort import targets as cohort_targets
 from rtsa.geometry import targets as geometry
 from rtsa.io import BOOL, FLOAT, INT, NUMBER, STR, Table
 from rtsa.msk import targets as msk_targets
@@ -33,6 +34,13 @@ SUMMARY = Table(f"{DIR}/summary.tsv", "motion, angle and mode: how many shoulder
     "median_ratio": FLOAT, "max_ratio": FLOAT, "n_reserve_flagged": INT, "n_in_grid": INT,
     "median_abs_difference_pct": FLOAT, "max_abs_difference_pct": FLOAT, "n_side_disagree": INT})
 
+# the predicted load change at patients.posture against the geometry and the cohort's variables
+# (the cohort stage's statistics and its columns)
+STATISTICS = cohort_targets.STATISTICS.at(f"{DIR}/statistics.tsv", "result of the cohort statistics of the "
+                                          "predicted load change at the chapter's posture, with its sentence")
+SENTENCES = Table(f"{DIR}/sentences.tsv", "sentence of the patients chapter, its numbers from the tables",
+                  {"name": STR, "sentence": STR})
+
 # what the stage reads of the stages below
 SHOULDER_GEOMETRY = geometry.SHOULDER_JSON
 GEOMETRY_COHORT = geometry.COHORT
@@ -53,7 +61,7 @@ def enabled(config) -> bool:
 
 
 def outputs(config) -> list[str]:
-    return [LOADS, EXACT_VS_GRID, SUMMARY]
+    return [LOADS, EXACT_VS_GRID, SUMMARY, STATISTICS, SENTENCES]
 
 
 def all_outputs(config) -> list[str]:
@@ -83,8 +91,26 @@ def shoulder_params(config) -> dict:
 
 
 def table_params(config) -> dict:
-    return {"body_mass_kg": config["msk"]["body_mass_kg"]}
+    """What the tables job takes of the config: the body mass of the %BW, the cohort statistics'
+    settings, the chapter's posture."""
+    return {"body_mass_kg": config["msk"]["body_mass_kg"], "cohort": config["cohort"],
+            "posture": posture(config)}
+
+
+def posture(config) -> dict:
+    """The posture of the chapter's statistics: motion, angle_deg, mode (patients.posture)."""
+    p = config["patients"]["posture"]
+    return {"motion": p["motion"], "angle_deg": float(p["angle_deg"]), "mode": p["mode"]}
 
 
 def config_problems(config) -> list[str]:
-    return []
+    """The chapter's posture must be one the safe zone solves (checked at start when the stage runs)."""
+    if not enabled(config):
+        return []
+    p, sz = config["patients"]["posture"], config["surgery"]["safe_zone"]
+    out = []
+    if p["motion"] not in sz["trials"]:
+        out.append(f"config patients.posture.motion: {p['motion']} is not one of surgery.safe_zone.trials")
+    if not any(abs(float(a) - float(p["angle_deg"])) < 1e-9 for a in sz["angles_deg"]):
+        out.append(f"config patients.posture.angle_deg: {p['angle_deg']} is not one of surgery.safe_zone.angles_deg")
+    return out
