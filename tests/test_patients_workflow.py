@@ -105,7 +105,7 @@ def test_one_patient_equals_a_hand_built_state(small_run):
         rows = mine[mine["trial"] == trial].sort_values("angle_deg")
         g = export_state_trial(MSK.model_file(cfg), hand, MSK.trial_file(cfg, trial), x_axis=MSK.x_axis(cfg, trial),
                                step=1.0,
-                               at=rows["x"].to_numpy(), arm_bodies=m["arm_bodies"])
+                               at=rows["x"].tolist(), arm_bodies=m["arm_bodies"])
         res = solve_load(g, tab9, tab10, s["model"], m["muscle_models"], m["solver"], m["equilibrium_coordinates"],
                          m["arm_bodies"], modes=("active",))["active"].table
         assert np.allclose(res["x"], rows["x"], atol=1e-6)

@@ -31,6 +31,7 @@ from rtsa.io import Table
 from rtsa.magnification import targets as magnification
 from rtsa.msk import ABDUCTION, ACTIVE, FLEXION, MOTIONS
 from rtsa.msk import targets as msk
+from rtsa.patients import targets as patients
 from rtsa.surgery import fmt, targets as surgery
 from rtsa.uncertainty import targets as uncertainty
 from rtsa.verification import ANALYSES, targets as verification
@@ -177,6 +178,21 @@ def _uncertainty(config) -> list[Figure]:
                    category="Uncertainty", enabled=uncertainty.in_document(config))]
 
 
+def _patients(config) -> list[Figure]:
+    # beyond the thesis: each shoulder's own RTSA (in `all` and the document with patients.in_document)
+    s, mode = config["surgery"], config["patients"]["posture"]["mode"]
+    kw = dict(stage="patients", category="Patients", enabled=patients.in_default_run(config))
+    zone = [m for m in (ABDUCTION, FLEXION) if m in s["safe_zone"]["trials"]]
+    out = [Figure(112 + i, f"patients_safe_zone_{motion}", draw="rtsa.figures.patients:patients_on_safe_zone",
+                  inputs={"grid": patients.GRID_LOAD, "loads": patients.LOADS},
+                  params={"motion": motion, "angles": [float(a) for a in s["safe_zone"]["angles_deg"]][:3],
+                          "mode": mode, "levels": s["safe_zone"]["contour_levels"]}, **kw)
+           for i, motion in enumerate(zone)]
+    out.append(Figure(114, "patients_load_ratio", draw="rtsa.figures.patients:load_ratio_vs_prolongation",
+                      inputs={"loads": patients.LOADS}, params={"motions": zone, "mode": mode}, **kw))
+    return out
+
+
 def _centring(config) -> list[Figure]:
     # beyond the thesis, demo only: the errors against the films' centring difference (target `centring`)
     return [Figure(111, "sensitivity_centring", stage="centring", draw="rtsa.figures.centring:fig111_centring",
@@ -187,7 +203,7 @@ def _centring(config) -> list[Figure]:
 def figures(config) -> list[Figure]:
     """Every numbered figure with this configuration's inputs and parameters, by number."""
     out = (_magnification(config) + _sensitivity(config) + _cohort(config) + _msk(config) + _surgery(config)
-           + _uncertainty(config) + _centring(config))
+           + _uncertainty(config) + _patients(config) + _centring(config))
     numbers = [f.number for f in out]
     if len(set(numbers)) != len(numbers):
         raise ValueError(f"figure numbers declared twice: {sorted({n for n in numbers if numbers.count(n) > 1})}")
