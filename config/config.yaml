@@ -431,8 +431,8 @@ uncertainty:                     # on demand (target `uncertainty`): each should
   method_error_analyses: [rotation, nodes]  # with method_error: sensitivity: the analyses whose spread is the method error: settings the method could equally run with (the view grid, the mesh density); not magnification / ratio (forced off the fit) nor sphere_area (bands up to 100 mm, past the head) [-]
 
 patients:                        # each measured shoulder's own virtual RTSA at the safe zone's postures (beyond the thesis; docs/patients.md); the edits, trials, angles and muscle model are surgery's
-  in_document: false             # true: `all` builds it and the document has its chapter; false: only `snakemake patients` (cost measured in docs/patients.md)
-  posture: {motion: abduction, angle_deg: 60.0, mode: active} # the posture whose predicted load change the chapter's statistics test (one of surgery.safe_zone's trials and angles; the issue's "60-deg abduction safe zone")
+  in_document: true              # true: `all` builds it and the document has its chapter (about 13 % of a cold run's CPU, docs/patients.md); false: only `snakemake patients`
+  posture: {motion: abduction, angle_deg: 60.0, mode: active} # the posture whose predicted load change the chapter's statistics test (one of surgery.safe_zone's trials and angles)
 
 study:                           # a study folder's run (docs/own-study.md)
   active: false                  # true: a stage whose data are not configured is absent from the run and the document, not run on the demo (data.<section>.demo: true asks for the demo); set by the workflow when the working directory holds study.yaml

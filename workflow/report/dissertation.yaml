@@ -325,3 +325,50 @@ chapters:
       - title: "Demo: coverage of the intervals (fraction of shoulders whose interval holds the true value)"
         file: uncertainty.COVERAGE
         optional: true
+
+  - id: patients
+    title: Each patient's own virtual RTSA
+    thesis: "beyond the thesis"
+    when: patients.in_document
+    requires:
+      - patients.LOADS
+      - patients.EXACT_VS_GRID
+      - patients.SUMMARY
+      - patients.STATISTICS
+      - patients.SENTENCES
+      - patients.CARD_LINKS
+    missing: "the patients target needs the geometry, joint-load and virtual-RTSA stages"
+    method: |
+      Every measured shoulder of the cohort gets its own model state: the virtual RTSA's edits
+      (the same removed muscles) with the shoulder's own medial and inferior COR shift and its
+      own humerus prolongation and lateralisation, instead of the cohort means. Each state is
+      solved at the safe zone's postures (the grid's trials and angles, the elevation angle of
+      msk.x_axis) with the {{ cfg("surgery.model") }} muscle model; the reference is the
+      anatomical load of the same model and posture, and a shoulder lies inside the safe zone
+      when its load is at or below it (the safe-zone chapter's rule). The safe-zone grid
+      (computed at the cohort-mean COR shift) is interpolated at each shoulder's prolongation and
+      lateralisation and set beside the exact solve. The predicted load change at
+      {{ cfg("patients.posture.motion") }} {{ cfg("patients.posture.angle_deg") }} deg
+      ({{ cfg("patients.posture.mode") }}) is tested against the measured geometry and the
+      cohort's variables with the cohort statistics' code. One generic model, scaled to one
+      subject, stands in for every patient: the loads say what each measured reconstruction does
+      to that model, not what the patient's own muscles do (docs/patients.md).
+
+      One page per shoulder (printable): {{ value("patients.CARD_LINKS", "text", name="cards") }}.
+    parameters:
+      - surgery.model
+      - surgery.removed_muscles
+      - surgery.safe_zone.angles_deg
+      - patients.posture
+    sentences:
+      - file: patients.SENTENCES
+    tables:
+      - title: "Outside the safe zone: each shoulder and posture whose own load is above the anatomical one (every shoulder and posture in {{ path('patients.LOADS') }})"
+        file: patients.LOADS
+        where: {inside: "False", mode: active}
+        columns: [shoulder_id, motion, angle_deg, R_N, anatomical_R_N, ratio, R_pct_bw, cor_medial_mm, cor_inferior_mm, prolongation_axial_mm, prolongation_lateral_mm, reserve_flag]
+      - title: "Per posture: shoulders outside the safe zone and the cohort-mean grid's error (% of the anatomical load; each shoulder in {{ path('patients.EXACT_VS_GRID') }})"
+        file: patients.SUMMARY
+      - title: "Statistics of the predicted load change"
+        file: patients.STATISTICS
+        columns: [name, groups, n, statistic, df1, df2, p, estimate, ci_low, ci_high, effect_size]

@@ -60,4 +60,33 @@ rule patients_tables:
         "../scripts/patients_tables.py"
 
 
+rule patients_cards:
+    """One printable page per shoulder, linked from the document (one job: the cards read the
+    loads table, which every shoulder's solve changes)."""
+    input:
+        loads=PAT.LOADS,
+        exact_vs_grid=PAT.EXACT_VS_GRID,
+        grid=PAT.GRID_LOAD,
+        cohort=PAT.GEOMETRY_COHORT,
+        gallery=PAT.GALLERY_INDEX,
+    output:
+        cards=directory(PAT.CARDS_DIR),
+        index=PAT.CARDS,
+        links=PAT.CARD_LINKS,
+    log:
+        "logs/patients/cards.log",
+    benchmark:
+        "benchmarks/patients/cards.tsv"
+    threads: 1
+    resources:
+        mem_mb=RES.MEM_SMALL_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
+    params:
+        posture=PAT.posture(config),
+        gallery=lambda wc: PAT.SHOULDER_COMPLEX,  # a pattern the script fills in
+        document_dir=PAT.DOCUMENT_DIR,
+    script:
+        "../scripts/patients_cards.py"
+
+
 register(outputs=PAT.all_outputs(config))

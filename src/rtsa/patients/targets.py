@@ -41,8 +41,18 @@ STATISTICS = cohort_targets.STATISTICS.at(f"{DIR}/statistics.tsv", "result of th
 SENTENCES = Table(f"{DIR}/sentences.tsv", "sentence of the patients chapter, its numbers from the tables",
                   {"name": STR, "sentence": STR})
 
+# one printable page per shoulder (results/patients/cards/<shoulder>.html), their index, and the
+# links the document places in the chapter (reStructuredText, relative to the document's folder)
+CARDS_DIR = f"{DIR}/cards"
+CARDS = Table(f"{DIR}/cards.tsv", "shoulder's card: its file and at how many postures it lies outside the safe zone",
+              {"shoulder_id": STR, "file": STR, "n_outside": INT})
+CARD_LINKS = Table(f"{DIR}/card_links.tsv", "the cards' links as the document shows them", {"name": STR, "text": STR})
+DOCUMENT_DIR = "results/report"  # the document's folder (rtsa.report.targets.HTML's), the links' base
+
 # what the stage reads of the stages below
 SHOULDER_GEOMETRY = geometry.SHOULDER_JSON
+SHOULDER_COMPLEX = geometry.SHOULDER_FIGURE  # the gallery's <shoulder>.png, drawn by geometry_gallery
+GALLERY_INDEX = geometry.FIGURE_INDEX
 GEOMETRY_COHORT = geometry.COHORT
 GRID_LOAD = surgery.GRID_LOAD
 SAFE_ZONE = surgery.SAFE_ZONE
@@ -61,7 +71,7 @@ def enabled(config) -> bool:
 
 
 def outputs(config) -> list[str]:
-    return [LOADS, EXACT_VS_GRID, SUMMARY, STATISTICS, SENTENCES]
+    return [LOADS, EXACT_VS_GRID, SUMMARY, STATISTICS, SENTENCES, CARDS, CARD_LINKS]
 
 
 def all_outputs(config) -> list[str]:
