@@ -27,8 +27,10 @@ def test_numbers_and_stems_are_unique_and_follow_one_scheme(figures):
     assert all(re.fullmatch(r"fig\d+_[a-z0-9_]+", f.stem) for f in figures)
     # the thesis's figures of these stages: 51-55, 64-68, 71-107; beyond the thesis: 108
     # (Bland-Altman of the automatic edge reading), 109 (sensitivity to the resection), 110 (each
-    # shoulder's uncertainty interval), 111 (errors against the films' centring difference)
-    assert set(numbers) == set(range(51, 56)) | set(range(64, 69)) | set(range(71, 108)) | {108, 109, 110, 111}
+    # shoulder's uncertainty interval), 111 (errors against the films' centring difference), 112-114
+    # (each shoulder's own RTSA on the safe-zone maps, its load ratio)
+    assert set(numbers) == (set(range(51, 56)) | set(range(64, 69)) | set(range(71, 108)) | {108, 109, 110, 111}
+                            | {112, 113, 114})
 
 
 def test_every_figure_has_a_caption_and_a_function_taking_its_inputs(figures, root):

@@ -43,7 +43,7 @@ def test_a_study_without_geometry_data_has_no_geometry_stages():
     cfg = _study(magnification={"sheet": "radiographs.tsv"})
     assert source.stage_runs(cfg, "magnification")
     absent = source.absent_stages(cfg)
-    assert set(absent) == {"geometry", "verification", "cohort", "uncertainty", "centring"}
+    assert set(absent) == {"geometry", "verification", "cohort", "uncertainty", "centring", "patients"}
     assert "data.geometry.sheet is empty" in absent["geometry"]
     assert "needs the geometry stage" in absent["cohort"]
 

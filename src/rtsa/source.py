@@ -42,7 +42,8 @@ STUDY_FILE = "study.yaml"
 #: stage (= the document's chapter) -> the data sections it reads (directly or through the stages below;
 #: the uncertainty's click noise is the magnification observers')
 STAGE_DATA = {"magnification": ("magnification",), "geometry": ("geometry",), "verification": ("geometry",),
-              "cohort": ("geometry",), "uncertainty": ("geometry", "magnification"), "centring": ("geometry",)}
+              "cohort": ("geometry",), "uncertainty": ("geometry", "magnification"), "centring": ("geometry",),
+              "patients": ("geometry",)}
 
 
 def in_study(config) -> bool:

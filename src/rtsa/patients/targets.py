@@ -3,6 +3,7 @@ shoulder's own virtual RTSA, solved at the safe zone's postures (docs/patients.m
 
 from __future__ import annotations
 
+from rtsa import source
 from rtsa.cohort import targets as cohort_targets
 from rtsa.geometry import targets as geometry
 from rtsa.io import BOOL, FLOAT, INT, NUMBER, STR, Table
@@ -66,8 +67,9 @@ def in_default_run(config) -> bool:
 
 
 def enabled(config) -> bool:
-    """The stage runs when the surgery stage does (its grid is the reference and the shortcut)."""
-    return surgery.enabled(config)
+    """The stage runs when the surgery stage does (its grid is the reference and the shortcut) and
+    the geometry stage has data (a study without it leaves the stage out: rtsa.source)."""
+    return surgery.enabled(config) and source.stage_runs(config, "patients")
 
 
 def outputs(config) -> list[str]:
