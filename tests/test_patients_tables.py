@@ -94,3 +94,31 @@ def test_patient_parameters_and_state():
     assert patient_parameters({"converged": False, "results": {}}) is None
     with pytest.raises(InputDataError, match="prolongation_lateral_mm"):
         patient_parameters({"converged": True, "results": {k: 1.0 for k in list(p)[:3]}})
+
+
+def test_the_load_interval_spans_the_corners_of_the_geometry_box(tmp_path):
+    from rtsa.patients import corner_interval, corners, geometry_box
+
+    row = pd.Series({"shoulder_id": "A", "cor_medial_mm_lo": 18.0, "cor_medial_mm_hi": 22.0,
+                     "cor_inferior_mm_lo": 4.0, "cor_inferior_mm_hi": 8.0, "prolongation_axial_mm_lo": 9.0,
+                     "prolongation_axial_mm_hi": 13.0, "prolongation_lateral_mm_lo": -1.0,
+                     "prolongation_lateral_mm_hi": 1.0})
+    box = geometry_box(row)
+    assert len(corners(box)) == 16 and {c["cor_medial_mm"] for c in corners(box)} == {18.0, 22.0}
+    seen = []
+
+    def solve(p):  # a load falling with medialisation, rising with prolongation
+        seen.append(p)
+        return pd.DataFrame([{"motion": "abduction", "angle_deg": 60.0, "mode": "active",
+                              "R_N": 300.0 - 5.0 * p["cor_medial_mm"] + 3.0 * p["prolongation_axial_mm"]}])
+
+    exact = solve({"cor_medial_mm": 20.0, "prolongation_axial_mm": 11.0})
+    iv = round_trip(targets.SHOULDER_INTERVAL, corner_interval("A", exact, box, solve), tmp_path)
+    assert len(seen) == 17 and iv["corners"].iat[0] == 16
+    assert np.isclose(iv["R_lo_N"].iat[0], 300 - 5 * 22 + 3 * 9) and np.isclose(iv["R_hi_N"].iat[0], 300 - 5 * 18 + 3 * 13)
+    loads = loads_table([_shoulder("A", 11.0, 0.0, float(exact["R_N"].iat[0]))], _grid(), _cohort(["A"]), 50.0,
+                        intervals=iv)
+    assert loads["R_lo_N"].iat[0] <= loads["R_N"].iat[0] <= loads["R_hi_N"].iat[0]
+    assert loads["interval"].iat[0] == "corners of the geometry interval"
+    with pytest.raises(InputDataError, match="no interval of cor_inferior_mm"):
+        geometry_box(row.drop("cor_inferior_mm_lo"))

@@ -114,3 +114,12 @@ def test_one_patient_equals_a_hand_built_state(small_run):
         tol = m["solver"]["activation_tol"] * tab9["f_max_N"].sum()
         diff = np.abs(res["R_N"].to_numpy() - rows["R_N"].to_numpy())
         assert diff.max() <= tol, (motion, diff, tol)
+
+
+def test_with_the_uncertainty_stage_each_shoulder_gets_its_interval_job(small_run):
+    overlay = small_run / "intervals.yaml"
+    overlay.write_text("uncertainty: {in_document: true}\n")
+    out = dry_run(small_run, PAT.LOADS, "--configfile", "config/config.yaml", str(overlay))
+    planned = set(re.findall(r"rule patients_interval:.*?wildcards: shoulder=(\w+)", out, flags=re.S))
+    assert planned == set(IDS)
+    assert re.search(r"patients_interval\s+2\b", out) and "uncertainty_shoulder" in out

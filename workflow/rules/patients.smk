@@ -32,11 +32,41 @@ rule patients_shoulder:
         "../scripts/patients_shoulder.py"
 
 
+rule patients_interval:
+    """One shoulder's load at the corners of its geometry interval (with the uncertainty stage)."""
+    input:
+        geometry=PAT.SHOULDER_GEOMETRY,
+        load=PAT.SHOULDER_LOAD,
+        intervals=PAT.UNCERTAINTY_COHORT,
+        model=PAT.model_file(config),
+        trials=PAT.trial_files(config),
+        muscles=PAT.MSK_MUSCLES,
+        segments=PAT.MSK_SEGMENTS,
+    output:
+        PAT.SHOULDER_INTERVAL,
+    log:
+        "logs/patients/{shoulder}_interval.log",
+    benchmark:
+        "benchmarks/patients/{shoulder}_interval.tsv"
+    group:
+        RES.GROUP_MSK
+    threads: 1
+    resources:
+        mem_mb=RES.MEM_MEDIUM_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
+    params:
+        **PAT.shoulder_params(config),
+        trials=PAT.trials(config),
+    script:
+        "../scripts/patients_interval.py"
+
+
 rule patients_tables:
     """Every shoulder's load against the anatomical one, the grid shortcut checked, the summary, the
     statistics of the predicted load change and the chapter's sentences."""
     input:
         shoulders=lambda wc: expand(PAT.SHOULDER_LOAD, shoulder=geometry_included()),
+        intervals=lambda wc: PAT.interval_inputs(geometry_included(), config),
         grid=PAT.GRID_LOAD,
         cohort=PAT.GEOMETRY_COHORT,
     output:

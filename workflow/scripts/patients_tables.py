@@ -1,3 +1,5 @@
+import pandas as pd
+
 from rtsa.patients import (exact_vs_grid, loads_table, sentences_table, shortcut_sentence, statistics_table,
                            summary_table, targets)
 from rtsa.runlog import logged
@@ -8,7 +10,9 @@ with logged(snakemake.log[0]) as log:
     grid = targets.GRID_LOAD.read(snakemake.input.grid)
     cohort = targets.GEOMETRY_COHORT.read(snakemake.input.cohort)
     shoulders = [targets.SHOULDER_LOAD.read(f) for f in snakemake.input.shoulders]
-    loads = loads_table(shoulders, grid, cohort, p.body_mass_kg)
+    intervals = [targets.SHOULDER_INTERVAL.read(f) for f in snakemake.input.intervals]
+    loads = loads_table(shoulders, grid, cohort, p.body_mass_kg,
+                        intervals=pd.concat(intervals, ignore_index=True) if intervals else None)
     targets.LOADS.write(loads, out.loads)
     comparison = exact_vs_grid(loads, grid)
     targets.EXACT_VS_GRID.write(comparison, out.exact_vs_grid)

@@ -13,6 +13,7 @@ __all__, __getattr__, __dir__ = public(__name__, {
     "targets": (MODULE,),
     "solve": ("patient_parameters", "patient_state", "solve_patient", "state_name"),
     "tables": ("exact_vs_grid", "grid_interpolator", "loads_table", "shortcut_sentence", "summary_table"),
+    "interval": ("corner_interval", "corners", "geometry_box"),
     "cards": ("card_html", "links_text", "write_cards"),
     "chapter": ("OUTCOME", "outside_sentence", "sentences_table", "statistics_table"),
 })

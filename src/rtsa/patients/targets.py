@@ -9,12 +9,18 @@ from rtsa.geometry import targets as geometry
 from rtsa.io import BOOL, FLOAT, INT, NUMBER, STR, Table
 from rtsa.msk import targets as msk_targets
 from rtsa.surgery import targets as surgery
+from rtsa.uncertainty import targets as uncertainty
 
 DIR = "results/patients"
 # one shoulder's own RTSA state solved at the grid's trials and angles: the surgery stage's grid
 # columns with the shoulder in front (no rows when its geometry fit did not converge)
 SHOULDER_LOAD = Table(DIR + "/{shoulder}/load.tsv", "angle of a safe-zone trial solved in one mode in one "
                       "shoulder's own RTSA state", {"shoulder_id": STR, **surgery.GRID_TRIAL_LOAD.dtypes})
+# the interval of the shoulder's load from its geometry interval (the box's corners), on demand
+SHOULDER_INTERVAL = Table(DIR + "/{shoulder}/interval.tsv", "posture and mode of one shoulder: its load's interval "
+                          "over the corners of its geometry interval", {
+    "shoulder_id": STR, "motion": STR, "angle_deg": NUMBER, "mode": STR, "R_lo_N": FLOAT, "R_hi_N": FLOAT,
+    "corners": INT, "interval": STR})
 _GEOMETRY = {"cor_medial_mm": FLOAT, "cor_inferior_mm": FLOAT, "prolongation_axial_mm": FLOAT,
              "prolongation_lateral_mm": FLOAT}
 LOADS = Table(f"{DIR}/loads.tsv", "shoulder x posture (motion, angle, mode): its own RTSA load against the "
@@ -52,6 +58,7 @@ DOCUMENT_DIR = "results/report"  # the document's folder (rtsa.report.targets.HT
 
 # what the stage reads of the stages below
 SHOULDER_GEOMETRY = geometry.SHOULDER_JSON
+UNCERTAINTY_COHORT = uncertainty.COHORT  # the geometry intervals (with the method error)
 SHOULDER_COMPLEX = geometry.SHOULDER_FIGURE  # the gallery's <shoulder>.png, drawn by geometry_gallery
 GALLERY_INDEX = geometry.FIGURE_INDEX
 GEOMETRY_COHORT = geometry.COHORT
@@ -78,6 +85,17 @@ def outputs(config) -> list[str]:
 
 def all_outputs(config) -> list[str]:
     return outputs(config) if in_default_run(config) else []
+
+
+def with_intervals(config) -> bool:
+    """The load's interval is computed when the uncertainty stage is in the run
+    (uncertainty.in_document): its cohort table gives each shoulder's geometry interval."""
+    return uncertainty.in_document(config)
+
+
+def interval_inputs(shoulders: list[str], config) -> list[str]:
+    """The per-shoulder interval tables the tables job reads (none without the intervals)."""
+    return [SHOULDER_INTERVAL.format(shoulder=s) for s in shoulders] if with_intervals(config) else []
 
 
 def model_file(config) -> str:
