@@ -4,10 +4,10 @@ intervals span (results/uncertainty/cohort.tsv: ``{component}_lo`` / ``_hi``), t
 interval the smallest and largest load over the corners and the exact solve.
 
 Corners, not the Monte Carlo draws: the geometry chapter's interval adds the method's own error
-(uncertainty.method_error) to the draws' scatter, which no single draw carries; and the load is
-a smooth function of the four numbers over a few millimetres (monotone in each on the demo's
-grid, docs/surgery.md), so its extremes over the box lie at corners: 16 solves per shoulder
-against one per draw."""
+(uncertainty.method_error) to the draws' scatter, which no single draw carries; and over a box a
+few millimetres wide the load is assumed monotone in each number, so that its extremes lie at
+corners (an interior extreme would be missed; not checked): 16 solves per shoulder against one per
+draw."""
 
 from __future__ import annotations
 
