@@ -122,3 +122,11 @@ def test_the_load_interval_spans_the_corners_of_the_geometry_box(tmp_path):
     assert loads["interval"].iat[0] == "corners of the geometry interval"
     with pytest.raises(InputDataError, match="no interval of cor_inferior_mm"):
         geometry_box(row.drop("cor_inferior_mm_lo"))
+
+
+def test_the_posture_must_be_one_the_safe_zone_solves(repo_config):
+    assert targets.config_problems(repo_config) == []
+    repo_config["patients"]["posture"]["angle_deg"] = 45.0
+    repo_config["patients"]["posture"]["motion"] = "shrug"
+    problems = targets.config_problems(repo_config)
+    assert any("angle_deg: 45.0" in p for p in problems) and any("motion: shrug" in p for p in problems)

@@ -45,6 +45,7 @@ def small_config() -> dict:
     s["prolongation_mm"] = {"start": 0.0, "stop": 20.0, "step": 20.0}
     s["lateral_mm"] = {"start": -10.0, "stop": 10.0, "step": 10.0}
     s["angles_deg"] = [30.0, 90.0]
+    cfg["patients"]["posture"]["angle_deg"] = 90.0  # one of the grid's angles
     cfg["figures"].update(dpi=72, formats=["pdf", "png"])
     return cfg
 
@@ -74,7 +75,7 @@ def test_document_builds_complete(built):
     assert "{{" not in page and "{%" not in page
     assert "This part was not built" not in page  # every chapter had its inputs
     assert "is not made in this configuration" not in page or "Fig. 5" in page  # only unconfigured analyses
-    for chapter in ("magnification", "geometry", "verification", "cohort", "msk", "surgery", "provenance"):
+    for chapter in ("magnification", "geometry", "verification", "cohort", "msk", "surgery", "patients", "provenance"):
         assert f'id="{chapter}"' in page
     figures = set(re.findall(r'<figure id="([^"]+)"', page))
     made = {p.stem for p in (built / FIGURES).glob("*.png")}

@@ -24,6 +24,7 @@ def _tiny(config):
     s["safe_zone"]["prolongation_mm"] = {"start": 0.0, "stop": 20.0, "step": 20.0}
     s["safe_zone"]["lateral_mm"] = {"start": -10.0, "stop": 10.0, "step": 10.0}
     s["safe_zone"]["angles_deg"] = [30.0, 90.0]
+    config["patients"]["posture"] = {"motion": "abduction", "angle_deg": 90.0, "mode": "active"}  # on this grid
     return config
 
 
