@@ -99,6 +99,7 @@ rule patients_cards:
         grid=PAT.GRID_LOAD,
         cohort=PAT.GEOMETRY_COHORT,
         gallery=PAT.GALLERY_INDEX,
+        intervals=PAT.card_intervals(config),
     output:
         cards=directory(PAT.CARDS_DIR),
         index=PAT.CARDS,

@@ -93,7 +93,8 @@ def card_html(shoulder: str, cohort_row: pd.Series, own: pd.DataFrame, compariso
     for r in act.itertuples(index=False):
         g = comp["grid_R_N"].get((r.motion, r.angle_deg), float("nan"))
         cls = "in" if r.inside else "out"
-        lrows.append(f'<tr class="{cls}"><td>{r.motion} {r.angle_deg:g} deg</td><td>{r.R_N:.0f}</td>'
+        own_n = f"{r.R_N:.0f}" + (f" ({r.R_lo_N:.0f}-{r.R_hi_N:.0f})" if np.isfinite(r.R_lo_N) else "")
+        lrows.append(f'<tr class="{cls}"><td>{r.motion} {r.angle_deg:g} deg</td><td>{own_n}</td>'
                      f"<td>{r.R_pct_bw:.0f}</td><td>{r.anatomical_R_N:.0f}</td><td>{r.ratio:.2f}</td>"
                      f"<td>{'inside' if r.inside else 'OUTSIDE'}</td><td>{'' if not np.isfinite(g) else f'{g:.0f}'}</td>"
                      f"<td>{'yes' if r.reserve_flag else ''}</td></tr>")

@@ -98,6 +98,11 @@ def interval_inputs(shoulders: list[str], config) -> list[str]:
     return [SHOULDER_INTERVAL.format(shoulder=s) for s in shoulders] if with_intervals(config) else []
 
 
+def card_intervals(config) -> list[str]:
+    """The geometry intervals the cards show (the uncertainty cohort table), when computed."""
+    return [UNCERTAINTY_COHORT] if with_intervals(config) else []
+
+
 def model_file(config) -> str:
     return msk_targets.model_file(config)
 
