@@ -30,7 +30,8 @@ LOADS = Table(f"{DIR}/loads.tsv", "shoulder x posture (motion, angle, mode): its
     "change_pct": FLOAT, "inside": BOOL, "converged": BOOL, "reserve_flag": BOOL, "reserve_fraction": FLOAT,
     "anatomical_reserve_flag": BOOL, "R_lo_N": FLOAT, "R_hi_N": FLOAT, "interval": STR})
 EXACT_VS_GRID = Table(f"{DIR}/exact_vs_grid.tsv", "shoulder x posture: the safe-zone grid (cohort-mean COR) "
-                      "interpolated at the shoulder's prolongation beside its exact solve (difference in % of the anatomical load)", {
+                      "interpolated at the shoulder's prolongation beside its exact solve (difference in % of the "
+                      "anatomical load)", {
     "shoulder_id": STR, **_GEOMETRY, "cor_medial_offset_mm": FLOAT, "cor_inferior_offset_mm": FLOAT,
     "motion": STR, "angle_deg": NUMBER, "mode": STR, "anatomical_R_N": FLOAT, "exact_R_N": FLOAT,
     "grid_R_N": FLOAT, "difference_N": FLOAT, "difference_pct": FLOAT, "in_grid": BOOL, "exact_inside": BOOL,
