@@ -44,8 +44,9 @@ def patients_on_safe_zone(grid: pd.DataFrame, loads: pd.DataFrame, motion: str, 
             ax.annotate(str(r.shoulder_id), (r.prolongation_lateral_mm, r.prolongation_axial_mm), fontsize=4.5,
                         xytext=(2, 2), textcoords="offset points", color=OUTSIDE if not r.inside else "black",
                         fontweight="normal" if r.inside else "bold", zorder=4)
-        ax.set_xlim(min(lat.min(), p["prolongation_lateral_mm"].min() - 2), max(lat.max(), p["prolongation_lateral_mm"].max() + 2))
-        ax.set_ylim(min(prol.min(), p["prolongation_axial_mm"].min() - 2), max(prol.max(), p["prolongation_axial_mm"].max() + 2))
+        px, py = p["prolongation_lateral_mm"], p["prolongation_axial_mm"]  # the shoulders beyond the grid too
+        ax.set_xlim(min(lat.min(), px.min() - 2), max(lat.max(), px.max() + 2))
+        ax.set_ylim(min(prol.min(), py.min() - 2), max(prol.max(), py.max() + 2))
         ax.set_xlabel("Lateralisation [mm]", fontsize="small")
         n_out = int((~p["inside"]).sum())
         ax.set_title(f"{angle:g} deg: {n_out} of {len(p)} outside", fontsize="small")

@@ -21,7 +21,8 @@ CSS = """
 @page { size: A4; margin: 12mm; }
 body { font-family: "DejaVu Sans", Arial, sans-serif; font-size: 10pt; color: #222; max-width: 186mm; margin: auto; }
 h1 { font-size: 15pt; margin: 0 0 2mm 0; } h2 { font-size: 11pt; margin: 4mm 0 1mm 0; border-bottom: 1px solid #999; }
-table { border-collapse: collapse; width: 100%; } td, th { padding: 1px 5px; text-align: right; border-bottom: 1px solid #ddd; }
+table { border-collapse: collapse; width: 100%; }
+td, th { padding: 1px 5px; text-align: right; border-bottom: 1px solid #ddd; }
 th:first-child, td:first-child { text-align: left; }
 .out { background: #f8d0c8; font-weight: bold; } .in { background: #d6ecd2; }
 .verdict { font-size: 12pt; padding: 2mm; margin: 2mm 0; } .row { display: flex; gap: 4mm; align-items: flex-start; }

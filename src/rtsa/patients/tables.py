@@ -137,7 +137,8 @@ def shortcut_sentence(summary: pd.DataFrame, mode: str = "active") -> str:
     n_wrong, n_all = int(s["n_side_disagree"].sum()), int(s["n_in_grid"].sum())
     text = (f"Interpolated at each shoulder's own prolongation and lateralisation, the safe-zone grid (computed at "
             f"the cohort-mean COR shift) differs from the exact {mode} load by a median of "
-            f"{s['median_abs_difference_pct'].median():.1f} % of the anatomical load (largest difference {worst['max_abs_difference_pct']:.1f} %, {worst['motion']} at "
+            f"{s['median_abs_difference_pct'].median():.1f} % of the anatomical load (largest difference "
+            f"{worst['max_abs_difference_pct']:.1f} %, {worst['motion']} at "
             f"{worst['angle_deg']:g} deg)")
     if n_wrong == 0:
         return text + f"; it puts every one of the {n_all} shoulder-postures on the right side of the safe zone."
