@@ -112,8 +112,9 @@ def test_figure_style_change_plans_only_figure_and_report_jobs(built):
     cfg["figures"]["preset"] = "single_column"
     jobs = _dry_jobs(built, cfg)
     assert "report" in jobs
-    not_figures = {j for j in jobs if j not in ("report", "geometry_gallery") and not j.startswith("fig")
-                   and "figure" not in j}
+    # the patients' cards embed the gallery's drawings: they are drawn again with it
+    not_figures = {j for j in jobs if j not in ("report", "geometry_gallery", "patients_cards")
+                   and not j.startswith("fig") and "figure" not in j}
     assert not_figures == set()
     assert "geometry_gallery" in jobs  # the shoulder gallery is re-drawn (one job), not the geometry
     assert {"figures_magnification", "figures_cohort"} <= set(jobs)  # one figure job per stage
