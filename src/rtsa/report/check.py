@@ -29,7 +29,7 @@ from rtsa.errors import InputDataError
 COLUMNS = ["stage", "item", "check", "status", "value", "detail"]
 STATUSES = ("ok", "excluded", "problem", "info")
 #: the stages whose data source the check states, in the document's order
-STAGES = ("magnification", "geometry", "verification", "sensitivity", "cohort", "uncertainty", "msk", "surgery")
+STAGES = ("magnification", "geometry", "verification", "sensitivity", "cohort", "uncertainty", "msk", "surgery", "patients")
 
 
 def check_params(config) -> dict:
