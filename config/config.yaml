@@ -298,8 +298,8 @@ cohort:                          # stage 4: cohort statistics of the geometry ch
     sex: {column: sex, groups: [F, M]}
     side: {column: side, groups: [L, R]}
     glenosphere: {column: glenosphere, groups: [concentric, eccentric]}
-  anova:                         # one-way ANOVA + Tukey HSD; groups below min_group_size stay in the plot only
-    indication: {column: indication, min_group_size: 1, order: [CTA, OA, OCD, PA, PTD, RA]} # order: level order of tables and figures ([] = sorted)
+  anova:                         # one-way ANOVA + Tukey HSD; groups below min_group_size (at least 2: a group of one has no variance) stay in the plot only
+    indication: {column: indication, min_group_size: 2, order: [CTA, OA, OCD, PA, PTD, RA]} # order: level order of tables and figures ([] = sorted)
     surgeon: {column: surgeon, min_group_size: 2, order: []}
   pearson: [age_years, bmi_kg_m2, height_cm, weight_kg] # predictors correlated with the outcome (Fig. 80)
   correlation_matrix: [age_years, height_cm, weight_kg, bmi_kg_m2, cor_medial_mm, cor_inferior_mm,

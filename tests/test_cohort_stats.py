@@ -97,15 +97,18 @@ def test_effect_size_words_follow_config_thresholds(cfg):
     assert ", and very small (difference" in _row(st2, "welch_t_sex")["sentence"]
 
 
-def test_indication_anova_keeps_all_six_groups(tables):
+def test_indication_anova_leaves_out_one_member_groups_as_the_surgeon_anova_does(tables, cfg):
     r = _row(tables["statistics"], "anova_indication")
-    assert r["groups"] == "CTA,OA,OCD,PA,PTD,RA"
-    assert (r["df1"], r["df2"]) == (5, 26)
-    assert f"F(5, 26) = {r['statistic']:.2f}" in r["sentence"]
+    assert r["groups"] == "CTA,OA,OCD,PTD,RA"               # PA has one shoulder
+    assert (r["n"], r["df1"], r["df2"]) == (31, 4, 26)
+    assert f"F(4, 26) = {r['statistic']:.2f}" in r["sentence"]
+    assert "a group of one has no within-group variance" in r["sentence"]
+    assert "PA (n = 1)" in r["note"]
     tk = tables["tukey_indication"]
-    assert len(tk) == 15
-    assert "RA-CTA" in set(tk["comparison"]) and "PA-OCD" in set(tk["comparison"])
-    assert tk.loc[tk["comparison"] == "PA-OCD", "n_a"].item() == 1
+    assert len(tk) == 10 and "PA" not in set(tk["group_a"]) | set(tk["group_b"])
+    cfg["anova"]["indication"]["min_group_size"] = 1          # below the floor: still no group of one
+    st = cohort_statistics(make_synthetic_cohort(), cfg)["statistics"]
+    assert _row(st, "anova_indication")["groups"] == "CTA,OA,OCD,PTD,RA"
 
 
 def test_surgeon_rule_leaves_out_single_case_surgeons(tables):

@@ -67,7 +67,7 @@ def test_the_caution_states_the_bias_of_d():
 
 @pytest.mark.parametrize("groups, outcome, why", [
     (["CTA"] * 4, [10.0, 11.0, 12.0, 13.0], "1 group(s)"),                              # one group
-    (["CTA", "OA", "RA"], [10.0, 11.0, 12.0], "no residual degree of freedom"),        # singletons
+    (["CTA", "OA", "RA"], [10.0, 11.0, 12.0], "0 group(s)"),         # singletons: each left out, none remains
     (["CTA", "CTA", "OA", "OA"], [10.0, 10.0, 12.0, 12.0], "no variation within the groups"),  # F = inf
 ])
 def test_an_anova_that_cannot_be_computed_says_why_and_has_no_tukey(groups, outcome, why):
@@ -80,12 +80,46 @@ def test_an_anova_that_cannot_be_computed_says_why_and_has_no_tukey(groups, outc
 
 
 def test_an_anova_at_small_residual_df_carries_a_caution():
-    data = pd.DataFrame({"indication": pd.Series(["CTA", "CTA", "OA", "OA", "RA"], dtype="string"),
-                         OUTCOME: [10.0, 11.0, 14.0, 15.5, 12.0]})
-    spec = {"column": "indication", "min_group_size": 1, "order": []}
+    data = pd.DataFrame({"indication": pd.Series(["CTA", "CTA", "OA", "OA", "OA", "RA"], dtype="string"),
+                         OUTCOME: [10.0, 11.0, 14.0, 15.5, 13.0, 12.0]})
+    spec = {"column": "indication", "min_group_size": 2, "order": []}
     rows, tukey = anova_rows(data, "indication", spec, OUTCOME, 0.05, 10)
-    assert "caution: df = 2.00" in rows[0]["sentence"] and "at alpha = 0.05" in rows[0]["sentence"]
-    assert len(tukey) == 3 and "at alpha = 0.05" in rows[1]["sentence"]
+    assert "caution: df = 3.00" in rows[0]["sentence"] and "at alpha = 0.05" in rows[0]["sentence"]
+    assert len(tukey) == 1 and "at alpha = 0.05" in rows[1]["sentence"]
+
+
+def test_a_group_of_one_is_left_out_with_its_reason_whatever_the_configured_minimum():
+    data = pd.DataFrame({"indication": pd.Series(["CTA"] * 3 + ["OA"] * 3 + ["RA"], dtype="string"),
+                         OUTCOME: [10.0, 11.0, 12.5, 14.0, 15.5, 13.0, 30.0]})
+    for minimum in (1, 2):
+        spec = {"column": "indication", "min_group_size": minimum, "order": []}
+        rows, tukey = anova_rows(data, "indication", spec, OUTCOME, 0.05, 10)
+        assert rows[0]["groups"] == "CTA,OA" and rows[0]["df2"] == 4
+        assert "Left out of the test (a group of one has no within-group variance): RA (n = 1)." in rows[0]["sentence"]
+        assert "RA (n = 1)" in rows[0]["note"] and set(tukey["comparison"]) == {"OA-CTA"}
+    spec = {"column": "indication", "min_group_size": 4, "order": []}   # a stricter configured rule names its key
+    rows, _ = anova_rows(pd.concat([data] * 2, ignore_index=True), "indication", spec, OUTCOME, 0.05, 10)
+    assert "(cohort.anova.indication.min_group_size = 4): RA (n = 2)" in rows[0]["sentence"]
+
+
+def _six_groups(spread: float) -> pd.DataFrame:
+    """Six groups of three (-1, 0, +1 around their means); the outer two at -spread and +spread."""
+    means = {"A": -spread, "B": 0.0, "C": 0.0, "D": 0.0, "E": 0.0, "F": spread}
+    return pd.DataFrame({"indication": pd.Series([g for g in means for _ in range(3)], dtype="string"),
+                         OUTCOME: [m + e for m in means.values() for e in (-1.0, 0.0, 1.0)]})
+
+
+def test_a_significant_tukey_pair_after_a_non_significant_anova_is_not_interpreted():
+    spec = {"column": "indication", "min_group_size": 2, "order": []}
+    rows, tukey = anova_rows(_six_groups(1.5), "indication", spec, OUTCOME, 0.05, 10)
+    anova, pairs = rows
+    assert anova["p"] >= 0.05 and tukey["significant"].any()           # F misses what the widest pair shows
+    assert "significantly different at alpha = 0.05 between F and A" in pairs["sentence"]
+    assert pairs["sentence"].endswith("so these post-hoc pairs are not interpreted.")
+    assert f"{s.pval(anova['p'])}, not below alpha = 0.05" in pairs["note"]
+    rows, tukey = anova_rows(_six_groups(2.5), "indication", spec, OUTCOME, 0.05, 10)   # significant omnibus
+    assert rows[0]["p"] < 0.05 and tukey["significant"].any()
+    assert "not interpreted" not in rows[1]["sentence"] and "not interpreted" not in str(rows[1]["note"])
 
 
 @pytest.mark.parametrize("ages, why", [([70.0] * 4, "age is constant"), ([70.0, 71.0, np.nan, np.nan],

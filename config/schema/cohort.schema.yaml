@@ -28,8 +28,8 @@ definitions:
       column: {type: string, description: "Grouping column of cohort.tsv."}
       min_group_size:
         type: integer
-        minimum: 1
-        description: "Test-inclusion rule: groups with fewer shoulders than this are left out of the ANOVA and Tukey HSD (still drawn in the figure) [shoulders]."
+        minimum: 2
+        description: "Test-inclusion rule: groups with fewer shoulders than this are left out of the ANOVA and Tukey HSD (still drawn in the figure); at least 2, a group of one has no within-group variance [shoulders]."
       order:
         type: array
         items: {type: string}

@@ -63,6 +63,9 @@ GROUP_WORDS = {
 FACTOR_WORDS = {"sex": "sex", "side": "the operated side", "glenosphere": "eccentricity of the glenosphere",
                 "indication": "indication", "surgeon": "surgeon"}
 KEY_COLUMNS = ["shoulder_id"]
+# the smallest group an ANOVA admits, whatever cohort.anova.<factor>.min_group_size says: a group of one
+# has no within-group variance (it adds a mean but no residual df), so both ANOVAs leave such groups out
+MIN_GROUP_SIZE = 2
 
 
 def label(column: str) -> str:
@@ -171,9 +174,12 @@ def anova_rows(cohort: pd.DataFrame, key: str, spec: dict, outcome: str, alpha: 
     """ANOVA row + Tukey summary row, and the Tukey table, over the groups the rule admits."""
     col = spec["column"]
     data = cohort[[outcome, col]].dropna()
-    kept, left = select_groups(data, col, int(spec["min_group_size"]), spec["order"])
-    note = (f"groups with fewer than {spec['min_group_size']} shoulder(s) left out: "
-            + ", ".join(f"{g} (n = {n})" for g, n in left)) if left else ""
+    min_size = max(int(spec["min_group_size"]), MIN_GROUP_SIZE)
+    kept, left = select_groups(data, col, min_size, spec["order"])
+    why_left = ("a group of one has no within-group variance" if min_size == MIN_GROUP_SIZE
+                else f"cohort.anova.{key}.min_group_size = {min_size}")
+    left_list = ", ".join(f"{g} (n = {n})" for g, n in left)
+    note = f"groups with fewer than {min_size} shoulders left out ({why_left}): {left_list}" if left else ""
     data = data[data[col].isin(kept)]
     what = FACTOR_WORDS.get(key, key)
     base = {"variable": outcome, "groups": ",".join(kept), "n": int(len(data)), "note": note}
@@ -185,7 +191,7 @@ def anova_rows(cohort: pd.DataFrame, key: str, spec: dict, outcome: str, alpha: 
         return [row], pd.DataFrame(columns=TUKEY_COLUMNS)
     a = one_way_anova(data, outcome, col, alpha)
     sig = a["p"] < alpha
-    left_words = f" Left out of the test: {', '.join(f'{g} (n = {n})' for g, n in left)}." if left else ""
+    left_words = f" Left out of the test ({why_left}): {left_list}." if left else ""
     caution = s.small_df_caution(a["df2"], min_df, "cohort.effect_sizes.min_df", "eta2")
     rows = [{**base, "name": f"anova_{key}", "statistic": a["statistic"], "df1": a["df1"], "df2": a["df2"],
              "p": a["p"], "effect_size": a["effect_size"], "es_ci_low": a["es_ci_low"],
@@ -212,7 +218,14 @@ def anova_rows(cohort: pd.DataFrame, key: str, spec: dict, outcome: str, alpha: 
         summary = (f"Tukey's HSD Test for multiple comparisons found that the mean value of {label(outcome)} was "
                    f"significantly different at alpha = {alpha:g} between " + "; between ".join(parts) + ".")
         shown = significant.loc[significant["p_adj"].idxmin()]
-    rows.append({**base, "name": f"tukey_{key}", "groups": shown["comparison"], "estimate": shown["diff"],
+    tukey_note = note
+    if not sig and not significant.empty:  # a post-hoc pair is read only after a significant omnibus test
+        unread = (f"the omnibus ANOVA was not significant ({s.pval(a['p'])}, not below alpha = {alpha:g}), so these "
+                  f"post-hoc pairs are not interpreted")
+        summary += f" However, {unread}."
+        tukey_note = "; ".join(filter(None, (note, unread)))
+    rows.append({**base, "note": tukey_note, "name": f"tukey_{key}", "groups": shown["comparison"],
+                 "estimate": shown["diff"],
                  "ci_low": shown["ci_low"], "ci_high": shown["ci_high"], "p": shown["p_adj"],
                  "mean_a": shown["mean_a"], "mean_b": shown["mean_b"], "n_a": shown["n_a"], "n_b": shown["n_b"],
                  "sentence": summary})

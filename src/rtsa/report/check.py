@@ -267,7 +267,7 @@ def cohort_rows(cfg: dict, df: pd.DataFrame) -> list[dict]:
                          "Welch t-test" + ("" if ok else ": not computable (a group with fewer than 2 shoulders)")))
     for name, a in c["anova"].items():
         sizes = df[a["column"]].value_counts()
-        kept = sizes[sizes >= max(int(a["min_group_size"]), 1)]
+        kept = sizes[sizes >= max(int(a["min_group_size"]), 2)]  # a group of one never enters
         ok = len(kept) >= 2 and (kept >= 2).any() and int(kept.sum()) > len(kept)
         rows.append(_row("cohort", name, "anova", "ok" if ok else "problem",
                          ", ".join(f"{k}: {int(v)}" for k, v in sizes.sort_index().items()) or "none",
