@@ -230,6 +230,13 @@ msk:                             # stage 5: muscle geometry, Hill-type models, G
     reserve_optimal_force_Nm: 1.0 # reserve actuator per equilibrium coordinate: torque per unit control [N m]; 0 = none
     reserve_weight: 1.0          # cost of a reserve's control^2 relative to a muscle's activation^2 [-]
     reserve_flag_fraction: 0.05  # a frame whose reserve torque exceeds this fraction of the gravity torque is flagged [-]
+  variants:                      # the three largest disagreements with the thesis solved again, one setting changed at a time (results/msk/variants.tsv, docs/msk.md "Variants of the settings"); values are the project's existing options, never fitted
+    table_scaled: {key: muscle_parameters, value: table_scaled}   # Tab. 9's lengths scaled to the model's musculotendon lengths
+    model_parameters: {key: muscle_parameters, value: model}      # the .osim file's subject-scaled values
+    no_reserves: {key: solver.reserve_optimal_force_Nm, value: 0.0} # muscles alone (an infeasible frame is counted, not dropped)
+    cheap_reserves: {key: solver.reserve_weight, value: 0.01}    # reserves 100 x cheaper than the default weight 1
+    activation_floor: {key: solver.activation_min, value: 0.01}  # the model's min_control (Tab. 9 column model_min_control)
+    shoulder_elv: {key: x_axis, value: shoulder_elv}             # 90 deg read on the model's GH coordinate instead of the thesis's elevation angle
   muscle_models:                 # constants of the Hill-type models (thesis 4.4; [-] unless named); schema has their meaning
     thelen:                      # Thelen 2003, eqs. 10, 17, 27
       gamma: 0.45                # CE shape factor

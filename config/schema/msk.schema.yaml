@@ -10,7 +10,7 @@ definitions:
 required: [trials, states, load_states, x_axis, step, max_frames, arm_bodies, muscle_table,
            segment_table, muscle_parameters, segment_masses, equilibrium_coordinates, models,
            reference_model, solver, muscle_models, curves, figure_trial, body_mass_kg, published,
-           opensim_comparison]
+           opensim_comparison, variants]
 properties:
   trials:
     type: object
@@ -68,6 +68,22 @@ properties:
     type: number
     exclusiveMinimum: 0
     description: "Body mass [kg] whose weight (m g) the loads are given in percent of (the subject of the model and trials)."
+  variants:
+    type: object
+    description: "The three largest disagreements with the thesis (load at 90 deg of abduction, flexion against abduction, the RTSA state in flexion) solved again with the reference model, active, each variant changing one setting of this section from the run's (results/msk/variants.tsv; docs/msk.md). Variant name -> the setting and its value; never a fitted value."
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [key, value]
+      properties:
+        key:
+          type: string
+          enum: [muscle_parameters, x_axis, solver.reserve_optimal_force_Nm, solver.reserve_weight,
+                 solver.activation_min, solver.activation_max]
+          description: "The msk setting the variant changes (x_axis: the elevation angle the load at 90 deg is read on, arm_elevation or shoulder_elv)."
+        value:
+          type: [string, number]
+          description: "Its value in this variant (a muscle_parameters source, an x axis, or a number in the solver key's unit)."
   published:
     type: object
     additionalProperties: false

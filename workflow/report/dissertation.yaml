@@ -282,6 +282,9 @@ chapters:
       raising phase, value at an angle) and the model; where this chapter and the other comparison chapter
       give the same quantity on different bases (the load at 90 deg of abduction: the mean of the
       abduction trials here, one trial in the safe-zone grid), both bases are named.
+    sentences:
+      - file: msk.VARIANTS
+        optional: true
     tables:
       - title: "Tab. 8 Motions"
         file: msk.TAB08
@@ -297,6 +300,11 @@ chapters:
       - title: "Published finding | regenerated value | agrees? (thesis 5.3-5.4 and discussion; the results files each row read are in {{ path('msk.PUBLISHED') }})"
         file: msk.PUBLISHED
         columns: [finding, thesis, published, regenerated, agrees, basis, rule, note, thesis_reason]
+      - title: "Variants of the settings: the three largest disagreements with the thesis, one setting changed at a time ({{ value('msk.VARIANTS', 'basis', variant='default') }})"
+        file: msk.VARIANTS
+        columns: [variant, setting, abduction_90_N, abduction_90_trials, abduction_peak_N, flexion_peak_N, flexion_over_abduction, rtsa_flexion_change_pct, not_converged, reserve_dominated, max_reserve_fraction, cpu_s]
+        digits: 2
+        optional: true
       - title: "Muscle-parameter settings: active frames the muscles cannot carry without reserve actuators"
         file: msk.FEASIBILITY
         where: {trial: [all]}

@@ -37,6 +37,9 @@ GEOMETRY_RUN = geometry_targets.geometry_run(config)
 # anatomical load tables the virtual RTSA's comparisons read (surgery.model). The one place the
 # two stages' lists meet: the msk stage knows nothing of the stages above it.
 MSK_LOAD_MODELS = msk_targets.load_models(config, extra=surgery_targets.msk_models(config))
+# The RTSA state's flexion trial whose change the msk stage's variants solve again (empty without
+# the virtual RTSA): the same kind of meeting point.
+MSK_VARIANT_PAIR = surgery_targets.msk_variant_pair(config)
 
 
 def msk_model(wc=None):

@@ -189,6 +189,32 @@ rule msk_published_comparison:
         "../scripts/msk_published_comparison.py"
 
 
+rule msk_variants:
+    """The three largest disagreements with the thesis solved again, the reference model active,
+    one setting changed at a time (msk.variants; ~2.5 s of solver per variant)."""
+    input:
+        model=msk_model,
+        geometry=expand(MSK.GEOMETRY, state="anatomical", trial=MSK.variant_trials(config)),
+        rtsa=[MSK_VARIANT_PAIR["geometry"]] if MSK_VARIANT_PAIR else [],
+        muscles=MSK_CFG["muscle_table"],
+        segments=MSK.TAB10,
+    output:
+        report(MSK.VARIANTS, caption="../report/msk_variants.rst", category="5.3 Joint load"),
+    log:
+        "logs/msk/variants.log",
+    benchmark:
+        "benchmarks/msk/variants.tsv"
+    threads: 1
+    resources:
+        mem_mb=RES.MEM_MEDIUM_MB,
+        runtime=RES.RUNTIME_SHORT_MIN,
+    params:
+        msk=MSK.variant_params(config),
+        pair=[MSK_VARIANT_PAIR["state"], MSK_VARIANT_PAIR["trial"]] if MSK_VARIANT_PAIR else [],
+    script:
+        "../scripts/msk_variants.py"
+
+
 register(outputs=MSK.all_outputs(config), raw=MSK.all_raw_inputs(config))
 
 

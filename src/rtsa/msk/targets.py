@@ -72,6 +72,14 @@ OPENSIM_FRAMES = Table(MSK + "/opensim/{trial}.tsv", "frame of a trial solved by
     "time": FLOAT, "x": NUMBER, "shoulder_elv_deg": NUMBER, "arm_elevation_deg": NUMBER, "cor_displacement_mm": FLOAT,
     **{f"{who}_{c}": FLOAT for c in ("R_N", "Rx_N", "Ry_N", "Rz_N", "F:{muscle}", "a:{muscle}")
        for who in ("ours", "osim")}, "ours_converged": BOOL})
+# the three largest disagreements with the thesis under variants of the settings, one changed at a
+# time (rtsa.msk.variants): the thesis's values, the run's settings, each variant
+VARIANTS = Table(f"{MSK}/variants.tsv", "variant of the settings (one changed from the run's, or the thesis's "
+                 "values): the load at 90 deg of abduction, flexion against abduction, the RTSA change in flexion", {
+    "variant": STR, "setting": STR, "muscle_parameters": STR, "angle": STR, "abduction_90_N": FLOAT,
+    "abduction_90_trials": NUMBER, "abduction_peak_N": FLOAT, "flexion_peak_N": FLOAT, "flexion_over_abduction": FLOAT,
+    "rtsa_flexion_change_pct": FLOAT, "frames": NUMBER, "not_converged": NUMBER, "reserve_dominated": NUMBER,
+    "max_reserve_fraction": FLOAT, "cpu_s": FLOAT, "basis": STR, "sentence": STR})
 CURVE_MODELS = MODELS  # the four Hill-type models; Fig. 64-68 show all four, whatever msk.models runs
 
 
@@ -154,8 +162,22 @@ def published_inputs(config) -> list[str]:
     return load_tables(config, ["anatomical"])
 
 
+def variant_trials(config) -> list[str]:
+    """The anatomical trials the variants solve: every abduction and flexion trial (the basis of the
+    comparison rows they explain)."""
+    return [t for t, m in config["msk"]["trials"].items() if m in ("abduction", "flexion")]
+
+
+def variant_params(config) -> dict:
+    """The msk settings the variants read (rtsa.msk.variants.variants' ``msk``)."""
+    m = config["msk"]
+    keys = ("trials", "x_axis", "muscle_parameters", "reference_model", "solver", "muscle_models",
+            "equilibrium_coordinates", "arm_bodies", "published", "variants")
+    return {k: m[k] for k in keys}
+
+
 def outputs(config) -> list[str]:
-    return [TAB08, TAB09, TAB10, CURVES, SUMMARY, PUBLISHED] + load_tables(config)
+    return [TAB08, TAB09, TAB10, CURVES, SUMMARY, PUBLISHED, VARIANTS] + load_tables(config)
 
 
 def raw_inputs(config) -> list[str]:

@@ -592,6 +592,8 @@ def chapter_block(ctx: Context, chapter: Mapping, figures_dir: str) -> dict:
     out["flows"] = [flow_block(ctx, f) for f in chapter.get("flows", [])]
     sentences = []
     for s in chapter.get("sentences", []):
+        if s.get("optional") and not ctx.exists(s["file"]):  # an on-demand table not built in this run
+            continue
         df = ctx.table(s["file"])
         if "name" in s:
             df = df[df["name"].isin(s["name"] if isinstance(s["name"], list) else [s["name"]])]

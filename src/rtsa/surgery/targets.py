@@ -72,6 +72,16 @@ def msk_models(config) -> list[str]:
     return [config["surgery"]["model"]]
 
 
+def msk_variant_pair(config) -> dict:
+    """The RTSA state and flexion trial whose change the msk stage's variants solve again
+    (``rtsa.msk.variants``; passed to its rule by workflow/rules/common.smk): the comparison trial
+    of flexion, this stage's export of it. Empty when the stage does not run."""
+    if not enabled(config):
+        return {}
+    trial = config["surgery"]["comparison_trials"]["flexion"]
+    return {"state": "rtsa", "trial": trial, "geometry": GEOMETRY.format(state="rtsa", trial=trial)}
+
+
 def outputs(config) -> list[str]:
     return [STATES, GRID_LOAD, SAFE_ZONE, comparison("no_rc"), comparison("rtsa"), COMPARISON_SUMMARY, PUBLISHED]
 
