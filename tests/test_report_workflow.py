@@ -14,7 +14,7 @@ import subprocess
 import pytest
 import yaml
 
-from conftest import ROOT, SNAKEMAKE, copy_workflow, run_snakemake, write_config
+from conftest import ROOT, SNAKEMAKE, copy_workflow, load_config, run_snakemake, write_config
 from rtsa.figures.registry import FIGURES
 from rtsa.geometry import targets as GEO
 from rtsa.report import targets as REPORT
@@ -80,6 +80,14 @@ def test_document_builds_complete(built):
     made = {p.stem for p in (built / FIGURES).glob("*.png")}
     assert made and made <= figures  # every figure the workflow made is in the document
     assert "Fig. 71" in page and "Fig. 82" in page and "Fig. 101" in page
+    # the variants of the settings ran in the default run (one row per variant of msk.variants, the
+    # thesis's and the run's first) and are in the joint-load chapter with their sentences
+    from rtsa.msk import targets as msk_targets
+
+    variants = msk_targets.VARIANTS.read(built / msk_targets.VARIANTS)
+    assert variants["variant"].tolist()[:2] == ["thesis", "default"]
+    assert len(variants) == 2 + len(load_config()["msk"]["variants"])
+    assert "Variants of the settings" in page and "With the run's settings the reference model gives" in page
     # exclusion flows: 14 radiographs -> 4 excluded -> 10 patients
     assert "14 radiographs &rarr; 4 excluded &rarr; 10 patients" in page
     assert "8 shoulders &rarr; 1 excluded &rarr; 7 shoulders analysed" in page
