@@ -62,11 +62,12 @@ def test_surgeon_plot_keeps_left_out_one_member_groups(tables, captured):
     assert "F(3, 26)" in ax.get_title()
 
 
-def test_indication_plot_draws_the_one_member_group(tables, captured):
+def test_indication_plot_draws_the_one_member_group_as_not_tested(tables, captured):
     figs.fig78_indication(make_synthetic_cohort(), tables["statistics"], "x", order=["CTA", "OA", "OCD", "PA", "PTD", "RA"])
     ax = captured[0].axes[0]
     ticks = [t.get_text() for t in ax.get_xticklabels()]
-    assert ticks[3] == "PA\n(n = 1)" and not any("not tested" in t for t in ticks)
+    assert [t for t in ticks if "not tested" in t] == ["PA\n(n = 1)\nnot tested"]   # a group of one has no variance
+    assert "F(4, 26)" in ax.get_title()
     # 32 shoulders drawn as points (PathCollections hold one offset per point; means are extra)
     points = sum(len(c.get_offsets()) for c in ax.collections if c.get_sizes()[0] in (10, 18))
     assert points == 32
