@@ -213,7 +213,7 @@ def sentences(table: pd.DataFrame, published: Mapping) -> list[str]:
         parts = (f"{_n(r.abduction_90_N, '{:.0f} N')} at 90 deg of abduction ({_pct(r.abduction_90_N, THESIS_AT90_N)} "
                  f"of the thesis's {THESIS_AT90_N:.0f} N, {int(r.abduction_90_trials)} trials), flexion / abduction "
                  f"{_n(r.flexion_over_abduction, '{:.2f}')}, RTSA in flexion "
-                 + (f"{r.rtsa_flexion_change_pct:+.1f} %" if np.isfinite(r.rtsa_flexion_change_pct) else "not solved"))
+                 + (f"{r.rtsa_flexion_change_pct:+.1f} %" if np.isfinite(r.rtsa_flexion_change_pct) else "NA"))
         extra = []
         if r.not_converged:
             extra.append(f"{int(r.not_converged)} of {int(r.frames)} frames not converged")
@@ -225,7 +225,7 @@ def sentences(table: pd.DataFrame, published: Mapping) -> list[str]:
         else:
             out.append(f"With {r.setting} (everything else as run): {parts}{tail}; the run's settings give "
                        f"{_n(d.abduction_90_N, '{:.0f} N')}, {_n(d.flexion_over_abduction, '{:.2f}')} and "
-                       + (f"{d.rtsa_flexion_change_pct:+.1f} %." if np.isfinite(d.rtsa_flexion_change_pct) else "no RTSA value."))
+                       + (f"{d.rtsa_flexion_change_pct:+.1f} %." if np.isfinite(d.rtsa_flexion_change_pct) else "NA."))
     return out
 
 
