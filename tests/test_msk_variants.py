@@ -10,7 +10,7 @@ import pytest
 
 from conftest import MSK_MODEL as MODEL, ROOT, load_config, msk_trial, round_trip
 from rtsa.msk import targets
-from rtsa.msk.variants import check_settings, variants
+from rtsa.msk.variants import check_settings, solve_variants
 
 CFG = load_config()["msk"]
 ANGLES = {"abd01": [60.0, 89.0, 90.0, 91.0], "flx01": [60.0, 90.0]}   # arm elevation of the exported frames [deg]
@@ -49,7 +49,7 @@ def _solve(geo, tab9, tab10, **solver):
 
 def test_each_variant_is_the_solver_under_its_one_setting(inputs, tmp_path):
     geos, tab9, tab10 = inputs
-    out = variants(geos, tab9, tab10, msk=_msk(), settings=SETTINGS, pair=("rtsa", "flx01"))
+    out = solve_variants(geos, tab9, tab10, msk=_msk(), settings=SETTINGS, pair=("rtsa", "flx01"))
     round_trip(targets.VARIANTS, out, tmp_path)                      # the table is its contract's
     assert out["variant"].tolist() == ["thesis", "default", "table_scaled", "floor", "gh"]
     row = out.set_index("variant")

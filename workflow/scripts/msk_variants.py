@@ -1,5 +1,4 @@
-from rtsa.msk import load_geometry, muscle_parameters, targets
-from rtsa.msk.variants import variants
+from rtsa.msk import load_geometry, muscle_parameters, solve_variants, targets
 from rtsa.runlog import logged
 
 p = snakemake.params
@@ -15,7 +14,7 @@ with logged(snakemake.log[0]) as log:
     pair = tuple(p.pair) if p.pair else None
     if pair:
         geos[pair] = load_geometry(snakemake.input.rtsa[0])
-    out = variants(geos, tab9, targets.TAB10.read(snakemake.input.segments), msk=msk, settings=settings, pair=pair)
+    out = solve_variants(geos, tab9, targets.TAB10.read(snakemake.input.segments), msk=msk, settings=settings, pair=pair)
     targets.VARIANTS.write(out, snakemake.output[0])
     for r in out.itertuples():
         log.info("%s: %.0f N at 90 deg, flexion / abduction %.2f, RTSA flexion %+.1f %% (%.1f s CPU)", r.variant,

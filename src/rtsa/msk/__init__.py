@@ -21,6 +21,7 @@ __all__, __getattr__, __dir__ = public(__name__, {
     "stage": ("MUSCLE_PARAMETER_SOURCES", "X_COLUMN", "feasibility", "force_length_curves", "load_summary",
               "motions_table", "muscle_parameters", "percent_body_weight", "segment_parameters", "solve_load"),
     "opensim_compare": ("comparison_study",),
+    "variants": ("solve_variants",),
     "published": ("FINDING_COLUMNS", "Finding", "LoadText", "REASON_FLEXION", "REASON_QUALITATIVE", "agrees", "approx",
                   "approx_note", "msk_rows"),
 })

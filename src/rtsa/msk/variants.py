@@ -132,7 +132,7 @@ def variant_row(tables: dict, *, trials: Mapping[str, str], pair, angle_column: 
             "max_reserve_fraction": float(max(t["reserve_fraction"].max() for t in solved))}
 
 
-def variants(geometries: Mapping, tab9_by_source: Mapping[str, pd.DataFrame], tab10: pd.DataFrame, *,
+def solve_variants(geometries: Mapping, tab9_by_source: Mapping[str, pd.DataFrame], tab10: pd.DataFrame, *,
              msk: Mapping, settings: Mapping, pair=None) -> pd.DataFrame:
     """One row per variant (the thesis's values first, then the run's settings, then each of
     ``settings``, name -> {key, value}, one setting changed): the three quantities, the frames
