@@ -116,9 +116,24 @@ demo:                            # synthetic demo cohort (used while `data` is e
     ct_noise_hu: 12.0            # SD of the CT's noise [HU]
     # opensim anatomy (docs/geometry.md "Demo anatomy"): the template deformed per shoulder, uniform draws from [min, max]
     size_scale: [1.0, 1.15]      # overall scale of the template humerus (head radius 20.2 mm, 326 mm long) [-]
-    tuberosity_gap_mm: [1.5, 8.0]  # head apex above the top of the greater tuberosity [mm]
+    tuberosity_gap_mm: [0.0, 8.0]  # head apex above the top of the greater tuberosity [mm]
+    spherical_cap: true          # the template's articular cap moved onto its sphere (true: the true head centre is exact; false: the OpenSim head as it is, 0.5 mm rms off its sphere) (docs/geometry.md)
     glenoid_gap_mm: [3.0, 5.0]   # joint gap: head surface to the nearest glenoid point on the CT [mm]
-    neck_cut_depth_mm: [0.0, 4.0]  # resection plane below the articular margin, normal to the neck axis [mm] (opensim; analytic: resection_depth)
+    neck_cut_depth_mm: [0.0, 12.0]  # the surgeon's cut: where it crosses the true neck axis, below the articular margin [mm] (opensim; analytic: resection_depth)
+    cut_angle_deg: 5.0           # the cut's normal: the neck axis turned by up to this in inclination and in version, each uniform [deg] (opensim)
+    head_changes:                # humeral-head changes of the indications, drawn on a share of their shoulders (opensim; src/rtsa/demo/pathology.py, docs/geometry.md)
+      cta:                       # cuff-tear arthropathy: femoralisation, superior collapse (Hamada 5)
+        indications: [CTA]       # sheet indications that may have it
+        share: 0.5               # share of those shoulders drawn with it [-]
+        femoralisation_deg: [50.0, 70.0]  # bone outside the head's sphere within this of the superior pole rounded onto it [deg]
+        collapse_depth_mm: [1.5, 5.0]     # superior head flattened this far inside the sphere [mm]
+        collapse_tilt_deg: [0.0, 20.0]    # that facet's normal: the superior pole tilted this far towards the neck axis [deg]
+      oa:                        # osteoarthritis: marginal osteophyte (Samilson-Prieto grades), flattened head
+        indications: [OA]
+        share: 1.0
+        osteophyte_mm: [2.0, 8.0]         # height of the inferior marginal osteophyte (a fifth of it superiorly) [mm]
+        flattening_mm: [1.0, 3.0]         # articular surface flattened this far inside the sphere [mm]
+        flattening_tilt_deg: [0.0, 20.0]  # that facet's normal: the neck axis tilted this far posteriorly [deg]
     ct_cortical_hu: 1400.0       # HU of the cortical shell [HU]
     ct_cortical_mm: 1.5          # thickness of the cortical shell [mm]
     clavicle_depth_mm: [20.0, 40.0]  # lateral half of the clavicle anterior of the head centre (towards the source) [mm]
@@ -338,6 +353,7 @@ surgery:                         # stage 6: virtual RTSA and the safe zone (thes
 geometry:                        # stage 2: per-shoulder geometry (thesis 4.2.3-4.2.10; docs/geometry.md)
   bone_threshold_hu: 400.0       # bone threshold of the CT segmentation [HU] (thesis 4.2.3)
   mesh_nodes: 10000              # quadric edge collapse target (thesis 10 000)
+  surface_level: half_maximum    # where the CT surface lies between bone and soft tissue: half_maximum (half way from the soft tissue to the local cortical maximum: where bone fills half a voxel) | threshold (at bone_threshold_hu, thesis: outside the bone by a fifth of a voxel) (docs/geometry.md)
   head_band_mm: 25.0             # sphere fit: points within this of the top of the head [mm] (the trimmed method's starting set)
   sphere_method: trimmed         # articular sphere: trimmed (robust: outliers of the band dropped) | band (every band node, thesis)
   sphere_keep_fraction: 0.5      # trimmed, stage 1: least trimmed squares over this fraction of the band [-] (tolerates up to 50 % non-articular nodes)
@@ -356,7 +372,10 @@ geometry:                        # stage 2: per-shoulder geometry (thesis 4.2.3-
   clavicle_refine_step: 0.001    # finer step around the best clavicle ratio [-]; null = no refinement
   postop_magnification: clavicle # postop scale = preop magnification and clavicle ratio | scan
   postop_model: resected         # postop contour vs the model with its head resected (resection_rule) | full
-  resection_rule: articular      # resected model: articular (the head = nodes within articular_tolerance_mm of the sphere; thesis) | margin (plane at the articular margin, normal to the neck axis)
+  resection_rule: fitted         # resected model: fitted (a plane cut whose level and inclination the postoperative fit finds, docs/geometry.md) | articular (the head = nodes within articular_tolerance_mm of the sphere; thesis) | margin (plane at the articular margin, normal to the neck axis)
+  cut_level_range: [-0.5, 1.0]   # fitted: the cut's levels searched, head radii below the head centre (negative: above it) [-]
+  cut_level_step: 0.15           # fitted: step of the level scan [head radii]
+  cut_angle_range_deg: [-20.0, 20.0]  # fitted: the cut normal turned from the estimated neck axis within this, in the plane of the neck and humeral axes (+ = larger neck-shaft angle) [deg]
   resection_offset_mm: 0.0       # margin rule: cut plane this far beyond the articular margin towards the shaft [mm] (negative: towards the head)
   postop_view_window_deg: 30.0   # postop views within this of the preop view (thesis 4.2.2 selection)
   view_selection: joint          # joint (the preop/postop view pair within the window with the larger IoU sum, docs/geometry.md) | preop (thesis: the best preop view, the postop within the window of it)

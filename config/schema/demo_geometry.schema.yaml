@@ -3,7 +3,7 @@ title: demo.geometry
 description: Calibration of the synthetic geometry cohort (thesis 4.2.1, 5.2; docs/geometry.md).
 type: object
 additionalProperties: false
-required: [anatomy, projection, size_scale, tuberosity_gap_mm, glenoid_gap_mm, neck_cut_depth_mm,
+required: [anatomy, projection, size_scale, tuberosity_gap_mm, spherical_cap, glenoid_gap_mm, neck_cut_depth_mm, cut_angle_deg, head_changes,
            ct_noise_hu, ct_cortical_hu, ct_cortical_mm, clavicle_depth_mm, click_spacing_shape,
            collimation_fraction, collimation_medial_mm, sid_mm, centring_sd_mm, centring_fixed_mm, n_patients, n_flagged, flag_indications, indication_counts, n_female_included,
            n_left_included, n_eccentric_included, surgeon_counts_included, n_operators,
@@ -22,8 +22,38 @@ properties:
   projection: {type: string, enum: [orthographic, point_source], description: "Radiograph projection: orthographic = one magnification per film (the thesis's model); point_source = source-image distance, per-film centring, magnification by depth (needs anatomy opensim)."}
   size_scale: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 2, maxItems: 2, description: "opensim: range of the overall scale of the template humerus [-]."}
   tuberosity_gap_mm: {type: array, items: {type: number, minimum: 0}, minItems: 2, maxItems: 2, description: "opensim: range of the height of the head's apex above the greater tuberosity [mm]."}
+  spherical_cap: {type: boolean, description: "opensim: the template's articular cap moved radially onto the sphere it was fitted with, so the true head centre is exact (false: the OpenSim head as it is, about 0.5 mm rms off its sphere)."}
   glenoid_gap_mm: {type: array, items: {type: number, exclusiveMinimum: 1.5}, minItems: 2, maxItems: 2, description: "opensim: range of the joint gap between the head and the glenoid on the CT [mm]."}
-  neck_cut_depth_mm: {type: array, items: {type: number}, minItems: 2, maxItems: 2, description: "opensim: range of the resection plane's depth below the articular margin, normal to the neck axis [mm]."}
+  neck_cut_depth_mm: {type: array, items: {type: number}, minItems: 2, maxItems: 2, description: "opensim: range of the level of the surgeon's cut: where it crosses the true neck axis, below the articular margin [mm]."}
+  cut_angle_deg: {type: number, minimum: 0, maximum: 30, description: "opensim: the cut's normal is the true neck axis turned by up to this in inclination and in version, each uniform in +-this [deg]."}
+  head_changes:
+    type: object
+    additionalProperties: false
+    required: [cta, oa]
+    description: "opensim: humeral-head changes of the indications (src/rtsa/demo/pathology.py, docs/geometry.md), drawn on a share of the shoulders of the listed indications."
+    properties:
+      cta:
+        type: object
+        additionalProperties: false
+        required: [indications, share, femoralisation_deg, collapse_depth_mm, collapse_tilt_deg]
+        description: "Cuff-tear arthropathy: femoralisation (the tuberosity rounded onto the head's sphere) and superior collapse (Hamada grade 5)."
+        properties:
+          indications: {type: array, items: {type: string}, description: "Sheet indications that may have it."}
+          share: {type: number, minimum: 0, maximum: 1, description: "Share of those shoulders drawn with it [-]."}
+          femoralisation_deg: {type: array, items: {type: number, minimum: 0, maximum: 90}, minItems: 2, maxItems: 2, description: "Range: bone outside the sphere within this of the superior pole moved onto it [deg]."}
+          collapse_depth_mm: {type: array, items: {type: number, minimum: 0}, minItems: 2, maxItems: 2, description: "Range: the superior head flattened this far inside the sphere [mm]."}
+          collapse_tilt_deg: {type: array, items: {type: number, minimum: 0, maximum: 90}, minItems: 2, maxItems: 2, description: "Range: the facet's normal, the superior pole tilted towards the neck axis [deg]."}
+      oa:
+        type: object
+        additionalProperties: false
+        required: [indications, share, osteophyte_mm, flattening_mm, flattening_tilt_deg]
+        description: "Osteoarthritis: marginal osteophyte, largest inferiorly (Samilson-Prieto grades by its height), and a flattened articular surface."
+        properties:
+          indications: {type: array, items: {type: string}, description: "Sheet indications that may have it."}
+          share: {type: number, minimum: 0, maximum: 1, description: "Share of those shoulders drawn with it [-]."}
+          osteophyte_mm: {type: array, items: {type: number, minimum: 0}, minItems: 2, maxItems: 2, description: "Range: height of the inferior marginal osteophyte [mm]."}
+          flattening_mm: {type: array, items: {type: number, minimum: 0}, minItems: 2, maxItems: 2, description: "Range: the articular surface flattened this far inside the sphere [mm]."}
+          flattening_tilt_deg: {type: array, items: {type: number, minimum: 0, maximum: 90}, minItems: 2, maxItems: 2, description: "Range: the facet's normal, the neck axis tilted posteriorly [deg]."}
   ct_noise_hu: {type: number, minimum: 0, description: "SD of the CT noise [HU]."}
   ct_cortical_hu: {type: number, exclusiveMinimum: 0, description: "opensim: HU of the cortical shell [HU]."}
   ct_cortical_mm: {type: number, minimum: 0, description: "opensim: thickness of the cortical shell [mm]."}

@@ -128,6 +128,9 @@ RANGES = [  # (key, count, may be empty)
         "shaft_taper", "magnification_range_pct", "postop_ratio_range", "arm_rotation_deg", "abduction_deg",
         "resection_depth", "size_scale", "tuberosity_gap_mm", "glenoid_gap_mm", "neck_cut_depth_mm",
         "clavicle_depth_mm", "collimation_medial_mm", "sid_mm")),
+    *((f"demo.geometry.head_changes.{kind}.{k}", 2, False) for kind, keys in (
+        ("cta", ("femoralisation_deg", "collapse_depth_mm", "collapse_tilt_deg")),
+        ("oa", ("osteophyte_mm", "flattening_mm", "flattening_tilt_deg"))) for k in keys),
     ("magnification.autoread.magnification_range_pct", 2, False),
 ]
 MIN_MAX = [("demo.magnification", "age_min_years", "age_max_years"),

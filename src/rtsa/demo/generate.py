@@ -36,7 +36,7 @@ Random streams (deterministic from ``demo.seed``): [seed, 1] the magnification s
 then per image its pose, date, laterality and clicks), [seed, 1, i] the pixels of image i;
 [seed, 2] the geometry cohort, [seed, 2, k] shoulder k (the analytic anatomy's draws, and those
 the opensim anatomy shares with it), [seed, 2, k, 1] the opensim anatomy's own (anatomy, films,
-cuts). Every function here names the order of its draws; changing it changes every demo file.
+cut level), [seed, 2, k, 2] its head change and the cut's angles (:mod:`rtsa.demo.pathology`). Every function here names the order of its draws; changing it changes every demo file.
 The parts: the cohorts (:mod:`rtsa.demo.cohort`), the anatomies
 (:mod:`rtsa.demo.analytic_anatomy`, :mod:`rtsa.demo.opensim_anatomy`), the implant
 (:mod:`rtsa.demo.implant`), the films (:mod:`rtsa.demo.films`), the clicks
@@ -136,16 +136,18 @@ def _analytic_postop(hum: analytic_anatomy.Humerus, row, poses: films.Poses, cfg
 
 
 def opensim_shoulder(row, cfg: Mapping, rng: np.random.Generator, xrng: np.random.Generator, outdir: Path, seed: int,
-                     mag_range, template: Template) -> dict:
+                     mag_range, template: Template, prng: np.random.Generator) -> dict:
     """Write one shoulder's raw data from the template (opensim anatomy); return its ground-truth record.
 
     ``rng`` draws what the analytic demo draws (CT noise, table height, poses, implant, image
-    noise, clicks) in the same order; ``xrng`` (a separate stream) the anatomy, films, cuts."""
+    noise, clicks) in the same order; ``xrng`` (a separate stream) the anatomy, films, cut level;
+    ``prng`` (a third) the head change of the indication, then the cut's two angles."""
     # here, not at the top: only the opensim anatomy's jobs import trimesh
-    from rtsa.demo import opensim_anatomy
+    from rtsa.demo import opensim_anatomy, pathology
 
     sdir = outdir / "shoulders" / row.shoulder_id
     hum = opensim_anatomy.make_humerus(xrng, cfg, template)
+    hum = pathology.changed_humerus(hum, pathology.draw_change(prng, row.indication, cfg["head_changes"]))
     scale = hum.params["size_scale"]
     gap = float(xrng.uniform(*cfg["glenoid_gap_mm"]))
     glenoid = opensim_anatomy.place_glenoid(template, hum, gap, scale)
@@ -167,9 +169,13 @@ def opensim_shoulder(row, cfg: Mapping, rng: np.random.Generator, xrng: np.rando
     n_lat = np.array([np.cos(b), np.sin(b)])
     d_h = row.true_prolongation_axial_mm * a_post + row.true_prolongation_lateral_mm * n_lat
     head_post = cor_post + d_h
+    # the surgeon's cut: its level along the neck axis below the articular margin, its normal the
+    # neck axis turned by a few degrees (inclination, version); the cut plane n_cut . p = offset
     cut_depth = float(xrng.uniform(*cfg["neck_cut_depth_mm"]))
-    offset = hum.head_radius * hum.cap_cos - cut_depth  # cut plane n . p = offset
-    res_mesh = opensim_anatomy.resected(hum, offset)
+    incl, vers = (float(a) for a in prng.uniform(-1.0, 1.0, 2) * float(cfg["cut_angle_deg"]))
+    n_cut = opensim_anatomy.cut_normal(hum, incl, vers)
+    offset = float(n_cut @ (hum.neck_normal * (hum.head_radius * hum.cap_cos - cut_depth)))
+    res_mesh = opensim_anatomy.resected(hum, offset, n_cut)
     rot_post = pose_matrix(hum, poses.rot_post, poses.abd_post)
     pts_post = res_mesh.vertices @ rot_post.T + np.array([head_post[0], 0.0, head_post[1]])
     hum_post = opensim_anatomy.silhouette_2d(post.image_mm(pts_post), res_mesh)
@@ -215,6 +221,9 @@ def opensim_shoulder(row, cfg: Mapping, rng: np.random.Generator, xrng: np.rando
         "neck_axis_x": hum.neck_normal[0], "neck_axis_y": hum.neck_normal[1], "neck_axis_z": hum.neck_normal[2],
         "humeral_axis_x": hum.axis[0], "humeral_axis_y": hum.axis[1], "humeral_axis_z": hum.axis[2],
         "glenoid_gap_mm": gap, "neck_cut_depth_mm": cut_depth,
+        "cut_inclination_deg": incl, "cut_version_deg": vers,
+        "cut_normal_x": n_cut[0], "cut_normal_y": n_cut[1], "cut_normal_z": n_cut[2],
+        "cut_neck_shaft_angle_deg": opensim_anatomy.neck_angles(n_cut, hum.axis)[0],
         "clavicle_depth_mm": depth_clav, "clavicle_mean_depth_mm": float(d_c),
         "clavicle_cut_preop": bool(cut_pre), "clavicle_cut_postop": bool(cut_post),
         "clavicle_traced_to_lateral_mm": lat_cut,
@@ -285,8 +294,9 @@ def generate_geometry(cfg: Mapping, seed: int, outdir: str | Path, magnification
         if template is None:
             truths.append(analytic_shoulder(row, cfg, srng, outdir, seed, mag_range))
         else:
-            xrng = np.random.default_rng([seed, 2, int(row.shoulder_id[1:]), 1])  # anatomy, films, cuts
-            truths.append(opensim_shoulder(row, cfg, srng, xrng, outdir, seed, mag_range, template))
+            xrng = np.random.default_rng([seed, 2, int(row.shoulder_id[1:]), 1])  # anatomy, films, cut level
+            prng = np.random.default_rng([seed, 2, int(row.shoulder_id[1:]), 2])  # head change, cut angles
+            truths.append(opensim_shoulder(row, cfg, srng, xrng, outdir, seed, mag_range, template, prng))
         base = f"shoulders/{row.shoulder_id}"
         sheet.append({
             "shoulder_id": row.shoulder_id, "patient_id": row.patient_id, "side": row.side, "sex": row.sex,

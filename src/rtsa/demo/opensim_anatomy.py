@@ -348,6 +348,7 @@ class MeshHumerus(HumeralAxis):
     distal_point: np.ndarray  # centroid of the shaft section 15 mm above the crop
     z_crop: float
     params: dict
+    cap_w: np.ndarray | None = None  # weight of the head-cap deformation per vertex of ``full`` (1 on the cap, 0 off it)
 
 
 def neck_angles(n, axis) -> tuple[float, float]:
@@ -381,8 +382,9 @@ def tuberosity_gap(v, w_cap, radius) -> float:
 
 
 def deform(t: Template, *, scale: float, head_radius: float, neck_shaft_angle: float, retroversion: float,
-           tuberosity_gap_mm: float, ct_length_mm: float) -> MeshHumerus:
-    """The template deformed to the requested size and head (module doc), cut for the CT."""
+           tuberosity_gap_mm: float, ct_length_mm: float, spherical_cap: bool = False) -> MeshHumerus:
+    """The template deformed to the requested size and head (module doc), cut for the CT; with
+    ``spherical_cap`` the articular cap is moved radially onto the true sphere (weight ``w``)."""
     v = t.vertices * scale
     r_s = t.head_radius * scale
     z_crop = head_radius - ct_length_mm
@@ -401,6 +403,9 @@ def deform(t: Template, *, scale: float, head_radius: float, neck_shaft_angle: f
         v = v.copy()
         v[moving] = np.einsum("kij,kj->ki", rots, v[moving])
     v = v * (1.0 + w * (head_radius / r_s - 1.0))[:, None]
+    if spherical_cap:  # the template's cap onto the sphere it was fitted with (module doc)
+        d = np.linalg.norm(v, axis=1)
+        v = v * (1.0 + w * (head_radius / d - 1.0))[:, None]
     # greater tuberosity: raise (or lower) a smooth bump to the requested gap below the apex
     gt = t.gt_apex * scale
     w_gt = np.exp(-np.sum((v - gt) ** 2, axis=1) / (2 * (GT_SIGMA * head_radius) ** 2)) * (w == 0)
@@ -424,7 +429,7 @@ def deform(t: Template, *, scale: float, head_radius: float, neck_shaft_angle: f
     params = {"head_radius_mm": head_radius, "neck_shaft_angle_deg": nsa, "retroversion_deg": retro,
               "size_scale": scale, "tuberosity_gap_mm": tuberosity_gap(v, w, head_radius),
               "tuberosity_raise_mm": delta}
-    return MeshHumerus(mesh, full, np.zeros(3), head_radius, n_new, t.cap_cos, distal, z_crop, params)
+    return MeshHumerus(mesh, full, np.zeros(3), head_radius, n_new, t.cap_cos, distal, z_crop, params, w)
 
 
 def make_humerus(rng: np.random.Generator, cfg: Mapping, t: Template) -> MeshHumerus:
@@ -435,13 +440,29 @@ def make_humerus(rng: np.random.Generator, cfg: Mapping, t: Template) -> MeshHum
     retro = rng.uniform(*cfg["retroversion_deg"])
     gap = rng.uniform(*cfg["tuberosity_gap_mm"])
     return deform(t, scale=scale, head_radius=radius, neck_shaft_angle=nsa, retroversion=retro,
-                  tuberosity_gap_mm=gap, ct_length_mm=float(cfg["ct_length_mm"]))
+                  tuberosity_gap_mm=gap, ct_length_mm=float(cfg["ct_length_mm"]),
+                  spherical_cap=bool(cfg["spherical_cap"]))
 
 
-def resected(hum: MeshHumerus, offset_mm: float) -> trimesh.Trimesh:
-    """The humerus with the head removed by the plane n . p = offset_mm (keep n . p <= offset)."""
-    n = hum.neck_normal
+def resected(hum: MeshHumerus, offset_mm: float, normal=None) -> trimesh.Trimesh:
+    """The humerus with the head removed by the plane n . p = offset_mm (keep n . p <= offset);
+    n: ``normal`` (unit), default the true neck axis."""
+    n = hum.neck_normal if normal is None else np.asarray(normal, float) / np.linalg.norm(normal)
     return cut_and_cap(hum.mesh, -n, n * offset_mm)
+
+
+def cut_normal(hum: MeshHumerus, inclination_deg: float, version_deg: float) -> np.ndarray:
+    """The surgeon's cut normal: the true neck axis turned by ``inclination_deg`` in the plane of the
+    neck and humeral axes (+ = away from the distal humeral axis: the cut's neck-shaft angle larger)
+    and then by ``version_deg`` about the humeral axis (+ = more retroversion, as :func:`neck_angles`)."""
+    a = hum.axis / np.linalg.norm(hum.axis)
+    n = hum.neck_normal
+    k = np.cross(a, n)
+    n1 = _rot(k / np.linalg.norm(k), np.radians(inclination_deg))[0] @ n  # about a x n: away from a
+    med = np.array([-1.0, 0, 0]) - (np.array([-1.0, 0, 0]) @ a) * a
+    sign = 1.0 if np.cross(a, med) @ np.array([0, -1.0, 0]) >= 0 else -1.0  # posterior = sign * a x medial
+    n2 = _rot(sign * a, np.radians(version_deg))[0] @ n1
+    return n2 / np.linalg.norm(n2)
 
 
 def place_glenoid(t: Template, hum: MeshHumerus, gap_mm: float, scale: float) -> trimesh.Trimesh:

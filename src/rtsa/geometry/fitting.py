@@ -163,10 +163,10 @@ def _through_shared_scans(function):
     return cached
 
 
-def _outline_id(cache: dict, coords: np.ndarray, mask=None) -> int:
-    """A small number for an outline (and mask) in ``cache`` (the bytes are kept once)."""
+def _outline_id(cache: dict, coords: np.ndarray, mask=None, clip=None) -> int:
+    """A small number for an outline (and mask or clip region) in ``cache`` (the bytes are kept once)."""
     b = np.ascontiguousarray(coords, float)
-    key = (b.shape, b.tobytes(), None if mask is None else mask.wkb)
+    key = (b.shape, b.tobytes(), None if mask is None else mask.wkb, None if clip is None else clip.wkb)
     return cache["outlines"].setdefault(key, len(cache["outlines"]))
 
 
@@ -179,7 +179,7 @@ class _Fitter:
         self.cache = _SHARED[-1] if _SHARED else None
         if self.cache is not None:
             self.mv_id = _outline_id(self.cache, mv.coords)
-            self.tg_ids = [_outline_id(self.cache, t.coords, t.mask) for t in targets]
+            self.tg_ids = [_outline_id(self.cache, t.coords, t.mask, t.clip) for t in targets]
 
     def __call__(self, v: int, scale: float, starts, **kw) -> Fit:
         return self.many([(v, scale, starts, kw)])[0]
@@ -229,15 +229,16 @@ def magnification_values(lo: float, hi: float, step: float) -> np.ndarray:
 @_through_shared_scans
 def scan_humerus(contour_mm: np.ndarray, hulls: list[np.ndarray], angles_deg, magnifications_pct,
                  *, search: str, keep_views: int, min_iou: float,
-                 coarse_maxiter: int = 60, xatol: float = 0.01, mask=None, views=None) -> ScanResult:
+                 coarse_maxiter: int = 60, xatol: float = 0.01, mask=None, views=None, clip=None) -> ScanResult:
     """Best view, magnification and pose of one radiograph's humerus contour.
 
     ``mask`` (a shapely geometry in the model frame) is left out of both areas; the
-    postoperative fit masks the projected head, which the resection removed. ``views``
+    postoperative fit masks the projected head, which the resection removed. ``clip`` (a shapely
+    geometry holding every hull): only the contour's part inside it is compared. ``views``
     (indices) restricts the scan to those views (default: all).
     """
     mv = Moving(contour_mm)
-    targets = [Target(h, mask) for h in hulls]
+    targets = [Target(h, mask, clip) for h in hulls]
     fit_view = _Fitter(mv, targets)
     mags = np.asarray(magnifications_pct, float)
     scales = 1.0 / (1.0 + mags / 100.0)

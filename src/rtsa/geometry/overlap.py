@@ -120,6 +120,7 @@ class Target:
 
     coords: np.ndarray
     mask: object = None  # a region (shapely) left out of both areas, fixed in this frame
+    clip: object = None  # a region (shapely) holding the target: only the outline's part in it counts
     polygon: object = field(init=False)
     area: float = field(init=False)
     centroid: np.ndarray = field(init=False)
@@ -134,6 +135,10 @@ class Target:
             self.outside = shapely.difference(self.polygon, self.mask)
             self.outside_area = float(self.outside.area)
             shapely.prepare(self.outside)
+        if self.clip is not None and self.mask is not None:
+            raise ValueError("a target has a mask or a clip region, not both")
+        if self.clip is not None:
+            shapely.prepare(self.clip)
         shapely.prepare(self.polygon)
 
 
@@ -158,7 +163,9 @@ class Moving:
         poly = _polygon(q)
         area = scale * scale * self.area
         inter = _area(_intersection(poly, target.polygon))
-        if target.outside is None:
+        if target.clip is not None:  # the outline's part in the clip region against the target (inside it)
+            union = _area(_intersection(poly, target.clip)) + target.area - inter
+        elif target.outside is None:
             union = area + target.area - inter
         else:  # target area inside the mask that the outline does not cover is not counted
             union = area + target.outside_area - _area(_intersection(poly, target.outside))
@@ -170,7 +177,15 @@ class Moving:
         scaled = scale * self.centred
         area = scale * scale * self.area
         tpoly, tarea, outside = target.polygon, target.area, target.outside
-        if outside is None:
+        if target.clip is not None:
+            clip = target.clip
+
+            def f(x) -> float:
+                poly = _polygon(scaled @ _rot(x[2]).T + x[:2])
+                inter = _area(_intersection(poly, tpoly))
+                union = _area(_intersection(poly, clip)) + tarea - inter
+                return 1.0 - (float(inter / union) if union > 0 else 0.0)
+        elif outside is None:
             def f(x) -> float:
                 inter = _area(_intersection(_polygon(scaled @ _rot(x[2]).T + x[:2]), tpoly))
                 union = area + tarea - inter
@@ -234,7 +249,15 @@ class Moving:
         s = np.asarray(scales, float)
         area = s * s * self.area
         masked = [k for k, t in enumerate(targets) if t.outside is not None]
-        if masked:
+        clipped = [k for k, t in enumerate(targets) if t.clip is not None]
+        if clipped:
+            union = area + np.array([t.area for t in targets]) - inter
+            part = _area(_intersection(polys[clipped], np.array([targets[k].clip for k in clipped], dtype=object)))
+            union[clipped] = part + np.array([targets[k].area for k in clipped]) - inter[clipped]
+            if masked:
+                out = _area(_intersection(polys[masked], np.array([targets[k].outside for k in masked], dtype=object)))
+                union[masked] = area[masked] + np.array([targets[k].outside_area for k in masked]) - out
+        elif masked:
             union = area + np.array([t.area for t in targets])
             union -= inter
             out = _area(_intersection(polys[masked], np.array([targets[k].outside for k in masked], dtype=object)))

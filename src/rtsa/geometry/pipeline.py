@@ -59,9 +59,11 @@ def read_shoulder_sheet(path) -> pd.DataFrame:
     return df
 
 
-def load_humerus(path, *, threshold_hu: float, n_nodes: int | None, stl_orientation: str, ct_series: str = ""):
+def load_humerus(path, *, threshold_hu: float, n_nodes: int | None, stl_orientation: str, ct_series: str = "",
+                 surface: str = "threshold"):
     """A CT series folder -> humerus mesh; an ``.stl`` file is checked (closed, head at +z:
     :mod:`rtsa.geometry.stl`) and decimated. ``threshold_hu``: config geometry.bone_threshold_hu;
+    ``surface``: geometry.surface_level (:mod:`rtsa.geometry.mesh`; the stage passes it);
     ``n_nodes``: geometry.mesh_nodes (None: as given); ``stl_orientation``: geometry.stl_orientation;
     ``ct_series``: the sheet's
     ``ct_series`` cell, the series of a folder with several (:func:`rtsa.io.ct.select_series`;
@@ -76,7 +78,7 @@ def load_humerus(path, *, threshold_hu: float, n_nodes: int | None, stl_orientat
         if n_nodes is not None and len(mesh.vertices) > n_nodes:
             mesh = decimate(mesh, n_nodes)
         return mesh
-    return ct_to_mesh(read_ct_series(path, series=ct_series), threshold_hu, n_nodes)
+    return ct_to_mesh(read_ct_series(path, series=ct_series), threshold_hu, n_nodes, surface=surface)
 
 
 def ct_series_of(row) -> str:
@@ -140,7 +142,8 @@ def load_shoulder(row: dict, root, settings: GeometrySettings, *, threshold_hu: 
     root = Path(root)
     kw = radiograph_kwargs(row, radiograph_kw, settings)
     mesh = load_humerus(root / row["ct"], threshold_hu=threshold_hu, n_nodes=settings.mesh_nodes,
-                        stl_orientation=settings.stl_orientation, ct_series=ct_series_of(row))
+                        stl_orientation=settings.stl_orientation, ct_series=ct_series_of(row),
+                        surface=settings.surface_level)
     pre = load_radiograph(root / row["preop_radiograph"], root / row["preop_segmentation"], postop=False,
                           min_contour_points=settings.min_contour_points, **kw)
     post = None
@@ -234,6 +237,48 @@ def validation_table(cohort: pd.DataFrame, truth: pd.DataFrame) -> pd.DataFrame:
                      ("mean_abs", lambda x: x.abs().mean()), ("max_abs", lambda x: x.abs().max())):
         summary.append({"shoulder_id": f"summary_{name}", **{c: fn(df[c]) for c in err}})
     return pd.concat([df, pd.DataFrame(summary)], ignore_index=True)
+
+
+VALIDATION_COMPONENTS = ("cor_medial_mm", "cor_inferior_mm", "prolongation_axial_mm", "prolongation_lateral_mm")
+
+
+def validation_by_condition(validation: pd.DataFrame, truth: pd.DataFrame, groups: dict) -> pd.DataFrame:
+    """The per-shoulder errors of :func:`validation_table` grouped by the demo's conditions: for each
+    ``groups`` entry (a ground-truth column and its bin edges, or ``None`` for a column of
+    categories) and each of its groups, the number of shoulders and per component the mean error
+    (bias), the mean absolute error and the largest absolute error; first the row of all shoulders.
+    A bin is [low, high) (the last one holds its upper edge)."""
+    per = validation[~validation["shoulder_id"].astype(str).str.startswith("summary_")]
+    t = truth.set_index("shoulder_id")
+    rows = []
+
+    def row(condition, group, sel):
+        out = {"condition": condition, "group": group, "n": int(len(sel))}
+        for c in VALIDATION_COMPONENTS:
+            e = sel[f"{c}_error"].astype(float)
+            out[f"{c}_bias"] = float(e.mean()) if len(e) else np.nan
+            out[f"{c}_mae"] = float(e.abs().mean()) if len(e) else np.nan
+            out[f"{c}_max_abs"] = float(e.abs().max()) if len(e) else np.nan
+        return out
+
+    rows.append(row("all", "all", per))
+    for column, edges in groups.items():
+        if column not in t.columns:
+            raise ValueError(f"validation group {column!r} is not a column of the ground truth")
+        values = t.loc[per["shoulder_id"], column].to_numpy()
+        if edges is None:
+            for g in sorted(pd.unique(values).astype(str)):
+                rows.append(row(column, g, per[values.astype(str) == g]))
+            continue
+        e = [float(x) for x in edges]
+        for k, (lo, hi) in enumerate(zip(e[:-1], e[1:])):
+            last = k == len(e) - 2
+            sel = (values >= lo) & ((values <= hi) if last else (values < hi))
+            rows.append(row(column, f"{lo:g}-{hi:g}", per[sel]))
+        outside = (values < e[0]) | (values > e[-1])
+        if outside.any():
+            rows.append(row(column, f"outside {e[0]:g}-{e[-1]:g}", per[outside]))
+    return pd.DataFrame(rows)
 
 
 def magnification_range_from_statistics(path) -> tuple[float, float]:

@@ -33,6 +33,7 @@ import shapely
 from rtsa.errors import InputDataError
 from rtsa.geometry.fitting import (ClavicleResult, ScanResult, fit_clavicle, magnification_values, scan_humerus,
                                    shared_fits)
+from rtsa.geometry.cut import CutFamily, articular_patch, neck_axis, refit_cut, scan_cut
 from rtsa.geometry.implant import intersect, midline, offset_inferior
 from rtsa.geometry.mesh import decimate
 from rtsa.geometry.overlap import Pose, check_contour
@@ -63,7 +64,10 @@ class GeometrySettings:
     postop_magnification: str  # "clavicle" (M_pre and the ratio) | "scan" (independent)
     postop_head_mask: float = 0.0  # not a config key: postop fit ignores the projected head disc of this x radius (0: off)
     postop_model: str  # postop fit against the model "full" | "resected" (head removed, resection_rule)
-    resection_rule: str  # "margin" (plane at the articular margin) | "articular" (nodes near the sphere, thesis)
+    resection_rule: str  # "fitted" (the cut's level and inclination fitted) | "margin" (plane at the articular margin) | "articular" (nodes near the sphere, thesis)
+    cut_level_range: tuple[float, float]  # fitted: levels of the cut searched, head radii below the centre
+    cut_level_step: float  # fitted: step of the level scan [head radii]
+    cut_angle_range_deg: tuple[float, float]  # fitted: the cut normal's turn from the estimated neck axis [deg]
     resection_offset_mm: float  # margin rule: the plane this far beyond the margin towards the shaft [mm]
     articular_tolerance_mm: float  # vertices this close to the fitted sphere are articular surface
     model_resection_depth: float | None  # articular rule: optional cut normal to the neck axis, x head radius below the centre
@@ -80,6 +84,7 @@ class GeometrySettings:
     sphere_max_iterations: int  # trimmed: fits per stage at most
     distal_band_mm: tuple[float, float]
     mesh_nodes: int | None  # decimation of the given mesh (None: as given)
+    surface_level: str  # CT surface: "half_maximum" (half way to the local cortex) | "threshold" (at the bone threshold, thesis)
     eccentric_offset_mm: float
     min_axis_angle_deg: float
     search: str  # "pruned" | "exhaustive"
@@ -133,48 +138,40 @@ class Resection:
     neck_axis: np.ndarray | None  # unit vector from the head centre towards the articular surface
     plane_mm: float | None  # the cut plane: nodes with (v - c).n >= plane_mm are removed
     n_articular: int
+    fitted: dict | None = None  # fitted rule: the cut the postoperative fit found (rtsa.geometry.cut.CutFit.as_dict)
 
     def as_dict(self) -> dict:
         return {"rule": self.rule, "n_nodes_kept": int(self.keep.sum()), "n_articular": self.n_articular,
-                "neck_axis": None if self.neck_axis is None else self.neck_axis.tolist(), "plane_mm": self.plane_mm}
+                "neck_axis": None if self.neck_axis is None else self.neck_axis.tolist(), "plane_mm": self.plane_mm,
+                "fitted": self.fitted}
 
 
 def _articular_surface(verts: np.ndarray, axis, s: GeometrySettings, normals, edges) -> np.ndarray:
-    """Nodes of the whole model on the articular surface: within a tolerance of the fitted
-    sphere - the trimmed fit's own inlier threshold (``sphere_trim_k`` robust SDs of its
-    residuals), or ``articular_tolerance_mm`` for the band fit - with the normal within
-    ``sphere_normal_max_deg`` of the radial direction (when normals are given), and - with the
-    mesh edges - the connected patch of such nodes that holds most of the nodes the sphere was
-    fitted to."""
-    c, r = axis.sphere.centre, axis.sphere.radius
-    rel = verts - c
-    dist = np.linalg.norm(rel, axis=1)
+    """Nodes of the whole model on the articular surface (:func:`rtsa.geometry.cut.articular_patch`):
+    within the trimmed fit's own inlier threshold (``sphere_trim_k`` robust SDs of its residuals) of
+    the fitted sphere, or ``articular_tolerance_mm`` for the band fit, with the normal within
+    ``sphere_normal_max_deg`` of the radial direction, the connected patch that holds most of the
+    nodes the sphere was fitted to."""
     tol = axis.sphere.inlier_tol_mm if axis.sphere.inlier_tol_mm is not None else s.articular_tolerance_mm
-    art = np.abs(dist - r) <= tol
-    if normals is not None and s.sphere_normal_max_deg is not None:
-        nrm = np.asarray(normals, float)
-        cos = np.einsum("ij,ij->i", nrm, rel) / np.maximum(np.linalg.norm(nrm, axis=1) * dist, 1e-12)
-        art &= cos >= np.cos(np.radians(s.sphere_normal_max_deg))
-    if edges is not None and art.sum() >= 3:
-        from scipy.sparse import coo_matrix
-        from scipy.sparse.csgraph import connected_components
+    return articular_patch(verts, axis.sphere.centre, axis.sphere.radius, tol, normals=normals,
+                           normal_max_deg=s.sphere_normal_max_deg, edges=edges, seeds=axis.articular)
 
-        e = np.asarray(edges)
-        e = e[art[e[:, 0]] & art[e[:, 1]]]
-        g = coo_matrix((np.ones(len(e)), (e[:, 0], e[:, 1])), shape=(len(verts), len(verts)))
-        _, lab = connected_components(g, directed=False)
-        seeds = art if axis.articular is None else (art & axis.articular)
-        if not seeds.any():
-            seeds = art
-        best = np.bincount(lab[seeds]).argmax()
-        art &= lab == best
-    return art
+
+def cut_family(verts: np.ndarray, axis, s: GeometrySettings, *, normals, edges) -> CutFamily:
+    """The family of neck cuts of the ``fitted`` rule (:mod:`rtsa.geometry.cut`): oriented by the
+    articular margin's axis, bounded by ``cut_level_range`` and ``cut_angle_range_deg``."""
+    patch = _articular_surface(verts, axis, s, normals, edges)
+    if patch.sum() < 10:
+        raise ValueError("no articular surface near the fitted sphere: the neck cannot be found")
+    n0 = neck_axis(verts, edges, axis.sphere.centre, patch)
+    return CutFamily(verts, edges, axis.sphere.centre, axis.sphere.radius, axis.direction, n0,
+                     tuple(s.cut_level_range), tuple(s.cut_angle_range_deg))
 
 
 def resection(verts: np.ndarray, axis, s: GeometrySettings, *, normals=None, edges=None) -> Resection:
     """The model nodes that remain after a resection of the head (config ``resection_rule``).
 
-    ``margin`` (default): the articular surface (:func:`_articular_surface`) estimates the neck
+    ``margin``: the articular surface (:func:`_articular_surface`) estimates the neck
     axis n (its mean direction from the head centre c) and the articular margin (its node
     lowest along n, at height h = min (v - c).n); every node with (v - c).n >= h -
     ``resection_offset_mm`` is removed: a plane cut at the anatomical neck, normal to the neck
@@ -183,10 +180,19 @@ def resection(verts: np.ndarray, axis, s: GeometrySettings, *, normals=None, edg
     ``articular`` (thesis): the nodes within ``articular_tolerance_mm`` of the sphere are
     removed; with ``model_resection_depth`` d, every node with (v - c).n > -d R instead, n from
     those nodes.
+
+    ``fitted`` (default): the plane the postoperative fit starts from, normal to the articular
+    margin's axis in the middle of ``cut_level_range`` (:func:`cut_family`); the fit itself finds
+    the cut (:func:`_fit_postop`).
     """
     c, r = axis.sphere.centre, axis.sphere.radius
     rel = verts - c
-    if s.resection_rule == "margin":
+    if s.resection_rule == "fitted":  # the plane the fit starts from (rtsa.geometry.cut)
+        fam = cut_family(verts, axis, s, normals=normals, edges=edges)
+        start = fam.middle()
+        keep = fam.kept_nodes(verts, start)
+        out = Resection(keep, "fitted", fam.neck, -start.level_mm, 0)
+    elif s.resection_rule == "margin":
         art = _articular_surface(verts, axis, s, normals, edges)
         if art.sum() < 3:
             raise ValueError("no articular surface near the fitted sphere: the head cannot be resected")
@@ -207,7 +213,7 @@ def resection(verts: np.ndarray, axis, s: GeometrySettings, *, normals=None, edg
             keep = rel @ n <= plane
         out = Resection(keep, "articular", n, plane, int(art.sum()))
     else:
-        raise ValueError(f"resection_rule must be 'margin' or 'articular', got {s.resection_rule!r}")
+        raise ValueError(f"resection_rule must be 'fitted', 'margin' or 'articular', got {s.resection_rule!r}")
     if keep.sum() < 10:
         raise ValueError("the resected model has fewer than 10 nodes")
     return out
@@ -294,6 +300,7 @@ class HumerusModel:
     angles: np.ndarray  # view angles, deg
     views: list[View]
     hulls: list[np.ndarray]  # the views' convex hulls (model frame)
+    family: CutFamily | None = None  # resection_rule fitted: the family of neck cuts (cut_family)
 
 
 def humerus_model(mesh, s: GeometrySettings) -> HumerusModel:
@@ -308,7 +315,10 @@ def humerus_model(mesh, s: GeometrySettings) -> HumerusModel:
     axis = humerus_axis(verts, s.head_band_mm, tuple(s.distal_band_mm), method=sphere_method(s), normals=normals)
     angles = view_angles(s.rotation_increment_deg)
     views = view_hulls(verts, axis, s.rotation_increment_deg)
-    return HumerusModel(mesh, verts, normals, axis, angles, views, [v.hull for v in views])
+    family = None
+    if s.postop_model == "resected" and s.resection_rule in ("fitted", "shaft"):
+        family = cut_family(verts, axis, s, normals=normals, edges=mesh.edges_unique)
+    return HumerusModel(mesh, verts, normals, axis, angles, views, [v.hull for v in views], family)
 
 
 
@@ -396,7 +406,8 @@ def _fit_postop(postop: RadiographInput, model: HumerusModel, pre_fit: ScanResul
                 s: GeometrySettings, post_hulls=None, window="preop") -> tuple[ScanResult, list[np.ndarray], Resection | None]:
     """Postoperative humerus fit (4.2.7): against the resected (or full) model's views, within
     ``postop_view_window_deg`` of the preoperative view (``window`` "preop"; or the given view
-    indices; None: every view), with the projected head masked if set.
+    indices; None: every view), with the projected head masked if set. With ``resection_rule:
+    fitted`` and no ``post_hulls`` given, the cut is fitted too (:func:`_fit_postop_cut`).
 
     Returns the fit, the model views it was fitted against and the resection (None: full model,
     or hulls given)."""
@@ -405,11 +416,70 @@ def _fit_postop(postop: RadiographInput, model: HumerusModel, pre_fit: ScanResul
     if isinstance(window, str) and window == "preop":
         window = _window(model, pre_fit.angle_deg, s)
     res = None
+    contour = _outline(postop.humerus, s)
     if post_hulls is None:
+        if s.postop_model == "resected" and s.resection_rule == "fitted":
+            return _fit_postop_cut(contour, model, m_post, s, window, mask)
+        if s.postop_model == "resected" and s.resection_rule == "shaft":
+            return _fit_postop_shaft(postop, contour, model, m_post, s, window)
         post_hulls, res = _postop_hulls(model, s)
-    post_fit = scan_humerus(_outline(postop.humerus, s), post_hulls, model.angles, m_post, search=s.search,
+    post_fit = scan_humerus(contour, post_hulls, model.angles, m_post, search=s.search,
                             keep_views=s.keep_views, min_iou=s.min_iou_humerus, mask=mask, views=window)
     return post_fit, post_hulls, res
+
+
+SHAFT_MARGIN_MM = 2.0
+
+
+def _fit_postop_shaft(postop, contour, model: HumerusModel, m_post, s: GeometrySettings, window):
+    """EXPERIMENT: the postoperative fit on the part no plausible cut touches."""
+    fam = model.family
+    y_m = fam.untouched_from() + SHAFT_MARGIN_MM
+    pts = fam.beyond(y_m)
+    from scipy.spatial import ConvexHull as _CH
+    cand = pts[_CH(pts).vertices]
+    hulls = []
+    for a in model.angles:
+        p = fam.project(cand, a)
+        hulls.append(p[_CH(p).vertices])
+    clip = shapely.box(-1e4, y_m, 1e4, 1e4)
+    raw = postop.humerus if s.contour_outline == "segmented" or getattr(s, "_shaft_raw", True) else contour
+    post_fit = scan_humerus(raw, hulls, model.angles, m_post, search=s.search, keep_views=s.keep_views,
+                            min_iou=s.min_iou_humerus, views=window, clip=clip)
+    res = Resection(fam.kept_nodes(model.verts, fam.middle()), "shaft", fam.neck, y_m, 0, {"untouched_from_mm": y_m})
+    return post_fit, hulls, res
+
+
+def _fit_postop_cut(contour: np.ndarray, model: HumerusModel, m_post, s: GeometrySettings, window, mask):
+    """The postoperative fit with the cut fitted (:func:`rtsa.geometry.cut.scan_cut`: views and cut
+    levels searched together, then level and inclination polished), at each scanned postoperative
+    magnification; the best is kept."""
+    fam = model.family
+    if fam is None:
+        raise ValueError("resection_rule fitted needs the model's family of cuts (humerus_model with these settings)")
+    if mask is not None:
+        raise ValueError("postop_head_mask is not used with resection_rule fitted (the cut removes the head)")
+    best = None
+    for m in np.atleast_1d(m_post):
+        sc = scan_cut(contour, fam, model.angles, 1.0 / (1.0 + float(m) / 100.0), level_step=s.cut_level_step,
+                      views=window, keep_views=CUT_KEEP_VIEWS)
+        if best is None or sc.cut_fit.fit.iou > best[1].cut_fit.fit.iou:
+            best = (float(m), sc)
+    return _cut_result(model, s, *best)
+
+
+def _cut_result(model: HumerusModel, s: GeometrySettings, m: float, sc):
+    """(postoperative fit, the model's views so cut, resection) of a cut scan at magnification ``m``."""
+    fam = model.family
+    cf = sc.cut_fit
+    hulls = fam.view_hulls(cf.cut, s.rotation_increment_deg)
+    post_fit = ScanResult(sc.view_index, float(model.angles[sc.view_index]), m, cf.fit,
+                          bool(cf.fit.converged and cf.fit.iou >= s.min_iou_humerus), sc.n_fits, sc.per_view_iou)
+    res = Resection(fam.kept_nodes(model.verts, cf.cut), "fitted", fam.neck, -cf.cut.level_mm, 0, cf.as_dict(fam))
+    return post_fit, hulls, res
+
+
+CUT_KEEP_VIEWS = 4  # regions of views kept after the coarse pass of the cut scan (rtsa.geometry.cut.scan_cut)
 
 
 def _fit_humerus_pair(preop: RadiographInput, postop: RadiographInput, model: HumerusModel, mags: np.ndarray,
@@ -433,8 +503,14 @@ def _fit_humerus_pair(preop: RadiographInput, postop: RadiographInput, model: Hu
     alternative pair considered or None)."""
     pre_fit = fit_preop(preop, model, mags, s)
     m_post = _postop_magnifications(pre_fit, cl, mags, s)
-    post_hulls, res = _postop_hulls(model, s)
-    post_fit, _, _ = _fit_postop(postop, model, pre_fit, m_post, s, post_hulls=post_hulls)
+    fitted_cut = s.postop_model == "resected" and s.resection_rule in ("fitted", "shaft")
+    if fitted_cut and s.view_selection == "joint" and not s.virtual_surgery:
+        return _fit_pair_with_cut(preop, postop, model, mags, cl, s, pre_fit, m_post)
+    if fitted_cut:  # the cut is fitted within the window of the preoperative view (_fit_postop_cut)
+        post_fit, post_hulls, res = _fit_postop(postop, model, pre_fit, m_post, s)
+    else:
+        post_hulls, res = _postop_hulls(model, s)
+        post_fit, _, _ = _fit_postop(postop, model, pre_fit, m_post, s, post_hulls=post_hulls)
     if s.view_selection == "preop" or s.virtual_surgery:
         return pre_fit, post_fit, m_post, post_hulls, res, None
     if s.view_selection != "joint":
@@ -445,14 +521,60 @@ def _fit_humerus_pair(preop: RadiographInput, postop: RadiographInput, model: Hu
         return pre_fit, post_fit, m_post, post_hulls, res, None
     pre_alt = fit_preop(preop, model, mags, s, views=near)
     m_alt = _postop_magnifications(pre_alt, cl, mags, s)
-    post_alt, _, _ = _fit_postop(postop, model, pre_alt, m_alt, s, post_hulls=post_hulls)
+    if fitted_cut:  # the other pair's views: its own cut
+        post_alt, hulls_alt, res_alt = _fit_postop(postop, model, pre_alt, m_alt, s)
+    else:
+        (post_alt, _, _), hulls_alt, res_alt = _fit_postop(postop, model, pre_alt, m_alt, s, post_hulls=post_hulls), \
+            post_hulls, res
     thesis = {"preop_view_deg": pre_fit.angle_deg, "postop_view_deg": post_fit.angle_deg,
               "iou_sum": pre_fit.fit.iou + post_fit.fit.iou}
     alt = {"preop_view_deg": pre_alt.angle_deg, "postop_view_deg": post_alt.angle_deg,
            "iou_sum": pre_alt.fit.iou + post_alt.fit.iou}
+    if fitted_cut:
+        thesis["cut"], alt["cut"] = res.fitted, res_alt.fitted
     if alt["iou_sum"] > thesis["iou_sum"]:
-        return pre_alt, post_alt, m_alt, post_hulls, res, {"kept": "joint", "thesis": thesis, "joint": alt}
+        return pre_alt, post_alt, m_alt, hulls_alt, res_alt, {"kept": "joint", "thesis": thesis, "joint": alt}
     return pre_fit, post_fit, m_post, post_hulls, res, {"kept": "thesis", "thesis": thesis, "joint": alt}
+
+
+def _fit_pair_with_cut(preop, postop, model: HumerusModel, mags, cl: ClavicleResult, s: GeometrySettings, pre_fit,
+                       m_post):
+    """``view_selection: joint`` with the cut fitted (:func:`_fit_humerus_pair`): the postoperative
+    contour, whose cut makes its outline depend on the arm's rotation more than the whole
+    humerus's does, is fitted with its cut over every view first. When its view lies within the
+    window of the preoperative view, that is the pair; otherwise the preoperative fit is repeated
+    within the window of the postoperative view, and the postoperative fit is polished at the
+    magnification that follows from it (its view and cut refined, :func:`rtsa.geometry.cut.refit_cut`)."""
+    free, free_hulls, free_res = _fit_postop(postop, model, pre_fit, m_post, s, window=None)
+    near = _window(model, free.angle_deg, s)
+    if near is None or pre_fit.view_index in set(near.tolist()):
+        return pre_fit, free, m_post, free_hulls, free_res, None
+    pre_alt = fit_preop(preop, model, mags, s, views=near)
+    m_alt = _postop_magnifications(pre_alt, cl, mags, s)
+    if np.allclose(np.atleast_1d(m_alt), np.atleast_1d(m_post)):
+        post_alt, hulls_alt, res_alt = free, free_hulls, free_res
+    else:
+        post_alt, hulls_alt, res_alt = _refit_postop_cut(postop, model, free, free_res, m_alt, s)
+    pairs = {"kept": "postop_first",
+             "thesis": {"preop_view_deg": pre_fit.angle_deg, "iou_preop": pre_fit.fit.iou},
+             "joint": {"preop_view_deg": pre_alt.angle_deg, "postop_view_deg": post_alt.angle_deg,
+                       "iou_sum": pre_alt.fit.iou + post_alt.fit.iou, "cut": res_alt.fitted}}
+    return pre_alt, post_alt, m_alt, hulls_alt, res_alt, pairs
+
+
+def _refit_postop_cut(postop, model: HumerusModel, fit: ScanResult, res: Resection, m_post, s: GeometrySettings):
+    """The postoperative fit with its cut (``fit``, ``res``) at other magnifications: level and
+    inclination polished at its view and its neighbours (:func:`rtsa.geometry.cut.refit_cut`)."""
+    fam = model.family
+    contour = _outline(postop.humerus, s)
+    cut = fam.cut(-res.plane_mm, res.fitted["angle_deg"])
+    best = None
+    for m in np.atleast_1d(m_post):
+        sc = refit_cut(contour, fam, model.angles, 1.0 / (1.0 + float(m) / 100.0), fit.view_index, cut,
+                       np.r_[fit.fit.pose.m, fit.fit.pose.alpha_deg], level_step=s.cut_level_step)
+        if best is None or sc.cut_fit.fit.iou > best[1].cut_fit.fit.iou:
+            best = (float(m), sc)
+    return _cut_result(model, s, *best)
 
 
 @dataclass(frozen=True)

@@ -197,7 +197,8 @@ def shoulder_uncertainty(row: dict, default: dict, settings: GeometrySettings, *
         raise ValueError("the uncertainty stage refits measured shoulders, not the virtual surgery")
     t0 = time.process_time()
     mesh = load_humerus(Path(row["ct"]), threshold_hu=threshold_hu, n_nodes=settings.mesh_nodes,
-                        stl_orientation=settings.stl_orientation, ct_series=ct_series_of(row))
+                        stl_orientation=settings.stl_orientation, ct_series=ct_series_of(row),
+                        surface=settings.surface_level)
     kw = dict(radiograph_kwargs(row, radiograph_kw, settings), min_contour_points=settings.min_contour_points)
     pre = load_radiograph(row["preop_radiograph"], row["preop_segmentation"], postop=False, **kw)
     post = load_radiograph(row["postop_radiograph"], row["postop_segmentation"], postop=True, **kw)

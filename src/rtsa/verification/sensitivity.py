@@ -177,6 +177,7 @@ class ShoulderInputs:
     postop: object
     ct: str | None = None
     threshold_hu: float | None = None  # with ``ct``: config geometry.bone_threshold_hu
+    surface: str = "threshold"  # with ``ct``: config geometry.surface_level (rtsa.geometry.mesh)
     ct_series: str = ""  # with ``ct``: the sheet's ct_series (the series of a folder with several)
     mesh: object = None
     _meshes: dict | None = None
@@ -200,14 +201,14 @@ class ShoulderInputs:
         from rtsa.geometry import decimate, reduced
 
         if self._surface is None:
-            self._surface = _full_surface(self.ct, self.threshold_hu, self.ct_series)
+            self._surface = _full_surface(self.ct, self.threshold_hu, self.ct_series, self.surface)
         path, surface = self._surface
         if path is None:  # an STL file is taken as it is, then decimated (load_humerus)
             return decimate(surface, n_nodes) if n_nodes is not None and len(surface.vertices) > n_nodes else surface
         return reduced(surface, n_nodes, path)
 
 
-def _full_surface(ct, threshold_hu, series: str = ""):
+def _full_surface(ct, threshold_hu, series: str = "", surface: str = "threshold"):
     """(path for the mesh check or None for an STL file, the undecimated surface), as
     :func:`rtsa.geometry.pipeline.load_humerus` reads it."""
     from rtsa.geometry import ct_surface
@@ -216,11 +217,11 @@ def _full_surface(ct, threshold_hu, series: str = ""):
     if Path(ct).suffix.lower() == ".stl":
         return None, read_stl(ct)
     volume = read_ct_series(ct, series=series)
-    return volume.path, ct_surface(volume, threshold_hu)
+    return volume.path, ct_surface(volume, threshold_hu, surface=surface)
 
 
 def load_inputs(row: dict, root, *, min_contour_points: int, threshold_hu: float,
-                radiograph_kw: dict) -> ShoulderInputs:
+                radiograph_kw: dict, surface: str = "threshold") -> ShoulderInputs:
     """The geometry stage's readers (:mod:`rtsa.geometry.pipeline`), as ``run_shoulder`` calls them."""
     from rtsa.geometry import ct_series_of, load_radiograph
 
@@ -232,7 +233,7 @@ def load_inputs(row: dict, root, *, min_contour_points: int, threshold_hu: float
                            min_contour_points=min_contour_points, **kw)
     return ShoulderInputs(str(row["shoulder_id"]), str(row.get("patient_id", "")), row["side"], row["glenosphere"],
                           pre, post, ct=str(root / row["ct"]), threshold_hu=float(threshold_hu),
-                          ct_series=ct_series_of(row))
+                          surface=surface, ct_series=ct_series_of(row))
 
 
 def _settings_dict(settings) -> dict:
@@ -454,6 +455,7 @@ def _inputs_for(sheet_path, shoulder_id: str, run):
     base = run.settings()
     row = sheet_row(sheet_path, shoulder_id)
     inputs = load_inputs(row, run.root, min_contour_points=base.min_contour_points, threshold_hu=run.threshold_hu,
+                         surface=base.surface_level,
                          radiograph_kw=radiograph_kwargs(row, run.radiograph_kw, base))
     return inputs, base
 

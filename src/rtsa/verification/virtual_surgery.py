@@ -170,7 +170,7 @@ def _virtual_run(row: dict, root, settings, cut: dict, *, threshold_hu: float, r
     root = Path(root)
     with shared_scans():
         mesh = load_humerus(root / row["ct"], threshold_hu=threshold_hu, n_nodes=s.mesh_nodes,
-                            stl_orientation=s.stl_orientation, ct_series=ct_series_of(row))
+                            stl_orientation=s.stl_orientation, ct_series=ct_series_of(row), surface=s.surface_level)
         pre = load_radiograph(root / row["preop_radiograph"], root / row["preop_segmentation"], postop=False,
                               min_contour_points=s.min_contour_points, **radiograph_kwargs(row, radiograph_kw, s))
         s, pre_fit, model = margin_cut(mesh, pre, s, float(cut[MARGIN_KEY]))
