@@ -353,7 +353,7 @@ surgery:                         # stage 6: virtual RTSA and the safe zone (thes
 geometry:                        # stage 2: per-shoulder geometry (thesis 4.2.3-4.2.10; docs/geometry.md)
   bone_threshold_hu: 400.0       # bone threshold of the CT segmentation [HU] (thesis 4.2.3)
   mesh_nodes: 10000              # quadric edge collapse target (thesis 10 000)
-  surface_level: half_maximum    # where the CT surface lies between bone and soft tissue: half_maximum (half way from the soft tissue to the local cortical maximum: where bone fills half a voxel) | threshold (at bone_threshold_hu, thesis: outside the bone by a fifth of a voxel) (docs/geometry.md)
+  surface_level: threshold       # where the CT surface lies between bone and soft tissue: half_maximum (half way from the soft tissue to the local cortical maximum: where bone fills half a voxel) | threshold (at bone_threshold_hu, thesis: outside the bone by a fifth of a voxel) (docs/geometry.md)
   head_band_mm: 25.0             # sphere fit: points within this of the top of the head [mm] (the trimmed method's starting set)
   sphere_method: trimmed         # articular sphere: trimmed (robust: outliers of the band dropped) | band (every band node, thesis)
   sphere_keep_fraction: 0.5      # trimmed, stage 1: least trimmed squares over this fraction of the band [-] (tolerates up to 50 % non-articular nodes)

@@ -141,7 +141,7 @@ def test_every_declared_table_round_trips_with_its_dtypes(name, tmp_path):
 def test_the_registry_names_every_stage_and_an_unknown_name_is_an_error():
     names = contracts()
     assert {n.split(".")[0] for n in names} == set(STAGES)
-    assert len(unique()) == 56  # the results tables of the workflow (magnification.VALIDATION_CONDITIONS the 56th)
+    assert len(unique()) == 57  # the results tables of the workflow (geometry.VALIDATION_CONDITIONS the 57th)
     assert names["cohort.INPUT"] is names["geometry.COHORT"]  # a stage's input, the other's output
     assert resolve("surgery.COMPARISON(state=rtsa)") == "results/surgery/comparison_rtsa.tsv"
     with pytest.raises(UnknownTableError, match="'surgery.NOTHING'"):

@@ -5,7 +5,7 @@ type: object
 additionalProperties: false
 required: [bone_threshold_hu, mesh_nodes, head_band_mm, sphere_method, sphere_keep_fraction, sphere_trim_k,
            sphere_trim_floor_mm, sphere_normal_max_deg, sphere_max_iterations, segmentation_unit,
-           stl_orientation, resection_rule, resection_offset_mm, distal_band_mm, rotation_increment_deg,
+           stl_orientation, surface_level, resection_rule, cut_level_range, cut_level_step, cut_angle_range_deg, resection_offset_mm, distal_band_mm, rotation_increment_deg,
            magnification_range_pct, magnification_step_pct, fixed_magnification_pct,
            clavicle_ratio_range, clavicle_ratio_step, clavicle_refine_step, fixed_clavicle_ratio,
            postop_magnification, postop_model, articular_tolerance_mm, model_resection_depth,
@@ -34,8 +34,15 @@ properties:
     description: "An STL given in the sheet's ct column whose longest extent is not along z, or whose head is at the bottom: rotated into place with a log line (rotate) or an input error (refuse)."
   resection_rule:
     type: string
-    enum: [margin, articular]
-    description: "Resected model of the postoperative fit: a plane cut at the articular margin normal to the neck axis (margin) or the nodes near the sphere removed (articular, thesis; with model_resection_depth a neck cut)."
+    enum: [fitted, margin, articular]
+    description: "Resected model of the postoperative fit: a plane cut whose level and inclination the postoperative fit finds (fitted; rtsa.geometry.cut), a plane cut at the articular margin normal to the neck axis (margin) or the nodes near the sphere removed (articular, thesis; with model_resection_depth a neck cut)."
+  cut_level_range: {type: array, items: {type: number}, minItems: 2, maxItems: 2, description: "Fitted rule: the cut levels searched, head radii below the head centre (negative: above it) [-]."}
+  cut_level_step: {type: number, exclusiveMinimum: 0, description: "Fitted rule: step of the level scan [head radii]."}
+  cut_angle_range_deg: {type: array, items: {type: number}, minItems: 2, maxItems: 2, description: "Fitted rule: the cut normal turned from the estimated neck axis within this, in the plane of the neck and humeral axes [deg]."}
+  surface_level:
+    type: string
+    enum: [threshold, half_maximum]
+    description: "Where the CT surface lies between bone and soft tissue: at bone_threshold_hu (threshold, thesis) or half way from the soft tissue to the local cortical maximum (half_maximum; rtsa.geometry.mesh)."
   resection_offset_mm: {type: number, description: "Margin rule: the cut plane this far beyond the articular margin towards the shaft [mm]; negative = towards the head."}
   distal_band_mm: {type: array, items: {type: number}, minItems: 2, maxItems: 2, description: "Distance band from the distal end whose mean is the second axis point [mm]."}
   rotation_increment_deg: {type: number, exclusiveMinimum: 0, description: "Rotation increment of the model about its axis [deg] (5 = 72 views)."}

@@ -106,7 +106,12 @@ rule geometry_validation:
         cohort=GEO.COHORT,
         truth=data_source.DEMO_GEOMETRY_TRUTH,
     output:
-        report(GEO.VALIDATION, caption="../report/geometry_validation.rst", category="Validation"),
+        table=report(GEO.VALIDATION, caption="../report/geometry_validation.rst", category="Validation"),
+        conditions=report(
+            GEO.VALIDATION_CONDITIONS,
+            caption="../report/geometry_validation_conditions.rst",
+            category="Validation",
+        ),
     log:
         "logs/geometry/validation.log",
     benchmark:

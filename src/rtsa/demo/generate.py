@@ -221,7 +221,7 @@ def opensim_shoulder(row, cfg: Mapping, rng: np.random.Generator, xrng: np.rando
         "neck_axis_x": hum.neck_normal[0], "neck_axis_y": hum.neck_normal[1], "neck_axis_z": hum.neck_normal[2],
         "humeral_axis_x": hum.axis[0], "humeral_axis_y": hum.axis[1], "humeral_axis_z": hum.axis[2],
         "glenoid_gap_mm": gap, "neck_cut_depth_mm": cut_depth,
-        "cut_inclination_deg": incl, "cut_version_deg": vers,
+        "cut_below_centre_mm": -offset, "cut_inclination_deg": incl, "cut_version_deg": vers,
         "cut_normal_x": n_cut[0], "cut_normal_y": n_cut[1], "cut_normal_z": n_cut[2],
         "cut_neck_shaft_angle_deg": opensim_anatomy.neck_angles(n_cut, hum.axis)[0],
         "clavicle_depth_mm": depth_clav, "clavicle_mean_depth_mm": float(d_c),

@@ -15,4 +15,7 @@ COVARIATES = ["shoulder_id", "patient_id", "side", "sex", "age_years", "height_c
 INDICATIONS = ("CTA", "OA", "PTD", "RA", "OCD", "PA")
 FIT_COLUMNS = ["magnification_preop_pct", "magnification_postop_pct", "clavicle_ratio", "iou_preop", "iou_postop",
                "iou_clavicle"]
-COHORT_COLUMNS = COVARIATES + OUTPUT_COLUMNS + FIT_COLUMNS  # the columns of results/geometry/cohort.tsv
+# the postoperative fit's cut (resection_rule fitted; empty otherwise): level below the head centre
+# along its normal [mm], its turn from the estimated neck axis [deg] (rtsa.geometry.cut)
+CUT_COLUMNS = ["cut_below_centre_mm", "cut_angle_deg"]
+COHORT_COLUMNS = COVARIATES + OUTPUT_COLUMNS + FIT_COLUMNS + CUT_COLUMNS  # the columns of results/geometry/cohort.tsv

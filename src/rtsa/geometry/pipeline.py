@@ -212,6 +212,9 @@ def cohort_tables(sheet: pd.DataFrame, results: dict) -> tuple[pd.DataFrame, pd.
                     "clavicle_ratio": res["clavicle_fit"]["mutual_magnification"],
                     "iou_preop": res["preop_fit"]["iou"], "iou_postop": res["postop_fit"]["iou"],
                     "iou_clavicle": res["clavicle_fit"]["iou"]})
+        cut = (res.get("resection") or {}).get("fitted") or {}
+        row.update({"cut_below_centre_mm": cut.get("below_centre_mm", np.nan),
+                    "cut_angle_deg": cut.get("angle_deg", np.nan)})
         rows.append(row)
     cohort = pd.DataFrame(rows, columns=COHORT_COLUMNS)
     for c in ("age_years", "height_cm"):
@@ -239,13 +242,19 @@ def validation_table(cohort: pd.DataFrame, truth: pd.DataFrame) -> pd.DataFrame:
     return pd.concat([df, pd.DataFrame(summary)], ignore_index=True)
 
 
+# the demo's conditions the validation is grouped by (ground-truth column: bin edges, None: its
+# categories; a column the truth lacks, as the analytic demo's, is left out): the surgeon's cut below
+# the articular margin and the tuberosity's gap below the apex [mm] over the demo's ranges
+# (config demo.geometry), the head's shape (rtsa.demo.pathology)
+VALIDATION_GROUPS = {"neck_cut_depth_mm": (0.0, 4.0, 8.0, 12.0), "tuberosity_gap_mm": (0.0, 1.5, 4.0, 12.0),
+                     "head_shape": None}
 VALIDATION_COMPONENTS = ("cor_medial_mm", "cor_inferior_mm", "prolongation_axial_mm", "prolongation_lateral_mm")
 
 
 def validation_by_condition(validation: pd.DataFrame, truth: pd.DataFrame, groups: dict) -> pd.DataFrame:
     """The per-shoulder errors of :func:`validation_table` grouped by the demo's conditions: for each
     ``groups`` entry (a ground-truth column and its bin edges, or ``None`` for a column of
-    categories) and each of its groups, the number of shoulders and per component the mean error
+    categories; a column the truth lacks is left out) and each of its groups, the number of shoulders and per component the mean error
     (bias), the mean absolute error and the largest absolute error; first the row of all shoulders.
     A bin is [low, high) (the last one holds its upper edge)."""
     per = validation[~validation["shoulder_id"].astype(str).str.startswith("summary_")]
@@ -264,7 +273,7 @@ def validation_by_condition(validation: pd.DataFrame, truth: pd.DataFrame, group
     rows.append(row("all", "all", per))
     for column, edges in groups.items():
         if column not in t.columns:
-            raise ValueError(f"validation group {column!r} is not a column of the ground truth")
+            continue
         values = t.loc[per["shoulder_id"], column].to_numpy()
         if edges is None:
             for g in sorted(pd.unique(values).astype(str)):

@@ -316,7 +316,7 @@ def humerus_model(mesh, s: GeometrySettings) -> HumerusModel:
     angles = view_angles(s.rotation_increment_deg)
     views = view_hulls(verts, axis, s.rotation_increment_deg)
     family = None
-    if s.postop_model == "resected" and s.resection_rule in ("fitted", "shaft"):
+    if s.postop_model == "resected" and s.resection_rule == "fitted":
         family = cut_family(verts, axis, s, normals=normals, edges=mesh.edges_unique)
     return HumerusModel(mesh, verts, normals, axis, angles, views, [v.hull for v in views], family)
 
@@ -420,34 +420,10 @@ def _fit_postop(postop: RadiographInput, model: HumerusModel, pre_fit: ScanResul
     if post_hulls is None:
         if s.postop_model == "resected" and s.resection_rule == "fitted":
             return _fit_postop_cut(contour, model, m_post, s, window, mask)
-        if s.postop_model == "resected" and s.resection_rule == "shaft":
-            return _fit_postop_shaft(postop, contour, model, m_post, s, window)
         post_hulls, res = _postop_hulls(model, s)
     post_fit = scan_humerus(contour, post_hulls, model.angles, m_post, search=s.search,
                             keep_views=s.keep_views, min_iou=s.min_iou_humerus, mask=mask, views=window)
     return post_fit, post_hulls, res
-
-
-SHAFT_MARGIN_MM = 2.0
-
-
-def _fit_postop_shaft(postop, contour, model: HumerusModel, m_post, s: GeometrySettings, window):
-    """EXPERIMENT: the postoperative fit on the part no plausible cut touches."""
-    fam = model.family
-    y_m = fam.untouched_from() + SHAFT_MARGIN_MM
-    pts = fam.beyond(y_m)
-    from scipy.spatial import ConvexHull as _CH
-    cand = pts[_CH(pts).vertices]
-    hulls = []
-    for a in model.angles:
-        p = fam.project(cand, a)
-        hulls.append(p[_CH(p).vertices])
-    clip = shapely.box(-1e4, y_m, 1e4, 1e4)
-    raw = postop.humerus if s.contour_outline == "segmented" or getattr(s, "_shaft_raw", True) else contour
-    post_fit = scan_humerus(raw, hulls, model.angles, m_post, search=s.search, keep_views=s.keep_views,
-                            min_iou=s.min_iou_humerus, views=window, clip=clip)
-    res = Resection(fam.kept_nodes(model.verts, fam.middle()), "shaft", fam.neck, y_m, 0, {"untouched_from_mm": y_m})
-    return post_fit, hulls, res
 
 
 def _fit_postop_cut(contour: np.ndarray, model: HumerusModel, m_post, s: GeometrySettings, window, mask):
@@ -503,7 +479,7 @@ def _fit_humerus_pair(preop: RadiographInput, postop: RadiographInput, model: Hu
     alternative pair considered or None)."""
     pre_fit = fit_preop(preop, model, mags, s)
     m_post = _postop_magnifications(pre_fit, cl, mags, s)
-    fitted_cut = s.postop_model == "resected" and s.resection_rule in ("fitted", "shaft")
+    fitted_cut = s.postop_model == "resected" and s.resection_rule == "fitted"
     if fitted_cut and s.view_selection == "joint" and not s.virtual_surgery:
         return _fit_pair_with_cut(preop, postop, model, mags, cl, s, pre_fit, m_post)
     if fitted_cut:  # the cut is fitted within the window of the preoperative view (_fit_postop_cut)

@@ -37,6 +37,11 @@ EXCLUSIONS = Table(f"{DIR}/exclusions.tsv", "shoulder left out of the cohort, at
 VALIDATION = Table(f"{DIR}/validation.tsv", "demo only: a shoulder's outputs measured against the true ones, or a "
                    "summary of the errors (shoulder_id summary_<statistic>)", {
     "shoulder_id": STR, **{f"{c}_{what}": FLOAT for c in OUTPUT_COLUMNS for what in ("measured", "true", "error")}})
+VALIDATION_CONDITIONS = Table(f"{DIR}/validation_conditions.tsv", "demo only: the errors of the shoulders of one group of "
+                              "one condition (cut level, tuberosity gap, head shape; condition all: every shoulder)", {
+    "condition": STR, "group": STR, "n": INT,
+    **{f"{c}_{what}": FLOAT for c in ("cor_medial_mm", "cor_inferior_mm", "prolongation_axial_mm",
+                                      "prolongation_lateral_mm") for what in ("bias", "mae", "max_abs")}})
 SEARCH_CHECK = Table(f"{DIR}/search_check.tsv", "search (pruned, exhaustive) of the first included shoulder: the fits "
                      "chosen, the outputs, the CPU time", {
     "shoulder_id": STR, "search": STR, "cpu_s": FLOAT,
@@ -76,7 +81,7 @@ def geometry_run(config) -> GeometryRun:
 
 def outputs(config) -> list[str]:
     out = [COHORT, EXCLUSIONS, FIGURE_INDEX, SEARCH_CHECK]
-    return out + ([VALIDATION] if source.uses_demo(config, "geometry") else [])
+    return out + ([VALIDATION, VALIDATION_CONDITIONS] if source.uses_demo(config, "geometry") else [])
 
 
 def sheet_rows(path) -> dict[str, dict[str, str]]:
