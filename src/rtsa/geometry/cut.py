@@ -320,7 +320,6 @@ def scan_cut(contour: np.ndarray, family: CutFamily, angles_deg, scale: float, *
     lo, hi = family.level_range
     step = level_step * family.radius
     levels = np.arange(lo, hi + 1e-9, step)
-    increment = float(angles[1] - angles[0]) if nv > 1 else 360.0
     count = [0]
     hulls: dict = {}
 
