@@ -375,6 +375,7 @@ geometry:                        # stage 2: per-shoulder geometry (thesis 4.2.3-
   resection_rule: fitted         # resected model: fitted (a plane cut whose level and inclination the postoperative fit finds, docs/geometry.md) | articular (the head = nodes within articular_tolerance_mm of the sphere; thesis) | margin (plane at the articular margin, normal to the neck axis)
   cut_level_range: [-0.5, 1.0]   # fitted: the cut's levels searched, head radii below the head centre (negative: above it) [-]
   cut_level_step: 0.15           # fitted: step of the level scan [head radii]
+  cut_neck_shaft_angle_deg: 135.0  # fitted: the cuts' family turned about this from the distal humeral axis towards the head (the thesis's neck-shaft angle of its virtual cut, the adult mean); null = the normal of the articular margin's rim (docs/geometry.md)
   cut_angle_range_deg: [-20.0, 20.0]  # fitted: the cut normal turned from the estimated neck axis within this, in the plane of the neck and humeral axes (+ = larger neck-shaft angle) [deg]
   resection_offset_mm: 0.0       # margin rule: cut plane this far beyond the articular margin towards the shaft [mm] (negative: towards the head)
   postop_view_window_deg: 30.0   # postop views within this of the preop view (thesis 4.2.2 selection)

@@ -163,7 +163,7 @@ def test_resection_sensitivity_varies_the_articular_tolerance(tuberosity_bone):
     assert overrides("resection", 2.0) == {"articular_tolerance_mm": 2.0}
     with pytest.raises(ValueError):
         overrides("resection", -1.0)
-    base = geometry_settings()
+    base = geometry_settings(resection_rule="articular")  # the rule whose tolerance the analysis varies
     assert default_value("resection", base) == base.articular_tolerance_mm
     mesh, _ = tuberosity_bone
     v = np.asarray(mesh.vertices)

@@ -60,19 +60,19 @@ def stand_ins(monkeypatch):
     return calls
 
 
-def _pair(s):
+def _pair(s):  # the view choice of the fixed resection rules (the fitted cut: _fit_pair_with_cut)
     pre, post, _, _, _, pairs = shoulder._fit_humerus_pair(None, None, _Model(), np.array([10.0]), None, s)
     return pre.angle_deg, post.angle_deg, pairs
 
 
 def test_thesis_selection_follows_the_preoperative_optimum(stand_ins):
-    pre, post, pairs = _pair(geometry_settings(view_selection="preop", postop_view_window_deg=30.0))
+    pre, post, pairs = _pair(geometry_settings(resection_rule="articular", view_selection="preop", postop_view_window_deg=30.0))
     assert (pre, post) == (285.0, 290.0)  # postop: the best within 30 deg of 285 (the 170 peak is out of reach)
     assert pairs is None
 
 
 def test_joint_selection_takes_the_pair_with_the_larger_iou_sum(stand_ins):
-    pre, post, pairs = _pair(geometry_settings(view_selection="joint", postop_view_window_deg=30.0))
+    pre, post, pairs = _pair(geometry_settings(resection_rule="articular", view_selection="joint", postop_view_window_deg=30.0))
     assert pairs["kept"] == "joint"
     assert abs(pre - 175.0) <= 5.0 and post == 170.0
     assert pairs["joint"]["iou_sum"] > pairs["thesis"]["iou_sum"]
@@ -87,7 +87,7 @@ def test_joint_selection_keeps_the_thesis_pair_when_the_views_agree(stand_ins, m
     monkeypatch.setattr(shoulder, "_fit_postop", lambda postop, model, pre_fit, m_post, s, post_hulls=None,
                         window="preop": (_best(post, shoulder._window(model, pre_fit.angle_deg, s)
                                                 if isinstance(window, str) else window), post_hulls, None))
-    pre, post_view, pairs = _pair(geometry_settings(view_selection="joint", postop_view_window_deg=30.0))
+    pre, post_view, pairs = _pair(geometry_settings(resection_rule="articular", view_selection="joint", postop_view_window_deg=30.0))
     assert (pre, post_view) == (285.0, 280.0)
     assert pairs is None
     assert len(stand_ins["preop"]) == 1  # no second preoperative fit
@@ -95,4 +95,4 @@ def test_joint_selection_keeps_the_thesis_pair_when_the_views_agree(stand_ins, m
 
 def test_unknown_view_selection_is_refused(stand_ins):
     with pytest.raises(ValueError, match="view_selection"):
-        _pair(geometry_settings(view_selection="both"))
+        _pair(geometry_settings(resection_rule="articular", view_selection="both"))

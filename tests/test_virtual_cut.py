@@ -72,10 +72,10 @@ def _silhouette_preop(mesh, rot_deg: float) -> RadiographInput:
     return RadiographInput(_sim(ring, 12.0, 0, t), _sim(_clavicle(), 12.0, 0, t))
 
 
-def _virtual(mesh, pre, cut: str):
+def _virtual(mesh, pre, cut: str, **settings):
     # the postoperative fit in the preoperative view: the shift then measures the cut alone
-    s = virtual_settings(cheap_settings(rotation_increment_deg=10.0, keep_views=4, postop_view_window_deg=0.0),
-                         {**CUT, "virtual_cut": cut})
+    s = virtual_settings(cheap_settings(rotation_increment_deg=10.0, keep_views=4, postop_view_window_deg=0.0,
+                                        **settings), {**CUT, "virtual_cut": cut})
     if cut == "model_margin":
         s, _, model = margin_cut(mesh, pre, s, CUT["margin_outline_tolerance_mm"])
         # the cut's humerus model is the one the measurement fits (not built again)
@@ -83,17 +83,19 @@ def _virtual(mesh, pre, cut: str):
     return measure_shoulder(mesh, pre, None, side="L", glenosphere="concentric", settings=s)
 
 
+@pytest.mark.parametrize("rule", ["fitted", "articular"])
 @pytest.mark.parametrize("rot_deg", [0.0, 20.0])
-def test_the_model_margin_cut_converges_and_recovers_a_zero_shift(capped_mesh, rot_deg):
+def test_the_model_margin_cut_converges_and_recovers_a_zero_shift(capped_mesh, rot_deg, rule):
     pre = _silhouette_preop(capped_mesh, rot_deg)
-    res = _virtual(capped_mesh, pre, "model_margin")
+    res = _virtual(capped_mesh, pre, "model_margin", resection_rule=rule)
     assert res["converged"], res["not_converged_detail"]
     assert res["results"]["change_total_mm"] < ZERO_TOL_MM
     line = res["settings"]["virtual_cut_line"]
     assert line is not None and np.hypot(line[2], line[3]) == pytest.approx(1.0)
-    # the cut is consistent with the resected model: it fits better than the fixed neck line
-    neck = _virtual(capped_mesh, pre, "neck_line")
-    assert res["postop_fit"]["iou"] > neck["postop_fit"]["iou"]
+    if rule == "articular":  # the fitted rule fits its cut to either line
+        # the cut is consistent with the resected model: it fits better than the fixed neck line
+        neck = _virtual(capped_mesh, pre, "neck_line", resection_rule=rule)
+        assert res["postop_fit"]["iou"] > neck["postop_fit"]["iou"]
 
 
 def test_margin_line_is_the_chord_where_the_resection_bridges_the_dome():

@@ -5,7 +5,7 @@ type: object
 additionalProperties: false
 required: [bone_threshold_hu, mesh_nodes, head_band_mm, sphere_method, sphere_keep_fraction, sphere_trim_k,
            sphere_trim_floor_mm, sphere_normal_max_deg, sphere_max_iterations, segmentation_unit,
-           stl_orientation, surface_level, resection_rule, cut_level_range, cut_level_step, cut_angle_range_deg, resection_offset_mm, distal_band_mm, rotation_increment_deg,
+           stl_orientation, surface_level, resection_rule, cut_level_range, cut_level_step, cut_angle_range_deg, cut_neck_shaft_angle_deg, resection_offset_mm, distal_band_mm, rotation_increment_deg,
            magnification_range_pct, magnification_step_pct, fixed_magnification_pct,
            clavicle_ratio_range, clavicle_ratio_step, clavicle_refine_step, fixed_clavicle_ratio,
            postop_magnification, postop_model, articular_tolerance_mm, model_resection_depth,
@@ -39,6 +39,7 @@ properties:
   cut_level_range: {type: array, items: {type: number}, minItems: 2, maxItems: 2, description: "Fitted rule: the cut levels searched, head radii below the head centre (negative: above it) [-]."}
   cut_level_step: {type: number, exclusiveMinimum: 0, description: "Fitted rule: step of the level scan [head radii]."}
   cut_angle_range_deg: {type: array, items: {type: number}, minItems: 2, maxItems: 2, description: "Fitted rule: the cut normal turned from the estimated neck axis within this, in the plane of the neck and humeral axes [deg]."}
+  cut_neck_shaft_angle_deg: {type: ["number", "null"], exclusiveMinimum: 90, exclusiveMaximum: 180, description: "Fitted rule: the family of cuts oriented at this angle from the distal humeral axis, towards the articular surface [deg]; null = the normal of the articular margin's rim."}
   surface_level:
     type: string
     enum: [threshold, half_maximum]

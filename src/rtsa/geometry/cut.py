@@ -15,7 +15,10 @@ where the mesh's edges cross the plane (the section), so its outline moves conti
 plane. The version of the cut (its turn about the humeral axis) is ``n0``'s: an AP film shows it
 only through the width of the section's projection, which the arm's rotation (the view) sets too.
 
-**n0** (:func:`neck_axis`): the normal of the plane through the outer rim of the articular patch
+**n0** (:func:`neck_at_angle`, config ``cut_neck_shaft_angle_deg``, default 135 deg): the axis at
+the adult neck-shaft angle from the distal humeral axis, turned about it towards the articular
+patch's mean direction (the head's version); the fitted inclination takes up the shoulder's own
+angle. The alternative (``null``, :func:`neck_axis`) is the normal of the plane through the outer rim of the articular patch
 (:func:`articular_patch`: the connected nodes on the fitted sphere whose normals are radial), i.e.
 of the articular margin - the anatomical neck. The mean direction of the patch leans towards
 where the patch reaches furthest (the demo: 3-21 deg off the true neck axis, the rim's plane 2-12
@@ -99,6 +102,21 @@ def neck_axis(verts: np.ndarray, edges: np.ndarray, centre: np.ndarray, patch: n
     p = verts[rim] - verts[rim].mean(axis=0)
     n = np.linalg.svd(p, full_matrices=False)[2][2]
     return n if n @ towards >= 0 else -n
+
+
+def neck_at_angle(verts: np.ndarray, centre: np.ndarray, patch: np.ndarray, axis_direction: np.ndarray,
+                  neck_shaft_deg: float) -> np.ndarray:
+    """The family's axis at ``neck_shaft_deg`` from the distal humeral axis (``axis_direction``),
+    turned about it towards the articular patch's mean direction from the centre (its version)."""
+    a = np.asarray(axis_direction, float) / np.linalg.norm(axis_direction)
+    u = np.asarray(verts, float)[patch] - centre
+    towards = (u / np.linalg.norm(u, axis=1, keepdims=True)).mean(axis=0)
+    m = towards - (towards @ a) * a
+    if np.linalg.norm(m) < 1e-9:
+        raise ValueError("the articular surface lies along the humeral axis: its version is undefined")
+    m /= np.linalg.norm(m)
+    t = np.radians(neck_shaft_deg)
+    return np.cos(t) * a + np.sin(t) * m
 
 
 @dataclass(frozen=True)

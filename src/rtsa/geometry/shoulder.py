@@ -33,7 +33,7 @@ import shapely
 from rtsa.errors import InputDataError
 from rtsa.geometry.fitting import (ClavicleResult, ScanResult, fit_clavicle, magnification_values, scan_humerus,
                                    shared_fits)
-from rtsa.geometry.cut import CutFamily, articular_patch, neck_axis, refit_cut, scan_cut
+from rtsa.geometry.cut import CutFamily, articular_patch, neck_at_angle, neck_axis, refit_cut, scan_cut
 from rtsa.geometry.implant import intersect, midline, offset_inferior
 from rtsa.geometry.mesh import decimate
 from rtsa.geometry.overlap import Pose, check_contour
@@ -68,6 +68,7 @@ class GeometrySettings:
     cut_level_range: tuple[float, float]  # fitted: levels of the cut searched, head radii below the centre
     cut_level_step: float  # fitted: step of the level scan [head radii]
     cut_angle_range_deg: tuple[float, float]  # fitted: the cut normal's turn from the estimated neck axis [deg]
+    cut_neck_shaft_angle_deg: float | None  # fitted: the family's axis at this angle to the humeral axis (None: the margin's axis)
     resection_offset_mm: float  # margin rule: the plane this far beyond the margin towards the shaft [mm]
     articular_tolerance_mm: float  # vertices this close to the fitted sphere are articular surface
     model_resection_depth: float | None  # articular rule: optional cut normal to the neck axis, x head radius below the centre
@@ -158,12 +159,16 @@ def _articular_surface(verts: np.ndarray, axis, s: GeometrySettings, normals, ed
 
 
 def cut_family(verts: np.ndarray, axis, s: GeometrySettings, *, normals, edges) -> CutFamily:
-    """The family of neck cuts of the ``fitted`` rule (:mod:`rtsa.geometry.cut`): oriented by the
-    articular margin's axis, bounded by ``cut_level_range`` and ``cut_angle_range_deg``."""
+    """The family of neck cuts of the ``fitted`` rule (:mod:`rtsa.geometry.cut`): oriented by
+    ``cut_neck_shaft_angle_deg`` from the humeral axis towards the articular surface (None: the
+    articular margin's axis), bounded by ``cut_level_range`` and ``cut_angle_range_deg``."""
     patch = _articular_surface(verts, axis, s, normals, edges)
     if patch.sum() < 10:
         raise ValueError("no articular surface near the fitted sphere: the neck cannot be found")
-    n0 = neck_axis(verts, edges, axis.sphere.centre, patch)
+    if s.cut_neck_shaft_angle_deg is None:
+        n0 = neck_axis(verts, edges, axis.sphere.centre, patch)
+    else:
+        n0 = neck_at_angle(verts, axis.sphere.centre, patch, axis.direction, s.cut_neck_shaft_angle_deg)
     return CutFamily(verts, edges, axis.sphere.centre, axis.sphere.radius, axis.direction, n0,
                      tuple(s.cut_level_range), tuple(s.cut_angle_range_deg))
 
@@ -188,6 +193,8 @@ def resection(verts: np.ndarray, axis, s: GeometrySettings, *, normals=None, edg
     c, r = axis.sphere.centre, axis.sphere.radius
     rel = verts - c
     if s.resection_rule == "fitted":  # the plane the fit starts from (rtsa.geometry.cut)
+        if edges is None:
+            raise ValueError("resection_rule fitted needs the mesh's edges (the family of cuts follows them)")
         fam = cut_family(verts, axis, s, normals=normals, edges=edges)
         start = fam.middle()
         keep = fam.kept_nodes(verts, start)
@@ -702,6 +709,8 @@ def _measure_shoulder(mesh, preop: RadiographInput, postop: RadiographInput | No
     mags = scanned_magnifications(s)
     _check_contours(preop, postop, s)
     joint = None
+    if preop_views is not None and set(int(v) for v in preop_views) >= set(range(len(model.angles))):
+        preop_views = None  # every view: the full search (with the joint view choice as configured)
     if preop_views is not None and s.virtual_surgery:
         raise ValueError("preop_views restricts a measured shoulder's fit, not the virtual surgery")
     if s.virtual_surgery:
