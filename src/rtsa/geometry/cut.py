@@ -18,11 +18,12 @@ only through the width of the section's projection, which the arm's rotation (th
 **n0** (:func:`neck_at_angle`, config ``cut_neck_shaft_angle_deg``, default 135 deg): the axis at
 the adult neck-shaft angle from the distal humeral axis, turned about it towards the articular
 patch's mean direction (the head's version); the fitted inclination takes up the shoulder's own
-angle. The alternative (``null``, :func:`neck_axis`) is the normal of the plane through the outer rim of the articular patch
-(:func:`articular_patch`: the connected nodes on the fitted sphere whose normals are radial), i.e.
-of the articular margin - the anatomical neck. The mean direction of the patch leans towards
-where the patch reaches furthest (the demo: 3-21 deg off the true neck axis, the rim's plane 2-12
-deg); it only orients the family, and the fitted inclination takes up its error in the film's plane.
+angle. The alternative (``null``, :func:`neck_axis`) is the normal of the plane through the outer
+rim of the articular patch (:func:`articular_patch`: the connected nodes on the fitted sphere
+whose normals are radial), i.e. of the articular margin; where the head's cap runs into the
+metaphysis or the tuberosity the rim is not the anatomical neck and that normal tilts towards
+the humeral axis (docs/geometry.md: 4-25 deg on the demo's bones, 42 deg on the analytic test
+bone), beyond what the fitted inclination can take up.
 
 **The fit** (:func:`fit_cut`): at the postoperative fit's view and scale, each plane's model
 outline (convex hull of the kept points projected) is a target and the contour's pose is refitted
