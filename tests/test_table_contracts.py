@@ -141,7 +141,7 @@ def test_every_declared_table_round_trips_with_its_dtypes(name, tmp_path):
 def test_the_registry_names_every_stage_and_an_unknown_name_is_an_error():
     names = contracts()
     assert {n.split(".")[0] for n in names} == set(STAGES)
-    assert len(unique()) == 68  # the results tables of the workflow (report.CHECK, msk.VARIANTS, geometry.VALIDATION_CONDITIONS, the patients stage's nine)
+    assert len(unique()) == 68  # the workflow's results tables (with check, variants, validation by condition, patients)
     assert names["cohort.INPUT"] is names["geometry.COHORT"]  # a stage's input, the other's output
     assert resolve("surgery.COMPARISON(state=rtsa)") == "results/surgery/comparison_rtsa.tsv"
     with pytest.raises(UnknownTableError, match="'surgery.NOTHING'"):

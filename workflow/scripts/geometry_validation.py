@@ -1,5 +1,4 @@
-from rtsa.geometry import targets, validation_by_condition, validation_table
-from rtsa.geometry.pipeline import VALIDATION_GROUPS
+from rtsa.geometry import VALIDATION_GROUPS, targets, validation_by_condition, validation_table
 from rtsa.io import read_tsv
 from rtsa.runlog import logged
 

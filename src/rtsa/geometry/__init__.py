@@ -17,7 +17,7 @@ __all__, __getattr__, __dir__ = public(__name__, {
     "columns": ("COHORT_COLUMNS", "INDICATIONS", "OUTPUT_COLUMNS", "SHEET_COLUMNS"),
     "pipeline": ("checked_sheet", "cohort_tables", "compare_search", "ct_series_of", "job_arguments", "load_humerus",
                  "load_radiograph", "load_shoulder", "radiograph_kwargs", "read_shoulder_sheet", "run_shoulder",
-                 "settings_from_config", "validation_by_condition", "validation_table"),
+                 "settings_from_config", "validation_by_condition", "validation_table", "VALIDATION_GROUPS"),
     "shoulder": ("GeometrySettings", "HumerusModel", "RadiographInput", "fit_preop", "humerus_model",
                  "measure_shoulder", "resection", "scanned_magnifications", "virtual_postop"),
     "fitting": ("magnification_values", "shared_fits", "shared_scans"),
