@@ -290,7 +290,8 @@ def make_synthetic_cohort(seed: int = 7, n: int = 32) -> pd.DataFrame:
     mag = rng.normal(12.0, 3.0, n)
     return cohort.assign(magnification_preop_pct=mag, magnification_postop_pct=mag + rng.normal(0.5, 1.0, n),
                          clavicle_ratio=rng.normal(1.0, 0.02, n), iou_preop=rng.uniform(0.93, 0.99, n),
-                         iou_postop=rng.uniform(0.93, 0.99, n), iou_clavicle=rng.uniform(0.93, 0.99, n))
+                         iou_postop=rng.uniform(0.93, 0.99, n), iou_clavicle=rng.uniform(0.93, 0.99, n),
+                         cut_below_centre_mm=rng.uniform(3.0, 12.0, n), cut_angle_deg=rng.normal(135.0, 3.0, n))
 
 
 # ----------------------------------------------------------------- synthetic shoulders (stages 2-3)

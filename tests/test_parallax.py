@@ -125,7 +125,7 @@ def fake_shoulder(tmp_path, monkeypatch):
     # run_shoulder and the parallax correction import the method when they run: replaced where it lives
     monkeypatch.setattr("rtsa.geometry.shoulder.measure_shoulder", measure)
     settings = SimpleNamespace(virtual_surgery=False, min_contour_points=8, segmentation_unit="px",
-                               mesh_nodes=None, stl_orientation="rotate")
+                               mesh_nodes=None, stl_orientation="rotate", surface_level="threshold")
     return SimpleNamespace(row=row, root=tmp_path, clav=clav, calls=calls, settings=settings)
 
 
