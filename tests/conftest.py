@@ -442,3 +442,15 @@ def write_case_files(folder, n_shoulders: int = 3, *, excluded=()):
     sheet = folder / "shoulders.tsv"
     pd.DataFrame(rows).to_csv(sheet, sep="\t", index=False)
     return sheet
+
+
+def planned_rules(wd, cfg, targets) -> set[str]:
+    """The rules a dry run with ``cfg`` plans for ``targets`` (the job-stats table's rule column)."""
+    import itertools
+
+    write_config(wd, cfg)
+    out = run_snakemake(wd, "-n", *targets).stdout
+    if "Job stats:" not in out:
+        return set()
+    rows = (line.split() for line in out.split("Job stats:")[1].splitlines()[3:])
+    return {words[0] for words in itertools.takewhile(lambda w: w and w[0] != "total", rows)}

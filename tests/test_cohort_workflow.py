@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import pytest
-from conftest import figure_file, make_synthetic_cohort, run_snakemake
+from conftest import figure_file, make_synthetic_cohort, planned_rules, run_snakemake
 
 from rtsa.cohort import targets as COHORT
 
@@ -38,20 +38,6 @@ def test_all_plans_the_cohort_stage_because_the_geometry_stage_makes_its_table(w
     assert "cohort_statistics" in dry and "figures_cohort" in dry
 
 
-def _planned(wd, cfg, targets) -> set[str]:
-    """The rules a dry run with ``cfg`` plans for ``targets`` (the job-stats table's rule column)."""
-    import itertools
-
-    from conftest import write_config
-
-    write_config(wd, cfg)
-    out = run_snakemake(wd, "-n", *targets).stdout
-    if "Job stats:" not in out:
-        return set()
-    rows = (line.split() for line in out.split("Job stats:")[1].splitlines()[3:])
-    return {words[0] for words in itertools.takewhile(lambda w: w and w[0] != "total", rows)}
-
-
 @pytest.mark.workflow
 def test_a_cohort_setting_re_runs_only_the_jobs_that_use_it_and_key_order_re_runs_nothing(workflow_copy,
                                                                                              repo_config):
@@ -64,20 +50,20 @@ def test_a_cohort_setting_re_runs_only_the_jobs_that_use_it_and_key_order_re_run
     COHORT.INPUT.under(wd).write(make_synthetic_cohort())
     targets = [COHORT.STATISTICS, figure_file("fig73_cor_shift_histogram")]
     run_snakemake(wd, *targets)
-    assert _planned(wd, repo_config, targets) == set()  # the run is complete
+    assert planned_rules(wd, repo_config, targets) == set()  # the run is complete
     binned = copy.deepcopy(repo_config)
     binned["cohort"]["histogram_bin_mm"] = 2 * repo_config["cohort"]["histogram_bin_mm"]
-    assert _planned(wd, binned, targets) == {"figures_cohort"}  # Fig. 73's bin: not the statistics
+    assert planned_rules(wd, binned, targets) == {"figures_cohort"}  # Fig. 73's bin: not the statistics
     alpha = copy.deepcopy(repo_config)
     alpha["cohort"]["alpha"] = 0.01
-    assert _planned(wd, alpha, targets) == {"cohort_statistics", "figures_cohort"}  # and what reads them
+    assert planned_rules(wd, alpha, targets) == {"cohort_statistics", "figures_cohort"}  # and what reads them
     icc = copy.deepcopy(repo_config)
     icc["magnification"]["icc_include_main_observer"] = not repo_config["magnification"]["icc_include_main_observer"]
-    assert _planned(wd, icc, targets) == set()  # another stage's setting
+    assert planned_rules(wd, icc, targets) == set()  # another stage's setting
     reordered = copy.deepcopy(repo_config)
     c = reordered["cohort"]
     c["effect_sizes"] = dict(reversed(list(c["effect_sizes"].items())))
     reordered["cohort"] = dict(reversed(list(c.items())))
     reordered["figures"] = dict(reversed(list(reordered["figures"].items())))
     assert list(reordered["cohort"]) != list(repo_config["cohort"])
-    assert _planned(wd, reordered, targets) == set()
+    assert planned_rules(wd, reordered, targets) == set()

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from conftest import figure_file, run_snakemake
+from conftest import figure_file, planned_rules, run_snakemake
 from rtsa.magnification import targets as MAG
 
 pytestmark = pytest.mark.workflow
@@ -64,20 +64,6 @@ def test_second_run_has_nothing_to_do(small_run):
     assert "Nothing to be done" in proc.stdout + proc.stderr
 
 
-def _planned(wd, cfg, targets) -> set[str]:
-    """The rules a dry run with ``cfg`` plans for ``targets`` (the job-stats table's rule column)."""
-    import itertools
-
-    from conftest import write_config
-
-    write_config(wd, cfg)
-    out = run_snakemake(wd, "-n", *targets).stdout
-    if "Job stats:" not in out:
-        return set()
-    rows = (line.split() for line in out.split("Job stats:")[1].splitlines()[3:])
-    return {words[0] for words in itertools.takewhile(lambda w: w and w[0] != "total", rows)}
-
-
 def test_a_setting_re_runs_only_the_jobs_that_use_it_and_key_order_re_runs_nothing(small_run):
     import copy
 
@@ -87,16 +73,16 @@ def test_a_setting_re_runs_only_the_jobs_that_use_it_and_key_order_re_runs_nothi
     cfg = yaml.safe_load(original)
     targets = [MAG.STATISTICS, MAG.ICC, MAG.VALIDATION, MAG.EXCLUSIONS, *FIGURES]
     try:
-        assert _planned(small_run, cfg, targets) == set()  # the run is complete
+        assert planned_rules(small_run, cfg, targets) == set()  # the run is complete
         icc_only = copy.deepcopy(cfg)
         icc_only["magnification"]["icc_include_main_observer"] = not cfg["magnification"]["icc_include_main_observer"]
         # the ICC alone: not the reader, the measurement, the statistics or the figures (none reads icc.tsv)
-        assert _planned(small_run, icc_only, targets) == {"magnification_icc"}
+        assert planned_rules(small_run, icc_only, targets) == {"magnification_icc"}
         reordered = copy.deepcopy(cfg)
         m = reordered["magnification"]
         m["autoread"] = dict(reversed(list(m["autoread"].items())))
         reordered["magnification"] = dict(reversed(list(m.items())))
         assert list(reordered["magnification"]) != list(cfg["magnification"])
-        assert _planned(small_run, reordered, targets) == set()
+        assert planned_rules(small_run, reordered, targets) == set()
     finally:
         (small_run / "config" / "config.yaml").write_text(original)

@@ -9,7 +9,7 @@ import numpy as np
 import pandas as pd
 from matplotlib.font_manager import FontProperties
 
-from rtsa.figures.style import new_figure, save
+from rtsa.figures.style import legend_below, new_figure, save
 from rtsa.msk import ACTIVE, MODE_LINESTYLES, MODEL_COLOURS, MODEL_LABELS, PASSIVE
 
 ELEMENT_COLOURS = {"CE": "#1f77b4", "PEE": "#ff7f0e", "total": "#2ca02c"}
@@ -148,14 +148,8 @@ def _components(axes, table, x_axis, load_axes=None, **kw):
 
 
 def _legend_below(fig, axes) -> None:
-    """One legend for the figure, below the panels (off the data)."""
-    handles, labels = [], []
-    for ax in axes:
-        for h, lab in zip(*ax.get_legend_handles_labels()):
-            if lab not in labels:
-                handles.append(h)
-                labels.append(lab)
-    fig.legend(handles, labels, loc="outside lower center", ncol=4, fontsize="x-small", frameon=False)
+    """One legend for the figure, below the panels (off the data), in four columns."""
+    legend_below(fig, axes, ncol=4)
 
 
 def _grid(style, x_axis, title, flag_fraction=None):

@@ -93,6 +93,19 @@ def new_figure(style: Mapping | None = None, nrows: int = 1, ncols: int = 1, *,
     return fig, axes
 
 
+def legend_below(fig, axes, ncol: int | None = None) -> None:
+    """One legend for the figure below its panels (off the data): each label once, in the order
+    the panels first show it; ``ncol`` columns (default: one row)."""
+    handles, labels = [], []
+    for ax in axes:
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            if lab not in labels:
+                handles.append(h)
+                labels.append(lab)
+    fig.legend(handles, labels, loc="outside lower center", ncol=ncol or max(len(labels), 1), fontsize="x-small",
+               frameon=False)
+
+
 def save(fig, stem: str | Path, style: Mapping | None = None) -> list[Path]:
     """Write ``stem.<fmt>`` for each configured format; return the paths written."""
     s = _merged(style)

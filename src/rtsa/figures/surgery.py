@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 
 from rtsa.figures import msk as msk_figs
-from rtsa.figures.style import new_figure, save
+from rtsa.figures.style import legend_below, new_figure, save
 from rtsa.msk import ACTIVE, MODES
 from rtsa.msk import X_COLUMN as X_COL
 
@@ -160,13 +160,7 @@ def safe_zone_map(grid: pd.DataFrame, states: pd.DataFrame, motion: str, angle: 
         ax.set_ylabel("Humerus prolongation [mm]")
         where = "inside" if np.nanmin(z) < ref < np.nanmax(z) else ("all below" if np.nanmax(z) <= ref else "all above")
         ax.set_title(f"{mode}: anatomical {ref:.0f} N ({where})", fontsize="small")
-    handles, labels = [], []
-    for ax in axes:
-        for h, lab in zip(*ax.get_legend_handles_labels()):
-            if lab not in labels:
-                handles.append(h)
-                labels.append(lab)
-    fig.legend(handles, labels, loc="outside lower center", ncol=len(labels), fontsize="x-small", frameon=False)
+    legend_below(fig, axes)
     x_used = grid.loc[(grid["motion"] == motion) & np.isclose(grid["angle_deg"], angle), "x"].mean()
     fig.suptitle(f"Safe zone, {motion} at {angle:g} deg (frame at {x_used:.1f} deg), COR at the RTSA position")
     return save(fig, stem, style)

@@ -189,14 +189,18 @@ class CutFamily:
 
     def kept_points(self, cut: Cut) -> np.ndarray:
         """The nodes below the plane and the section's points, relative to the centre (module doc)."""
-        h = self.rel @ cut.normal + cut.level_mm  # <= 0: kept
+        keep, sec = self._split(self.rel @ cut.normal + cut.level_mm)
+        return np.vstack([self.static_hull, self.rel[keep], sec])
+
+    def _split(self, h: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The nodes kept by a plane (``h <= 0``, ``h`` the signed distance of each node beyond it)
+        and the plane's section: the points where the mesh's edges cross it."""
         keep = h <= 0
         e = self.edges
         cross = keep[e[:, 0]] != keep[e[:, 1]]
         a, b = e[cross, 0], e[cross, 1]
         t = h[a] / (h[a] - h[b])
-        sec = self.rel[a] + t[:, None] * (self.rel[b] - self.rel[a])
-        return np.vstack([self.static_hull, self.rel[keep], sec])
+        return keep, self.rel[a] + t[:, None] * (self.rel[b] - self.rel[a])
 
     def project(self, pts_rel: np.ndarray, angle_deg: float) -> np.ndarray:
         """Points relative to the centre -> a view's model frame (:func:`rtsa.geometry.projection.project`)."""
@@ -243,13 +247,7 @@ class CutFamily:
     def beyond(self, y_mm: float) -> np.ndarray:
         """The model's points (relative to the centre) at least ``y_mm`` along the humeral axis from
         the centre: the nodes and the section of the transverse plane there."""
-        h = y_mm - self.rel @ self.axis  # <= 0: kept
-        keep = h <= 0
-        e = self.edges
-        cross = keep[e[:, 0]] != keep[e[:, 1]]
-        a, b = e[cross, 0], e[cross, 1]
-        t = h[a] / (h[a] - h[b])
-        sec = self.rel[a] + t[:, None] * (self.rel[b] - self.rel[a])
+        keep, sec = self._split(y_mm - self.rel @ self.axis)
         return np.vstack([self.static_hull[self.static_hull @ self.axis >= y_mm], self.rel[keep], sec])
 
     def kept_nodes(self, verts: np.ndarray, cut: Cut) -> np.ndarray:
